@@ -1,0 +1,15 @@
+# Benchmarks against peers: each bench/<name>.cpp builds bench_<name>, prints ours, the peer's figure
+# and their ratio, and ends with one JSON line {"bench": ..., "unit": ..., "ours": ..., "peer": ..., "ratio": ...}.
+find_package(CGAL 5.5 QUIET)
+find_package(ompl QUIET)
+file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(src ${bench_srcs})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(bench_${name} ${src})
+  target_include_directories(bench_${name} PRIVATE ${LCNP_SOURCE_DIR})
+  target_link_libraries(bench_${name} PRIVATE lcnp_core)
+  target_compile_definitions(bench_${name} PRIVATE LCNP_TEST_ASSETS="${LCNP_SOURCE_DIR}/assets")
+  if(name STREQUAL "cspace" AND CGAL_FOUND)
+    target_link_libraries(bench_${name} PRIVATE CGAL::CGAL)
+  endif()
+endforeach()

@@ -1,0 +1,55 @@
+# GoogleTest suites: one executable per folder tests/<module>/, linked to lcnp_<module> only, so a
+# module's tests build without the rest. tests/oracle/ holds the CGAL/OMPL oracle tests, tests/cli/
+# runs the built `lcnp` executable.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(LCNP_TEST_ENV "LCNP_ASSETS=${LCNP_SOURCE_DIR}/assets")
+# ../shared next to the checkout holds measured data and oracles used by some tests.
+get_filename_component(LCNP_SHARED_DIR "${LCNP_SOURCE_DIR}/../shared" ABSOLUTE)
+
+function(lcnp_test_suite dir)
+  cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  if(NOT srcs)
+    return()
+  endif()
+  add_executable(test_${dir} ${srcs})
+  target_include_directories(test_${dir} PRIVATE ${LCNP_SOURCE_DIR})
+  target_link_libraries(test_${dir} PRIVATE ${T_LIBS} GTest::gtest_main GTest::gmock)
+  target_compile_definitions(test_${dir} PRIVATE
+    LCNP_TEST_ASSETS="${LCNP_SOURCE_DIR}/assets" LCNP_SHARED_DIR="${LCNP_SHARED_DIR}"
+    LCNP_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  gtest_discover_tests(test_${dir} PROPERTIES ENVIRONMENT "${LCNP_TEST_ENV}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+lcnp_test_suite(geom    LIBS lcnp_geom)
+lcnp_test_suite(scene   LIBS lcnp_scene)
+lcnp_test_suite(cspace  LIBS lcnp_cspace)
+lcnp_test_suite(push    LIBS lcnp_push)
+lcnp_test_suite(plan    LIBS lcnp_plan)
+lcnp_test_suite(control LIBS lcnp_control)
+lcnp_test_suite(exec    LIBS lcnp_exec)
+lcnp_test_suite(session LIBS lcnp_session)
+lcnp_test_suite(render  LIBS lcnp_render)
+
+# CLI tests run the real executable.
+file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+if(cli_srcs)
+  lcnp_test_suite(cli LIBS lcnp_util nlohmann_json::nlohmann_json)
+  add_dependencies(test_cli lcnp)
+  target_compile_definitions(test_cli PRIVATE LCNP_CLI="$<TARGET_FILE:lcnp>")
+endif()
+
+# Oracle tests against CGAL: a few translation units, rarely changed (CGAL is slow to compile).
+if(LCNP_WITH_CGAL)
+  find_package(CGAL 5.5 QUIET)
+  file(GLOB oracle_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/oracle/*.cpp)
+  if(CGAL_FOUND AND oracle_srcs)
+    add_executable(test_oracle ${oracle_srcs})
+    target_include_directories(test_oracle PRIVATE ${LCNP_SOURCE_DIR})
+    target_link_libraries(test_oracle PRIVATE lcnp_cspace CGAL::CGAL GTest::gtest_main)
+    target_compile_definitions(test_oracle PRIVATE LCNP_TEST_ASSETS="${LCNP_SOURCE_DIR}/assets")
+    gtest_discover_tests(test_oracle PROPERTIES ENVIRONMENT "${LCNP_TEST_ENV}" DISCOVERY_TIMEOUT 120)
+  endif()
+endif()

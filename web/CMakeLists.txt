@@ -1,0 +1,1 @@
+# The civetweb server: see the web server issue. Nothing here yet.
