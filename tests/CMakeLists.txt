@@ -32,6 +32,10 @@ lcnp_test_suite(control LIBS lcnp_control)
 lcnp_test_suite(exec    LIBS lcnp_exec)
 lcnp_test_suite(session LIBS lcnp_session)
 lcnp_test_suite(render  LIBS lcnp_render)
+lcnp_test_suite(vision  LIBS lcnp_vision)
+lcnp_test_suite(arm     LIBS lcnp_arm)
+lcnp_test_suite(robot   LIBS lcnp_robot)
+lcnp_test_suite(car     LIBS lcnp_car)
 
 # CLI tests run the real executable.
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)

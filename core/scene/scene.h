@@ -72,6 +72,7 @@ struct Scene {
   std::vector<Object> objects;
   std::vector<Task> tasks;
   ErrorModel errors;
+  std::string camera_json;  // raw JSON of the optional "camera" key (calibration), parsed by core/vision
   std::string source_file;  // where it was loaded from, for messages; not saved
 
   const Object* findObject(const std::string& id) const;
