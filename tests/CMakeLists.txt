@@ -57,3 +57,20 @@ if(LCNP_WITH_CGAL)
     gtest_discover_tests(test_oracle PROPERTIES ENVIRONMENT "${LCNP_TEST_ENV}" DISCOVERY_TIMEOUT 120)
   endif()
 endif()
+lcnp_test_suite(view    LIBS lcnp_view)
+
+# GUI tests: the real lcnp-studio under xvfb-run in scripted mode (skipped when xvfb-run is missing).
+# Registered as a few ctest entries, not one per case: the screenshot cases share one studio run.
+if(TARGET lcnp-studio)
+  file(GLOB ui_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ui/*.cpp)
+  add_executable(test_ui ${ui_srcs})
+  target_include_directories(test_ui PRIVATE ${LCNP_SOURCE_DIR} /usr/include/stb)
+  target_link_libraries(test_ui PRIVATE lcnp_view lcnp_cspace lcnp_scene stb nlohmann_json::nlohmann_json GTest::gtest_main)
+  target_compile_definitions(test_ui PRIVATE LCNP_TEST_ASSETS="${LCNP_SOURCE_DIR}/assets"
+    LCNP_BINARY_DIR="${CMAKE_BINARY_DIR}" LCNP_STUDIO="$<TARGET_FILE:lcnp-studio>")
+  add_dependencies(test_ui lcnp-studio)
+  foreach(group StudioShots StudioCli StudioEditor StudioSettings StudioRun StudioPerformance)
+    add_test(NAME ui.${group} COMMAND test_ui --gtest_filter=${group}.*)
+    set_tests_properties(ui.${group} PROPERTIES ENVIRONMENT "${LCNP_TEST_ENV}" TIMEOUT 180)
+  endforeach()
+endif()

@@ -31,10 +31,11 @@ struct PushParams {
   double mu_contact = 0.3;     // pusher–object friction μ_c (friction cone half-angle atan μ_c)
   double mu_support = 0.5;     // object–table friction μ (scales support friction; matters with penalty contacts)
   double pusher_radius = 0.0;  // 0 = point pusher
-  double step = 0.0005;        // pusher advance per integration step, metres
+  double step = 0.001;         // pusher advance per integration step, metres (RK4: 1 mm agrees with 0.25 mm to ~1e-8 m)
   SupportModel support;        // Hull, Random3 (redrawn per push from the rng) or explicit Points
   ContactResponse response = ContactResponse::Sequential;
   PenaltyParams penalty;
+  double weight = 1.0;         // m·g of the object, N: scales the support friction against penalty forces
 };
 
 /// What the pushed object lives among: static obstacles (table frame) and its own shape (object frame,
@@ -69,6 +70,9 @@ struct PushResult {
   double pusher_travel = 0;  // distance the pusher moved while in contact, metres
   std::vector<CollisionContact> collisions;  // obstacle contacts at the end of the push
   std::vector<PushStep> steps;               // filled only when asked (record_steps)
+  bool jammed = false;        // an obstacle stopped the object and the pusher stalled against it
+  bool start_inside = false;  // the pusher started inside the object: nothing was done
+  int corner_turns = 0;       // the pusher went round a vertex onto the next edge
 };
 
 /// Simulates one finite push of the object at `pose`. `rng` is used only by the Random3 support.

@@ -39,6 +39,7 @@ struct Object {
   std::optional<SupportModel> support;  // default: the scene's/engine's default
   std::optional<double> mu_contact;     // pusher–object friction
   double height = 0.0254;               // for the arm's safe approach height
+  Vec2 file_offset;  // where the centroid sat in the file's coordinates (inline polygons), so a save writes them back
 };
 
 struct Tolerance {
@@ -66,6 +67,7 @@ struct GridSize {
 
 struct Scene {
   std::string name;
+  std::string description;  // optional free text
   Box2 workspace{0, 0, 0.4572, 0.4572};
   GridSize grid;
   std::vector<Obstacle> obstacles;
@@ -74,6 +76,7 @@ struct Scene {
   ErrorModel errors;
   std::string camera_json;  // raw JSON of the optional "camera" key (calibration), parsed by core/vision
   std::string source_file;  // where it was loaded from, for messages; not saved
+  std::vector<std::string> warnings;  // tolerated oddities found on load (unknown nested keys); not saved
 
   const Object* findObject(const std::string& id) const;
   const Task* findTask(const std::string& id) const;

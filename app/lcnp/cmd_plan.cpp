@@ -1,0 +1,106 @@
+// lcnp plan: build the C-space of a scene's task object and plan the nominal path (§4.2.4).
+#include "app/lcnp/cli.h"
+#include "core/session/session.h"
+#include "core/util/error.h"
+
+#include <cctype>
+#include <cstdio>
+#include <iostream>
+
+using namespace lcnp;
+using nlohmann::json;
+
+namespace {
+
+// "128x128x60" → {nx, ny, nt}; InputError naming the flag otherwise (range checks by the parameters).
+std::array<int, 3> gridFlag(const std::string& s) {
+  const std::string bad = "--grid expects NXxNYxNT with positive whole numbers (e.g. 128x128x60), got '" + s + "'";
+  std::array<int, 3> v{};
+  size_t pos = 0;
+  for (int n = 0; n < 3; ++n) {
+    size_t end = pos;
+    while (end < s.size() && std::isdigit((unsigned char)s[end])) ++end;
+    if (end == pos || end - pos > 6) throw InputError("", "", bad);
+    v[n] = std::stoi(s.substr(pos, end - pos));
+    pos = end;
+    if (n < 2) {
+      if (pos >= s.size() || (s[pos] != 'x' && s[pos] != 'X')) throw InputError("", "", bad);
+      ++pos;
+    }
+  }
+  if (pos != s.size()) throw InputError("", "", bad);
+  return v;
+}
+
+// Parameter errors name the flag rather than the parameter's JSON path.
+void setParamFromFlag(Session& s, const std::string& flag, const std::string& name, const json& v) {
+  try {
+    s.setParam(name, v);
+  } catch (const InputError& e) {
+    throw InputError("", "", flag + ": " + e.reason);
+  }
+}
+
+int run(const cli::Args& a) {
+  if (a.positional.size() != 1)
+    throw InputError("", "", "expects one SCENE (a path or a library name such as peg-in-hole), got " +
+                                 std::to_string(a.positional.size()) + " arguments");
+  Session s;
+  s.loadScene(a.positional[0]);
+  if (auto t = a.opt("--task")) s.selectTask(*t);
+  if (auto k = a.opt("--search")) {
+    if (*k != "bfs" && *k != "best") throw InputError("", "", "--search expects bfs or best, got '" + *k + "'");
+    setParamFromFlag(s, "--search", "search", *k);
+  }
+  if (auto g = a.opt("--grid")) {
+    auto v = gridFlag(*g);
+    setParamFromFlag(s, "--grid", "grid_nx", v[0]);
+    setParamFromFlag(s, "--grid", "grid_ny", v[1]);
+    setParamFromFlag(s, "--grid", "grid_nt", v[2]);
+  }
+  s.buildCSpace();
+  PlannedPath p = s.plan();
+  auto snap = s.snapshot();
+  json w = json::array();
+  for (const Pose2& q : p.waypoints) w.push_back({q.x, q.y, radToDeg(q.theta)});
+  json out = {{"scene", snap->scene ? snap->scene->name : ""},
+              {"task", snap->task_id},
+              {"search", snap->params["search"]},
+              {"grid", {snap->grid.nx, snap->grid.ny, snap->grid.nt}},
+              {"found", p.found},
+              {"reason", p.found ? json() : json(p.reason)},
+              {"cells", p.cells.size()},
+              {"segments", p.segments.size()},
+              {"expanded", p.expanded},
+              {"start_snapped", p.start_snapped},
+              {"goal_snapped", p.goal_snapped},
+              {"plan_ms", p.ms},
+              {"cspace_ms", snap->cspace_ms},
+              {"waypoints", w}};
+  if (a.json()) {
+    cli::printJson(out);
+  } else {
+    std::printf("%s / %s: grid %dx%dx%d, C-space %.1f ms\n", out["scene"].get<std::string>().c_str(),
+                snap->task_id.c_str(), snap->grid.nx, snap->grid.ny, snap->grid.nt, snap->cspace_ms);
+    if (!p.found) {
+      std::printf("no path: %s\n", p.reason.c_str());
+    } else {
+      std::printf("path: %zu cells, %zu segments, %zu expanded, %.2f ms (%s)\n", p.cells.size(), p.segments.size(),
+                  p.expanded, p.ms, snap->params["search"].get<std::string>().c_str());
+      for (size_t i = 0; i < p.waypoints.size(); ++i)
+        std::printf("  x%-3zu %8.4f %8.4f %7.1f deg\n", i, p.waypoints[i].x, p.waypoints[i].y, radToDeg(p.waypoints[i].theta));
+    }
+  }
+  return 0;  // "no path" is an answer, not bad input
+}
+
+cli::Register reg({"plan", "plan the nominal path of a scene's task on the C-space grid",
+                   "usage: lcnp plan SCENE [--task ID] [--search bfs|best] [--grid NXxNYxNT] [--json]\n\n"
+                   "Builds the 2+1D C-space of the task's object and searches it (6 neighbours, θ wraps).\n"
+                   "SCENE is a scene file or a library name (see lcnp tasks). --task defaults to the scene's\n"
+                   "first task. Prints found, cells, segments, plan_ms, cspace_ms and the waypoints\n"
+                   "[x, y, theta_deg] (metres, degrees).",
+                   {{"--task", 1}, {"--search", 1}, {"--grid", 1}, {"--json", 0}},
+                   run});
+
+} // namespace

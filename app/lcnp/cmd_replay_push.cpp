@@ -1,0 +1,178 @@
+// lcnp replay-push: feed recorded real pushes (MIT push dataset format) through the simulator and
+// compare the simulated object path with the measured one (§5.1's model check).
+#include "app/lcnp/cli.h"
+#include "core/push/replay.h"
+#include "core/util/error.h"
+#include "core/util/files.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <map>
+
+using namespace lcnp;
+using nlohmann::json;
+
+namespace {
+
+json poseJson(const Pose2& p) { return json::array({p.x, p.y, radToDeg(p.theta)}); }
+
+json resultJson(const ReplayResult& r) {
+  return {{"file", r.file},
+          {"shape", r.shape},
+          {"start_pose", poseJson(r.start)},
+          {"predicted_final_pose", poseJson(r.predicted_final)},
+          {"measured_final_pose", poseJson(r.measured_final)},
+          {"final_position_error_mm", r.final_position_error_mm},
+          {"final_angle_error_deg", r.final_angle_error_deg},
+          {"push_distance_mm", r.push_distance_mm},
+          {"relative_position_error", r.relative_position_error},
+          {"relative_angle_error_deg_per_cm", r.relative_angle_error_deg_per_cm},
+          {"mean_position_error_mm", r.mean_position_error_mm},
+          {"max_position_error_mm", r.max_position_error_mm},
+          {"mean_angle_error_deg", r.mean_angle_error_deg},
+          {"tip_shift_mm", r.tip_shift_mm},
+          {"simulated_mode", r.mode},
+          {"simulated_slipped_off", r.slipped_off},
+          {"follow_tip_position_error_mm", r.follow_tip_position_error_mm}};
+}
+
+json statsJson(const ErrorStats& s) {
+  return {{"n", s.n},
+          {"median_position_error_mm", s.median_position_mm},
+          {"p90_position_error_mm", s.p90_position_mm},
+          {"median_angle_error_deg", s.median_angle_deg},
+          {"p90_angle_error_deg", s.p90_angle_deg}};
+}
+
+SupportSet supportFile(const std::string& path) {
+  json j;
+  try {
+    j = json::parse(readFile(path));
+  } catch (const json::parse_error& e) {
+    throw InputError(path, "", std::string("malformed JSON: ") + e.what());
+  }
+  if (!j.is_object() || !j.contains("points") || !j["points"].is_array())
+    throw InputError(path, "/points", "a support file needs a \"points\" list of [x, y]");
+  std::vector<Vec2> pts;
+  std::vector<double> w;
+  for (size_t i = 0; i < j["points"].size(); ++i) {
+    const json& p = j["points"][i];
+    if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number())
+      throw InputError(path, "/points/" + std::to_string(i), "expected [x, y]");
+    pts.push_back({p[0].get<double>(), p[1].get<double>()});
+  }
+  if (j.contains("weights") && j["weights"].is_array())
+    for (size_t i = 0; i < j["weights"].size(); ++i) {
+      if (!j["weights"][i].is_number()) throw InputError(path, "/weights/" + std::to_string(i), "expected a number");
+      w.push_back(j["weights"][i].get<double>());
+    }
+  try {
+    return explicitSupport(pts, w);
+  } catch (const InputError& e) {
+    throw InputError(path, e.json_path, e.reason);
+  }
+}
+
+int run(const cli::Args& a) {
+  if (a.positional.size() != 1)
+    throw InputError("", "", "expects one FILE or DIR of recorded pushes, got " + std::to_string(a.positional.size()) +
+                                 " arguments");
+  const std::string target = a.positional[0];
+  ReplayOptions opt;
+  opt.mu_contact = a.num("--mu-contact", opt.mu_contact);
+  opt.support_radius_factor = a.num("--support-radius-factor", opt.support_radius_factor);
+  opt.pusher_radius = a.num("--pusher-radius", opt.pusher_radius);
+  if (!(opt.mu_contact >= 0)) throw InputError("", "", "--mu-contact must be >= 0");
+  if (!(opt.support_radius_factor > 0 && opt.support_radius_factor < 10))
+    throw InputError("", "", "--support-radius-factor must be in (0, 10)");
+  if (auto s = a.opt("--support")) {
+    if (*s == "triangle") opt.support = ReplaySupport::Triangle;
+    else if (*s == "hull") opt.support = ReplaySupport::Hull;
+    else {
+      opt.support = ReplaySupport::Points;
+      opt.points = supportFile(*s);
+    }
+  }
+  std::error_code ec;
+  const bool dir = std::filesystem::is_directory(target, ec);
+  std::vector<PushRecord> recs;
+  if (dir) {
+    for (const std::string& f : listPushRecords(target)) recs.push_back(readPushRecord(f));
+  } else {
+    recs.push_back(readPushRecord(target));
+  }
+
+  if (a.has("--calibrate")) {
+    std::vector<double> mus, fs;
+    for (int k = 0; k <= 22; ++k) mus.push_back(0.08 + 0.01 * k);
+    for (int k = 0; k <= 8; ++k) fs.push_back(0.8 + 0.05 * k);
+    const Calibration c = calibrateReplay(recs, mus, fs, opt);
+    opt.mu_contact = c.mu_contact;
+    opt.support_radius_factor = c.support_radius_factor;
+    opt.support = ReplaySupport::Triangle;
+    if (!a.json())
+      std::printf("calibrated on %zu pushes: mu_contact %.2f, support radius factor %.2f (score %.3f)\n", recs.size(),
+                  c.mu_contact, c.support_radius_factor, c.score);
+  }
+
+  std::vector<ReplayResult> results;
+  for (const PushRecord& r : recs) results.push_back(replayPush(r, opt));
+
+  if (!dir) {
+    const ReplayResult& r = results[0];
+    if (a.json()) {
+      cli::printJson(resultJson(r));
+      return 0;
+    }
+    std::printf("%s (%s): push %.1f mm\n", r.file.c_str(), r.shape.c_str(), r.push_distance_mm);
+    std::printf("  predicted final  x %.6f  y %.6f  theta %.2f deg (%s%s)\n", r.predicted_final.x, r.predicted_final.y,
+                radToDeg(r.predicted_final.theta), r.mode.c_str(), r.slipped_off ? ", slipped off" : "");
+    std::printf("  measured final   x %.6f  y %.6f  theta %.2f deg\n", r.measured_final.x, r.measured_final.y,
+                radToDeg(r.measured_final.theta));
+    std::printf("  final error %.2f mm (%.1f %% of the push), %.2f deg; mean error along the way %.2f mm\n",
+                r.final_position_error_mm, 100 * r.relative_position_error, r.final_angle_error_deg,
+                r.mean_position_error_mm);
+    return 0;
+  }
+  std::map<std::string, std::vector<ReplayResult>> by_shape;
+  for (const ReplayResult& r : results) by_shape[r.shape].push_back(r);
+  json summary;
+  summary["all"] = statsJson(errorStats(results));
+  json per = json::object();
+  for (const auto& [shape, rs] : by_shape) per[shape.empty() ? "unnamed" : shape] = statsJson(errorStats(rs));
+  summary["per_shape"] = per;
+  summary["mu_contact"] = opt.mu_contact;
+  summary["support"] = opt.support == ReplaySupport::Triangle ? "triangle" : (opt.support == ReplaySupport::Hull ? "hull" : "points");
+  summary["support_radius_factor"] = opt.support_radius_factor;
+  if (a.json()) {
+    json pushes = json::array();
+    for (const ReplayResult& r : results) pushes.push_back(resultJson(r));
+    cli::printJson({{"pushes", pushes}, {"summary", summary}});
+    return 0;
+  }
+  std::printf("%-8s %4s %12s %12s %12s %12s\n", "shape", "n", "pos med mm", "pos p90 mm", "ang med deg", "ang p90 deg");
+  auto line = [](const std::string& name, const ErrorStats& s) {
+    std::printf("%-8s %4d %12.2f %12.2f %12.2f %12.2f\n", name.c_str(), s.n, s.median_position_mm, s.p90_position_mm,
+                s.median_angle_deg, s.p90_angle_deg);
+  };
+  for (const auto& [shape, rs] : by_shape) line(shape, errorStats(rs));
+  line("all", errorStats(results));
+  return 0;
+}
+
+cli::Register reg({"replay-push",
+                   "replay recorded real pushes through the simulator and report the errors",
+                   "usage: lcnp replay-push FILE|DIR [--json] [--mu-contact M] [--support triangle|hull|FILE]\n"
+                   "         [--support-radius-factor F] [--pusher-radius R] [--calibrate]\n\n"
+                   "Feeds the recorded tip path (shifted along the initial contact normal so the probe starts\n"
+                   "touching) into the simulator from the recorded start pose, and compares the simulated object\n"
+                   "path with the measured one (files in the MIT push dataset's JSON form, see\n"
+                   "shared/data/mit-push/train/README.md). Defaults: the calibrated mu_contact and support\n"
+                   "(three points on a triangle at the radius of gyration). --calibrate grid-searches both on the\n"
+                   "given files first. For a DIR, --json gives one object per file under \"pushes\" and a\n"
+                   "\"summary\" (median and 90th percentile per shape).",
+                   {{"--json", 0}, {"--mu-contact", 1}, {"--support", 1}, {"--support-radius-factor", 1},
+                    {"--pusher-radius", 1}, {"--calibrate", 0}},
+                   run});
+
+} // namespace

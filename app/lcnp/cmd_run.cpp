@@ -1,0 +1,139 @@
+// lcnp run: one LCNP run of a scene's task in the simulator under the error models (§4.2.5).
+#include "app/lcnp/cli.h"
+#include "core/session/session.h"
+#include "core/util/error.h"
+
+#include <cstdio>
+#include <iostream>
+
+using namespace lcnp;
+using nlohmann::json;
+
+namespace {
+
+void setParamFromFlag(Session& s, const std::string& flag, const std::string& name, const json& v) {
+  try {
+    s.setParam(name, v);
+  } catch (const InputError& e) {
+    throw InputError("", "", flag + ": " + e.reason);
+  }
+}
+
+// Several seeds (and with --task all every task): the controllers learned in one run are kept for
+// the next runs of the same object, as in the thesis's Fig. 4-32.
+int batch(Session& s, const cli::Args& a, long seeds) {
+  auto snap = s.snapshot();
+  std::vector<std::string> tasks;
+  if (a.str("--task") == "all")
+    for (const Task& t : snap->scene->tasks) tasks.push_back(t.id);
+  else
+    tasks.push_back(snap->task_id);
+  const int seed0 = snap->params["seed"].get<int>();
+  json runs = json::array();
+  std::vector<RunMetrics> all;
+  for (const std::string& id : tasks) {
+    s.selectTask(id);
+    for (long k = 0; k < seeds; ++k) {
+      s.setParam("seed", seed0 + int(k));
+      s.reset();
+      RunMetrics m = s.run();
+      all.push_back(m);
+      runs.push_back({{"task", id}, {"seed", seed0 + int(k)}, {"success", m.success}, {"steps", m.steps},
+                      {"pusher_distance", m.pusher_distance}, {"replans", m.replans},
+                      {"contexts_seen", m.contexts_seen.size()}, {"controllers_built", m.controllers_built},
+                      {"final_error", {{"position", m.final_position_error}, {"theta_deg", radToDeg(m.final_theta_error)}}},
+                      {"wall_ms", m.wall_ms}, {"failure", m.failure.empty() ? json() : json(m.failure)}});
+      if (!a.json())
+        std::printf("%-22s seed %-4d %-7s %4d pushes %2d replans %6.0f ms%s%s\n", id.c_str(), seed0 + int(k),
+                    m.success ? "ok" : "FAILED", m.steps, m.replans, m.wall_ms, m.failure.empty() ? "" : "  ",
+                    m.failure.c_str());
+    }
+  }
+  BatchSummary b = summarize(all);
+  json out = {{"scene", snap->scene->name}, {"runs", b.runs}, {"successes", b.successes},
+              {"success_rate", b.successRate()}, {"mean_steps", b.mean_steps},
+              {"mean_pusher_distance", b.mean_pusher_distance}, {"mean_replans", b.mean_replans},
+              {"free_space_only", snap->params["free_space_only"]}, {"results", runs}};
+  if (a.json()) cli::printJson(out);
+  else std::printf("%s: %d/%d runs succeeded (%.1f %%), mean %.1f pushes\n", snap->scene->name.c_str(), b.successes,
+                   b.runs, 100 * b.successRate(), b.mean_steps);
+  return 0;
+}
+
+int run(const cli::Args& a) {
+  if (a.positional.size() != 1)
+    throw InputError("", "", "expects one SCENE (a path or a library name such as peg-in-hole), got " +
+                                 std::to_string(a.positional.size()) + " arguments");
+  Session s;
+  s.loadScene(a.positional[0]);
+  if (auto t = a.opt("--task"); t && *t != "all") s.selectTask(*t);
+  if (auto p = a.opt("--params")) {
+    json j;
+    try {
+      j = json::parse(*p);
+    } catch (const json::exception& e) {
+      throw InputError("", "", std::string("--params expects a JSON object: ") + e.what());
+    }
+    try {
+      s.setParams(j);
+    } catch (const InputError& e) {
+      throw InputError("", "", "--params: at " + e.json_path + ": " + e.reason);
+    }
+  }
+  if (a.has("--seed")) setParamFromFlag(s, "--seed", "seed", a.integer("--seed", 1));
+  if (a.has("--max-steps")) setParamFromFlag(s, "--max-steps", "max_steps", a.integer("--max-steps", 1500));
+  if (a.has("--free-space-only")) s.setParam("free_space_only", true);
+  const long seeds = a.integer("--seeds", 1);
+  if (seeds < 1 || seeds > 100000) throw InputError("", "", "--seeds expects a count from 1 to 100000");
+  if (seeds > 1 || a.str("--task") == "all") return batch(s, a, seeds);
+  RunMetrics m = s.run();
+  auto snap = s.snapshot();
+  if (auto log = a.opt("--log")) writeRunLog(*log, s.runLog());
+  json out = {{"scene", snap->scene ? snap->scene->name : ""},
+              {"task", snap->task_id},
+              {"seed", snap->params["seed"]},
+              {"free_space_only", snap->params["free_space_only"]},
+              {"success", m.success},
+              {"declared_success", m.declared_success},
+              {"steps", m.steps},
+              {"pusher_distance", m.pusher_distance},
+              {"contexts_seen", m.contexts_seen.size()},
+              {"controllers_built", m.controllers_built},
+              {"replans", m.replans},
+              {"final_error", {{"position", m.final_position_error}, {"theta_deg", radToDeg(m.final_theta_error)}}},
+              {"sensed_error", {{"position", m.sensed_position_error}, {"theta_deg", radToDeg(m.sensed_theta_error)}}},
+              {"wall_ms", m.wall_ms},
+              {"cspace_ms", snap->cspace_ms},
+              {"failure", m.failure.empty() ? json() : json(m.failure)},
+              {"metrics", toJson(m)}};
+  if (a.json()) {
+    cli::printJson(out);
+  } else {
+    std::printf("%s / %s (seed %d%s): %s after %d pushes, %.3f m of pusher travel\n",
+                out["scene"].get<std::string>().c_str(), snap->task_id.c_str(), snap->params["seed"].get<int>(),
+                m.success ? "" : "", m.success ? "SUCCESS" : "FAILED", m.steps, m.pusher_distance);
+    std::printf("contexts seen %zu, controllers built %d, replans %d, wall %.0f ms\n", m.contexts_seen.size(),
+                m.controllers_built, m.replans, m.wall_ms);
+    std::printf("final error (true pose): %.1f mm, %.1f deg\n", 1000 * m.final_position_error,
+                radToDeg(m.final_theta_error));
+    if (!m.failure.empty()) std::printf("failure: %s\n", m.failure.c_str());
+  }
+  return 0;  // a failed run is a result, not bad input
+}
+
+cli::Register reg({"run", "run LCNP on a scene's task in the simulator with the thesis error models",
+                   "usage: lcnp run SCENE [--task ID|all] [--seed S] [--seeds N] [--max-steps N] [--log FILE]\n"
+                   "                [--free-space-only] [--params JSON] [--json]\n\n"
+                   "Plans the nominal path, learns context controllers on demand and pushes the object to the\n"
+                   "goal under the error models (±10° push direction, 1 cm position ball, ±10° angle unless the\n"
+                   "scene says otherwise). --free-space-only runs the free-space controller alone along the\n"
+                   "same path (the thesis's baseline). --log writes one JSON record per cycle (JSON Lines).\n"
+                   "--params sets engine parameters, e.g. '{\"k\": 5, \"push_levels\": 1}'.\n"
+                   "Success is judged on the TRUE pose against the task tolerance. --seeds N (or --task all)\n"
+                   "runs seeds S … S+N-1 of each task and prints the success rate; controllers learned in one\n"
+                   "run are kept for the next runs of the same object.",
+                   {{"--task", 1}, {"--seed", 1}, {"--seeds", 1}, {"--max-steps", 1}, {"--log", 1}, {"--free-space-only", 0},
+                    {"--params", 1}, {"--json", 0}},
+                   run});
+
+} // namespace

@@ -1,0 +1,56 @@
+#pragma once
+// The one seam (DESIGN.md): the engine senses and acts through a World. SimWorld is the pushing
+// simulator with the error models of §4.2.2; a HardwareWorld (camera + arm) sits behind the same
+// interface.
+#include "core/control/simulator.h"
+#include "core/scene/scene.h"
+
+#include <optional>
+#include <random>
+#include <string>
+
+namespace lcnp {
+
+class World {
+ public:
+  virtual ~World() = default;
+  virtual std::string kind() const = 0;
+  /// The estimated configuration of the object (one reading).
+  virtual Pose2 sense() = 0;
+  /// Executes the push [x y dx dy] (table frame) as well as the world can.
+  virtual PushResult act(const PushAction& push) = 0;
+  /// Ground truth when the world knows it (a simulation); nullopt on hardware.
+  virtual std::optional<Pose2> truePose() const { return std::nullopt; }
+};
+
+/// Which error models SimWorld applies (each can be switched off for tests and baselines).
+struct SimWorldConfig {
+  ErrorModel errors;          // thesis defaults: ±10° push direction, 1 cm ball, ±10° angle
+  bool control_noise = true;
+  bool sensing_noise = true;
+  uint64_t seed = 1;
+};
+
+class SimWorld : public World {
+ public:
+  SimWorld(PushSimulator sim, const Pose2& start, const SimWorldConfig& cfg);
+  std::string kind() const override { return "sim"; }
+  /// True pose + a point uniform in the position ball + an angle uniform in ±theta error.
+  Pose2 sense() override;
+  /// Turns the push direction by an angle uniform in ±push_direction error about its start, then
+  /// simulates it from the true pose.
+  PushResult act(const PushAction& push) override;
+  std::optional<Pose2> truePose() const override { return pose_; }
+  /// The push actually executed last (after the control error).
+  const PushAction& lastExecuted() const { return last_; }
+  void setPose(const Pose2& p) { pose_ = p; }
+
+ private:
+  PushSimulator sim_;
+  Pose2 pose_;
+  SimWorldConfig cfg_;
+  std::mt19937_64 rng_;
+  PushAction last_;
+};
+
+} // namespace lcnp

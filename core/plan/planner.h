@@ -1,0 +1,63 @@
+#pragma once
+// Grid planner (§4.2.4): breadth-first or best-first search over the 2+1D occupancy grid with the
+// 6 orthogonal neighbours (θ wraps). The path comes back as cells, merged into long segments of one
+// direction, and as the waypoints x_0 … x_n that the local controllers follow (§3.2.1).
+#include "core/cspace/grid.h"
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace lcnp {
+
+enum class SearchKind { BreadthFirst, BestFirst };
+const char* searchKindName(SearchKind k);  // "bfs", "best"
+/// Parses "bfs" / "best" (also "breadth-first", "best-first"); false when unknown.
+bool parseSearchKind(const std::string& s, SearchKind& out);
+
+/// Cost marks for path improvement (§4.2.7), one byte per cell (GridSpec::index order).
+enum CellMark : uint8_t { kMarkNone = 0, kMarkGray = 1, kMarkPreferred = 2 };
+
+struct PlanOptions {
+  SearchKind kind = SearchKind::BreadthFirst;
+  /// Optional marks (spec.cellCount() entries). Gray cells are searched only when no path avoids
+  /// them; preferred cells cost `preferred_cost` per step instead of 1 in best-first search and win
+  /// ties in breadth-first path extraction.
+  const std::vector<uint8_t>* marks = nullptr;
+  double preferred_cost = 0.5;
+  const std::atomic<bool>* cancel = nullptr;  // polled; a cancelled search returns found = false
+};
+
+/// A maximal run of moves in one direction (dir in context-bit order 0..5: +x −x +y −y +θ −θ).
+struct PathSegment {
+  int dir = 0;
+  Cell from, to;
+  int steps = 0;
+};
+
+struct PlannedPath {
+  bool found = false;
+  std::string reason;              // why not found (empty when found)
+  Cell start_cell, goal_cell;      // the cells searched from/to (nearest free when snapped)
+  bool start_snapped = false, goal_snapped = false;
+  bool used_gray = false;          // no path avoided the gray cells
+  std::vector<Cell> cells;         // start_cell … goal_cell, each a 6-neighbour of the next
+  std::vector<PathSegment> segments;
+  /// x_0 = the start pose, x_n = the goal pose, in between the cell centres where the direction turns.
+  std::vector<Pose2> waypoints;
+  size_t expanded = 0;             // cells taken off the fringe
+  double ms = 0;                   // wall time of the search
+};
+
+/// Plans from `start` to `goal`. A pose whose cell is occupied starts/ends at the nearest free cell;
+/// a pose off the grid or a grid with no connecting free path gives found = false with a reason.
+PlannedPath planPath(const OccupancyGrid& grid, const Pose2& start, const Pose2& goal, const PlanOptions& opt = {});
+
+/// Merges a cell path into segments of one direction (cells must be 6-neighbours in sequence).
+std::vector<PathSegment> mergeSegments(const GridSpec& spec, const std::vector<Cell>& cells);
+
+/// Direction index (0..5) taking a to its neighbour b, or -1 when they are not 6-neighbours.
+int neighbourDirection(const GridSpec& spec, Cell a, Cell b);
+
+} // namespace lcnp

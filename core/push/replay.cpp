@@ -1,0 +1,162 @@
+#include "core/push/replay.h"
+
+#include "core/push/push_model.h"
+#include "core/util/error.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace lcnp {
+
+SupportSet replaySupport(const Loop& outline, const ReplayOptions& opt) {
+  Polygon p;
+  p.outer = outline;
+  switch (opt.support) {
+    case ReplaySupport::Hull: return hullSupport(p);
+    case ReplaySupport::Points: return opt.points;
+    case ReplaySupport::Triangle: break;
+  }
+  SupportSet s = gyrationTriangleSupport(p);
+  const Vec2 c = areaCentroid(p);
+  for (Vec2& q : s.points) q = c + opt.support_radius_factor * (q - c);
+  return s;
+}
+
+namespace {
+
+// Nearest point of the outline to p (object frame), with whether p is inside.
+Vec2 nearestOnOutline(const Loop& l, Vec2 p, double* dist, bool* inside) {
+  double best = 1e300;
+  Vec2 q{};
+  for (size_t i = 0; i < l.size(); ++i) {
+    const Vec2 a = l[i], b = l[(i + 1) % l.size()];
+    const Vec2 ab = b - a;
+    const double t = std::clamp(dot(p - a, ab) / norm2(ab), 0.0, 1.0);
+    const Vec2 x = a + t * ab;
+    const double d = norm(p - x);
+    if (d < best) best = d, q = x;
+  }
+  *dist = best;
+  *inside = pointInLoop(l, p);
+  return q;
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  if (q == 0.5) {
+    const size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  }
+  const size_t k = static_cast<size_t>(std::ceil(q * v.size()));
+  return v[std::min(v.size() - 1, k == 0 ? 0 : k - 1)];
+}
+
+} // namespace
+
+ReplayResult replayPush(const PushRecord& rec, const ReplayOptions& opt) {
+  ReplayResult out;
+  out.file = rec.file;
+  out.shape = rec.shape;
+  const double r = opt.pusher_radius >= 0 ? opt.pusher_radius : rec.pusher_radius;
+  const double t0 = rec.tip.front().t;
+  const Pose2 start = poseAt(rec, t0);
+  out.start = start;
+
+  // Thin the tip path (the robot stream repeats values and jitters at the 10 µm level).
+  std::vector<Vec2> path;
+  std::vector<double> times;
+  path.push_back(rec.tip.front().p);
+  times.push_back(t0);
+  for (size_t i = 1; i < rec.tip.size(); ++i) {
+    if (norm(rec.tip[i].p - path.back()) >= opt.resample || i + 1 == rec.tip.size()) {
+      if (norm(rec.tip[i].p - path.back()) == 0) continue;
+      path.push_back(rec.tip[i].p);
+      times.push_back(rec.tip[i].t);
+    }
+  }
+  out.push_distance_mm = 1e3 * norm(rec.tip.back().p - rec.tip.front().p);
+
+  // Shift along the initial contact normal so the disc starts just touching (README caveat 2).
+  if (opt.shift_to_touch) {
+    const Vec2 rho = inverseTransformPoint(start, path.front());
+    double d;
+    bool inside;
+    const Vec2 q = nearestOnOutline(rec.outline, rho, &d, &inside);
+    if (d > 0) {
+      const Vec2 nout = inside ? (1.0 / d) * (q - rho) : (1.0 / d) * (rho - q);
+      const Vec2 target = q + r * nout;
+      const Vec2 shift = rotate(target - rho, start.theta);
+      out.tip_shift_mm = 1e3 * norm(shift);
+      for (Vec2& p : path) p += shift;
+    }
+  }
+
+  const PushModel model = makePushModel(rec.outline, replaySupport(rec.outline, opt), opt.mu_contact, r);
+  FreePushOptions fo;
+  fo.step = opt.step;
+  const FreePushResult res = pushPath(model, start, path, fo);
+  if (res.start_inside) throw InputError(rec.file, "/tip", "the probe starts inside the object");
+  out.predicted_final = res.result.after;
+  out.measured_final = rec.object.back().pose;
+  out.slipped_off = res.result.slipped_off;
+  out.mode = contactModeName(res.result.mode);
+  const Pose2& p = out.predicted_final;
+  const Pose2& m = out.measured_final;
+  out.final_position_error_mm = 1e3 * std::hypot(p.x - m.x, p.y - m.y);
+  out.final_angle_error_deg = std::abs(radToDeg(p.theta - m.theta));
+  if (out.push_distance_mm > 0) {
+    out.relative_position_error = out.final_position_error_mm / out.push_distance_mm;
+    out.relative_angle_error_deg_per_cm = out.final_angle_error_deg / (0.1 * out.push_distance_mm);
+  }
+  double sum = 0, suma = 0, mx = 0;
+  for (size_t k = 0; k < res.path_poses.size() && k < times.size(); ++k) {
+    const Pose2 mk = poseAt(rec, times[k]);
+    const Pose2& pk = res.path_poses[k];
+    const double e = 1e3 * std::hypot(pk.x - mk.x, pk.y - mk.y);
+    sum += e;
+    suma += std::abs(radToDeg(pk.theta - mk.theta));
+    mx = std::max(mx, e);
+  }
+  const double n = static_cast<double>(std::min(res.path_poses.size(), times.size()));
+  out.mean_position_error_mm = n > 0 ? sum / n : 0;
+  out.mean_angle_error_deg = n > 0 ? suma / n : 0;
+  out.max_position_error_mm = mx;
+  const Vec2 tip_move = rec.tip.back().p - rec.tip.front().p;
+  out.follow_tip_position_error_mm = 1e3 * std::hypot(start.x + tip_move.x - m.x, start.y + tip_move.y - m.y);
+  out.follow_tip_angle_error_deg = std::abs(radToDeg(start.theta - m.theta));
+  return out;
+}
+
+ErrorStats errorStats(const std::vector<ReplayResult>& results) {
+  ErrorStats s;
+  std::vector<double> pos, ang;
+  for (const auto& r : results) pos.push_back(r.final_position_error_mm), ang.push_back(r.final_angle_error_deg);
+  s.n = static_cast<int>(results.size());
+  s.median_position_mm = percentile(pos, 0.5);
+  s.p90_position_mm = percentile(pos, 0.9);
+  s.median_angle_deg = percentile(ang, 0.5);
+  s.p90_angle_deg = percentile(ang, 0.9);
+  return s;
+}
+
+Calibration calibrateReplay(const std::vector<PushRecord>& records, const std::vector<double>& mus,
+                            const std::vector<double>& factors, const ReplayOptions& base) {
+  Calibration best;
+  best.score = 1e300;
+  for (double mu : mus)
+    for (double f : factors) {
+      ReplayOptions o = base;
+      o.support = ReplaySupport::Triangle;
+      o.mu_contact = mu;
+      o.support_radius_factor = f;
+      std::vector<ReplayResult> rs;
+      for (const PushRecord& r : records) rs.push_back(replayPush(r, o));
+      const ErrorStats st = errorStats(rs);
+      const double score = st.median_position_mm + st.median_angle_deg;  // 1 mm ~ 1 degree
+      if (score < best.score) best = {mu, f, score};
+    }
+  return best;
+}
+
+} // namespace lcnp

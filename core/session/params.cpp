@@ -1,0 +1,251 @@
+#include "core/session/params.h"
+
+#include "core/util/error.h"
+
+#include <cmath>
+
+namespace lcnp {
+
+const char* paramKindName(ParamKind k) {
+  switch (k) {
+    case ParamKind::Int: return "int";
+    case ParamKind::Double: return "double";
+    case ParamKind::Bool: return "bool";
+    default: return "choice";
+  }
+}
+
+namespace {
+ParamSpec I(const char* n, const char* l, int d, int lo, int hi, const char* g, const char* h, const char* u = "") {
+  return {n, l, ParamKind::Int, d, double(lo), double(hi), {}, u, g, h};
+}
+ParamSpec D(const char* n, const char* l, double d, double lo, double hi, const char* u, const char* g, const char* h) {
+  return {n, l, ParamKind::Double, d, lo, hi, {}, u, g, h};
+}
+ParamSpec B(const char* n, const char* l, bool d, const char* g, const char* h) {
+  return {n, l, ParamKind::Bool, d, 0, 1, {}, "", g, h};
+}
+ParamSpec C(const char* n, const char* l, const char* d, std::vector<std::string> c, const char* g, const char* h) {
+  return {n, l, ParamKind::Choice, d, 0, 0, std::move(c), "", g, h};
+}
+} // namespace
+
+const std::vector<ParamSpec>& paramSpecs() {
+  static const std::vector<ParamSpec> specs = {
+      I("grid_nx", "Grid cells in x", 128, 4, 1024, "planner", "Planner resolution along x (cells over the workspace)."),
+      I("grid_ny", "Grid cells in y", 128, 4, 1024, "planner", "Planner resolution along y."),
+      I("grid_nt", "Grid slices in θ", 60, 4, 720, "planner", "Planner resolution in orientation (slices over 360°)."),
+      C("search", "Search", "bfs", {"bfs", "best"}, "planner", "Breadth-first (fewest steps) or best-first (A*) search."),
+      I("k", "Points per edge k", 4, 1, 16, "controller", "Equally spaced pushing points along each edge (§4.2.2)."),
+      I("l", "Directions per point l", 5, 1, 15, "controller", "Push directions spread over ±θ_max about the edge normal."),
+      D("push_length", "Push length d", 0.02, 0.001, 0.1, "m", "controller", "Length of a push in contact."),
+      I("push_levels", "Push length levels", 3, 1, 5, "controller",
+        "1: only d (the thesis); n: also d/2 … d/2^(n-1), for the fine approach to the goal."),
+      D("theta_max_deg", "Direction spread θ_max", 60, 0, 89, "deg", "controller", "Half-spread of push directions."),
+      D("standoff", "Pusher standoff", 0.012, 0.0, 0.05, "m", "controller",
+        "The pusher starts this far before the contact point (room for the sensing error)."),
+      C("metric", "Inversion metric", "euclidean", {"euclidean", "split"}, "controller",
+        "Nearest neighbour in the normalized space, or rotation apart from translation."),
+      I("kd_threshold", "k-d tree above", 100, 0, 100000, "controller", "Tables with more entries use a k-d tree."),
+      I("stats_min_uses", "Statistics: min uses", 0, 0, 1000, "controller",
+        "Skip table entries used at least this often with a poor success ratio (0 = off)."),
+      D("stats_min_success", "Statistics: min success ratio", 0.2, 0, 1, "", "controller",
+        "Success ratio below which a well-tried entry is skipped."),
+      D("push_direction_error_deg", "Push direction error", 10, 0, 45, "deg", "errors",
+        "Control error: push direction uniform in ±this (§4.2.2)."),
+      D("position_error", "Position sensing error", 0.01, 0, 0.05, "m", "errors",
+        "Radius of the position sensing ball."),
+      D("theta_error_deg", "Angle sensing error", 10, 0, 45, "deg", "errors", "Angle sensing uniform in ±this."),
+      B("control_noise", "Control noise on", true, "errors", "Apply the push direction error in SimWorld."),
+      B("sensing_noise", "Sensing noise on", true, "errors", "Apply the sensing errors in SimWorld."),
+      D("eps_p", "Tube ε_p", 0.0, 0, 0.1, "m", "engine",
+        "Half-width of the tube around the path whose contexts are built before the run."),
+      D("eps_g", "Segment tolerance ε_g", 0.01, 0.0005, 0.1, "m", "engine",
+        "A segment is done when the sensed state is within ε_g of its end (normalized metric)."),
+      I("max_steps", "Max pushes", 1500, 1, 100000, "engine", "Pushes before a run gives up."),
+      I("max_tries", "Max tries per segment", 60, 1, 10000, "engine", "Pushes before a segment counts as failed."),
+      I("max_replans", "Max replans", 20, 0, 1000, "engine", "Replans before a run gives up."),
+      I("limit_cycle_window", "Limit-cycle window", 15, 2, 1000, "engine",
+        "Pushes without progress, revisiting cells, that count as a limit cycle."),
+      I("goal_samples", "Readings near the goal", 16, 1, 256, "engine",
+        "Sensor readings averaged when close to the goal (1 = single readings)."),
+      D("goal_margin", "Goal margin", 0.6, 0.1, 1.0, "", "engine",
+        "The averaged estimate must be within this fraction of the task tolerance."),
+      B("prebuild_contexts", "Build expected contexts", true, "engine",
+        "Build the controllers of the contexts in the tube before the run (else only on demand)."),
+      B("gray_on_failure", "Gray cells on failure", true, "engine",
+        "Cells of a failed segment turn gray for the replan (§4.2.7)."),
+      B("free_space_only", "Free-space controller only", false, "engine",
+        "Baseline: the context-0 controller everywhere."),
+      I("seed", "Seed", 1, 0, 2147483647, "engine", "Seed of the error models and of random supports."),
+      D("mu_c", "Pusher friction μ_c", 0.3, 0, 2, "", "simulator", "Pusher–object friction coefficient."),
+      D("mu_support", "Support friction μ", 0.5, 0.01, 2, "", "simulator", "Object–table friction."),
+      C("support", "Support model", "hull", {"hull", "random3"}, "simulator",
+        "Support forces at the hull vertices or three random points per push."),
+      C("response", "Contact response", "sequential", {"sequential", "penalty"}, "simulator",
+        "Collision response at obstacle contacts (§4.2.3)."),
+      D("sim_step", "Integration step", 0.0005, 0.00005, 0.005, "m", "simulator",
+        "Pusher advance per integration step of the simulated world."),
+      D("table_sim_step", "Learning integration step", 0.001, 0.00005, 0.005, "m", "simulator",
+        "Integration step used when sampling the controllers' forward tables (coarser = faster learning)."),
+  };
+  return specs;
+}
+
+const ParamSpec* findParam(const std::string& name) {
+  for (const ParamSpec& s : paramSpecs())
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+nlohmann::json paramSpecsJson() {
+  nlohmann::json a = nlohmann::json::array();
+  for (const ParamSpec& s : paramSpecs()) {
+    nlohmann::json j = {{"name", s.name}, {"label", s.label}, {"kind", paramKindName(s.kind)}, {"default", s.def},
+                        {"unit", s.unit}, {"group", s.group}, {"help", s.help}};
+    if (s.kind == ParamKind::Int || s.kind == ParamKind::Double) {
+      j["min"] = s.min;
+      j["max"] = s.max;
+    }
+    if (s.kind == ParamKind::Choice) j["choices"] = s.choices;
+    a.push_back(j);
+  }
+  return a;
+}
+
+Params::Params() {
+  for (const ParamSpec& s : paramSpecs()) values_[s.name] = s.def;
+}
+
+namespace {
+nlohmann::json checked(const ParamSpec& s, const nlohmann::json& v) {
+  auto bad = [&](const std::string& why) { return InputError("", "/" + s.name, why); };
+  switch (s.kind) {
+    case ParamKind::Int: {
+      if (!v.is_number()) throw bad("expected an integer");
+      double d = v.get<double>();
+      if (d != std::floor(d)) throw bad("expected an integer, got " + v.dump());
+      if (d < s.min || d > s.max) throw bad("out of range [" + std::to_string(int(s.min)) + ", " + std::to_string(int(s.max)) + "]: " + v.dump());
+      return int(d);
+    }
+    case ParamKind::Double: {
+      if (!v.is_number()) throw bad("expected a number");
+      double d = v.get<double>();
+      if (!std::isfinite(d) || d < s.min || d > s.max)
+        throw bad("out of range [" + nlohmann::json(s.min).dump() + ", " + nlohmann::json(s.max).dump() + "]: " + v.dump());
+      return d;
+    }
+    case ParamKind::Bool:
+      if (!v.is_boolean()) throw bad("expected true or false");
+      return v;
+    default: {
+      if (!v.is_string()) throw bad("expected one of the choices");
+      std::string c = v.get<std::string>();
+      for (const std::string& o : s.choices)
+        if (o == c) return c;
+      std::string list;
+      for (const std::string& o : s.choices) list += (list.empty() ? "" : ", ") + o;
+      throw bad("'" + c + "' is not one of " + list);
+    }
+  }
+}
+} // namespace
+
+void Params::set(const std::string& name, const nlohmann::json& value) {
+  const ParamSpec* s = findParam(name);
+  if (!s) throw InputError("", "/" + name, "unknown parameter");
+  values_[name] = checked(*s, value);
+}
+
+const nlohmann::json& Params::get(const std::string& name) const {
+  auto it = values_.find(name);
+  if (it == values_.end()) throw InputError("", "/" + name, "unknown parameter");
+  return it->second;
+}
+double Params::num(const std::string& name) const { return get(name).get<double>(); }
+int Params::integer(const std::string& name) const { return get(name).get<int>(); }
+bool Params::flag(const std::string& name) const { return get(name).get<bool>(); }
+std::string Params::choice(const std::string& name) const { return get(name).get<std::string>(); }
+
+nlohmann::json Params::toJson() const {
+  nlohmann::json j = nlohmann::json::object();
+  for (const ParamSpec& s : paramSpecs()) j[s.name] = values_.at(s.name);
+  return j;
+}
+
+void Params::fromJson(const nlohmann::json& j) {
+  if (!j.is_object()) throw InputError("", "", "parameters must be a JSON object");
+  Params tmp = *this;
+  for (auto it = j.begin(); it != j.end(); ++it) tmp.set(it.key(), it.value());
+  *this = tmp;
+}
+
+void Params::adoptScene(const Scene& s) {
+  set("grid_nx", s.grid.nx);
+  set("grid_ny", s.grid.ny);
+  set("grid_nt", s.grid.nt);
+  set("push_direction_error_deg", radToDeg(s.errors.push_direction));
+  set("position_error", s.errors.position);
+  set("theta_error_deg", radToDeg(s.errors.theta));
+}
+
+GridSpec gridSpecOf(const Params& p, const Box2& workspace) {
+  return GridSpec{p.integer("grid_nx"), p.integer("grid_ny"), p.integer("grid_nt"), workspace};
+}
+
+ControllerParams controllerParamsOf(const Params& p) {
+  ControllerParams c;
+  c.actions.k = p.integer("k");
+  c.actions.l = p.integer("l");
+  c.actions.d = p.num("push_length");
+  c.actions.length_levels = p.integer("push_levels");
+  c.actions.theta_max = degToRad(p.num("theta_max_deg"));
+  c.actions.standoff = p.num("standoff");
+  parseMetric(p.choice("metric"), c.metric);
+  c.kd_threshold = size_t(p.integer("kd_threshold"));
+  return c;
+}
+
+EngineParams engineParamsOf(const Params& p) {
+  EngineParams e;
+  parseSearchKind(p.choice("search"), e.search);
+  parseMetric(p.choice("metric"), e.metric);
+  e.eps_p = p.num("eps_p");
+  e.eps_g = p.num("eps_g");
+  e.max_steps = p.integer("max_steps");
+  e.max_tries = p.integer("max_tries");
+  e.max_replans = p.integer("max_replans");
+  e.limit_cycle_window = p.integer("limit_cycle_window");
+  e.goal_samples = p.integer("goal_samples");
+  e.goal_margin = p.num("goal_margin");
+  e.prebuild_contexts = p.flag("prebuild_contexts");
+  e.gray_on_failure = p.flag("gray_on_failure");
+  e.free_space_only = p.flag("free_space_only");
+  e.filter.min_uses = p.integer("stats_min_uses");
+  e.filter.min_success = p.num("stats_min_success");
+  return e;
+}
+
+ErrorModel errorModelOf(const Params& p) {
+  ErrorModel e;
+  e.push_direction = degToRad(p.num("push_direction_error_deg"));
+  e.position = p.num("position_error");
+  e.theta = degToRad(p.num("theta_error_deg"));
+  return e;
+}
+
+PushParams pushParamsOf(const Params& p, const Object* object) {
+  PushParams q;
+  q.mu_contact = p.num("mu_c");
+  q.mu_support = p.num("mu_support");
+  q.step = p.num("sim_step");
+  q.support.kind = p.choice("support") == "random3" ? SupportKind::Random3 : SupportKind::Hull;
+  q.response = p.choice("response") == "penalty" ? ContactResponse::Penalty : ContactResponse::Sequential;
+  if (object) {
+    if (object->support) q.support = *object->support;
+    if (object->mu_contact) q.mu_contact = *object->mu_contact;
+  }
+  return q;
+}
+
+} // namespace lcnp

@@ -1,0 +1,707 @@
+#include "core/session/session.h"
+
+#include "core/cspace/cspace.h"
+#include "core/scene/scene_io.h"
+#include "core/util/error.h"
+
+#include <algorithm>
+#include <map>
+
+namespace lcnp {
+
+// ---------------------------------------------------------------------------------------------
+// World backends
+
+namespace {
+std::mutex& backendMutex() {
+  static std::mutex m;
+  return m;
+}
+std::map<std::string, WorldFactory>& backendMap() {
+  static std::map<std::string, WorldFactory> m = {
+      {"sim", [](const PushEnvironment& env, const Params& p, const PushParams& pp, const Pose2& start,
+                 uint64_t seed) -> std::shared_ptr<World> {
+         SimWorldConfig c;
+         c.errors = errorModelOf(p);
+         c.control_noise = p.flag("control_noise");
+         c.sensing_noise = p.flag("sensing_noise");
+         c.seed = seed;
+         return std::make_shared<SimWorld>(makePushSimulator(env, pp, seed * 7919 + 17), start, c);
+       }}};
+  return m;
+}
+} // namespace
+
+void Session::registerBackend(const std::string& name, WorldFactory f) {
+  std::lock_guard<std::mutex> l(backendMutex());
+  backendMap()[name] = std::move(f);
+}
+
+std::vector<std::string> Session::backends() {
+  std::lock_guard<std::mutex> l(backendMutex());
+  std::vector<std::string> v;
+  for (auto& [k, f] : backendMap()) v.push_back(k);
+  return v;
+}
+
+PushEnvironment environmentOf(const Scene& s, const Object& object) {
+  PushEnvironment env;
+  env.object = object.polygon;
+  env.obstacles = s.obstacles;
+  env.workspace = s.workspace;
+  return env;
+}
+
+// ---------------------------------------------------------------------------------------------
+// State (worker thread only)
+
+struct Session::State {
+  std::shared_ptr<Scene> scene;             // the editable scene
+  std::shared_ptr<const Scene> scene_view;  // immutable copy for snapshots
+  uint64_t scene_rev = 0;
+  std::string task_id;
+  Task task;
+  Object object;
+  Params params;
+  std::string backend = "sim";
+
+  std::shared_ptr<const OccupancyGrid> grid;
+  std::string grid_key;
+  double cspace_ms = 0;
+  size_t occupied = 0;
+
+  std::shared_ptr<const PlannedPath> path;
+  std::string plan_message;
+
+  std::shared_ptr<ControllerLibrary> library;
+  std::string library_key;
+
+  std::shared_ptr<World> world;
+  std::unique_ptr<Engine> engine;
+  std::vector<Pose2> trail, sensed_trail;
+  std::string status = "empty";
+};
+
+namespace {
+std::string gridKey(uint64_t rev, const Object& o, const GridSpec& g) {
+  return std::to_string(rev) + "|" + o.id + "|" + std::to_string(g.nx) + "x" + std::to_string(g.ny) + "x" +
+         std::to_string(g.nt);
+}
+const char* const kControllerKeys[] = {"k",    "l",          "push_length", "push_levels", "theta_max_deg", "standoff",
+                                       "kd_threshold", "mu_c", "mu_support", "support", "response", "table_sim_step"};
+} // namespace
+
+Session::Session() : st_(std::make_unique<State>()) {
+  auto first = std::make_shared<Snapshot>();
+  first->params = st_->params.toJson();
+  snap_ = first;
+  thread_ = std::thread([this] { worker(); });
+}
+
+Session::~Session() {
+  {
+    std::lock_guard<std::mutex> l(q_mu_);
+    stop_ = true;
+    queue_.clear();
+  }
+  cancel_ = true;
+  q_cv_.notify_all();
+  if (thread_.joinable()) thread_.join();
+}
+
+void Session::worker() {
+  for (;;) {
+    std::function<void()> job;
+    {
+      std::unique_lock<std::mutex> l(q_mu_);
+      q_cv_.wait(l, [&] { return stop_ || !queue_.empty(); });
+      if (stop_) break;
+      job = std::move(queue_.front());
+      queue_.pop_front();
+      running_job_ = true;
+      cancel_ = false;
+    }
+    job();
+    {
+      std::lock_guard<std::mutex> l(q_mu_);
+      running_job_ = false;
+    }
+    idle_cv_.notify_all();
+  }
+  std::lock_guard<std::mutex> l(q_mu_);
+  running_job_ = false;
+  idle_cv_.notify_all();
+}
+
+void Session::enqueue(std::function<void()> job) {
+  {
+    std::lock_guard<std::mutex> l(q_mu_);
+    queue_.push_back(std::move(job));
+  }
+  q_cv_.notify_one();
+}
+
+template <class F> auto Session::callSync(F f) -> decltype(f()) {
+  using R = decltype(f());
+  if (std::this_thread::get_id() == thread_.get_id()) return f();
+  auto task = std::make_shared<std::packaged_task<R()>>(std::move(f));
+  std::future<R> fut = task->get_future();
+  enqueue([task] { (*task)(); });
+  try {
+    return fut.get();
+  } catch (const std::future_error&) {
+    throw std::runtime_error("cancelled before it ran");
+  }
+}
+
+bool Session::busy() const {
+  std::lock_guard<std::mutex> l(q_mu_);
+  return running_job_ || !queue_.empty();
+}
+
+void Session::waitIdle() {
+  std::unique_lock<std::mutex> l(q_mu_);
+  idle_cv_.wait(l, [&] { return !running_job_ && queue_.empty(); });
+}
+
+void Session::pause() { pause_ = true; }
+
+void Session::cancel() {
+  {
+    std::lock_guard<std::mutex> l(q_mu_);
+    queue_.clear();  // queued sync calls see "cancelled before it ran"
+  }
+  cancel_ = true;
+  pause_ = true;
+  idle_cv_.notify_all();
+}
+
+std::shared_ptr<const Snapshot> Session::snapshot() const {
+  std::lock_guard<std::mutex> l(snap_mu_);
+  return snap_;
+}
+
+void Session::onSnapshot(std::function<void(std::shared_ptr<const Snapshot>)> f) {
+  std::lock_guard<std::mutex> l(snap_mu_);
+  listener_ = std::move(f);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Snapshots
+
+void Session::publish(const std::string& status, const std::string& message) {
+  State& s = *st_;
+  s.status = status;
+  auto snap = std::make_shared<Snapshot>();
+  snap->status = status;
+  snap->message = message;
+  snap->progress = progress_.load();
+  snap->scene = s.scene_view;
+  snap->task_id = s.task_id;
+  snap->task = s.task;
+  snap->object = s.object.polygon;
+  snap->d_max = s.scene ? maxRadius(s.object.polygon) : 0;
+  snap->backend = s.backend;
+  snap->params = s.params.toJson();
+  if (s.grid) {
+    snap->has_cspace = true;
+    snap->grid = s.grid->spec;
+    snap->occupied_cells = s.occupied;
+    snap->cspace_ms = s.cspace_ms;
+    snap->occupancy = s.grid;
+  }
+  snap->has_path = s.path && s.path->found;
+  snap->path = s.path;
+  snap->plan_message = s.plan_message;
+  if (s.library) {
+    for (uint8_t c : s.library->builtOrder()) {
+      snap->controllers_built.push_back(c);
+      snap->controller_sizes.push_back(s.library->find(c)->table.size());
+    }
+  }
+  if (s.engine) {
+    const Engine& e = *s.engine;
+    snap->has_run = true;
+    snap->engine_state = engineStateName(e.state());
+    snap->segment = e.segment();
+    snap->target = e.target();
+    snap->metrics = e.metrics();
+    snap->true_pose = s.world ? s.world->truePose() : std::nullopt;
+    snap->trail = s.trail;
+    snap->sensed_trail = s.sensed_trail;
+    if (e.path().found) snap->path = std::make_shared<const PlannedPath>(e.path());  // the run's (re)plan
+    snap->has_path = e.path().found || snap->has_path;
+    if (!e.log().empty()) {
+      const LogRecord& r = e.log().back();
+      snap->sensed = r.sensed;
+      snap->cell = r.cell;
+      snap->context = r.context;
+      snap->controller = r.controller;
+      snap->push = r.push;
+      snap->outcome = r.outcome;
+      if (r.context >= 0) {
+        for (int d = 0; d < 6; ++d) {
+          snap->neighbours[d] = e.grid().spec.neighbour(r.cell, d);
+          snap->neighbour_occupied[d] = e.grid().occupied(snap->neighbours[d]);
+        }
+        if (const LocalController* c = e.library().find(uint8_t(r.context))) snap->table_size = c->table.size();
+      }
+    }
+  }
+  std::function<void(std::shared_ptr<const Snapshot>)> cb;
+  {
+    std::lock_guard<std::mutex> l(snap_mu_);
+    snap->version = ++version_;
+    snap_ = snap;
+    cb = listener_;
+  }
+  if (cb) cb(snap);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Job bodies
+
+void Session::invalidate(bool cspace, bool controllers) {
+  State& s = *st_;
+  if (cspace) {
+    s.grid.reset();
+    s.grid_key.clear();
+  }
+  if (controllers) {
+    s.library.reset();
+    s.library_key.clear();
+  }
+  s.path.reset();
+  s.plan_message.clear();
+  s.engine.reset();
+  s.world.reset();
+  s.trail.clear();
+  s.sensed_trail.clear();
+}
+
+void Session::doSetScene(Scene sc) {
+  validateScene(sc);
+  if (sc.tasks.empty()) throw InputError(sc.source_file, "/tasks", "the scene has no task to run");
+  State& s = *st_;
+  Params p = s.params;
+  p.adoptScene(sc);
+  s.scene = std::make_shared<Scene>(std::move(sc));
+  s.scene_view = std::make_shared<const Scene>(*s.scene);
+  s.params = p;
+  ++s.scene_rev;
+  invalidate(true, true);
+  s.task_id.clear();
+  doSelectTask("");
+}
+
+void Session::doSelectTask(const std::string& id) {
+  State& s = *st_;
+  if (!s.scene) throw InputError("", "", "no scene loaded");
+  const Task* t = id.empty() ? &s.scene->tasks.front() : s.scene->findTask(id);
+  if (!t) {
+    std::string ids;
+    for (const Task& k : s.scene->tasks) ids += (ids.empty() ? "" : ", ") + k.id;
+    throw InputError(s.scene->source_file, "/tasks", "no task '" + id + "' (tasks: " + ids + ")");
+  }
+  const Object* o = s.scene->findObject(t->object);
+  if (!o) throw InputError(s.scene->source_file, "/tasks", "task '" + t->id + "' names unknown object '" + t->object + "'");
+  bool objectChanged = o->id != s.object.id || s.task_id.empty();
+  s.task_id = t->id;
+  s.task = *t;
+  s.object = *o;
+  invalidate(objectChanged, objectChanged);
+  publish("idle");
+}
+
+void Session::doBuildCSpace() {
+  State& s = *st_;
+  if (!s.scene) throw InputError("", "", "no scene loaded");
+  GridSpec g = gridSpecOf(s.params, s.scene->workspace);
+  std::string key = gridKey(s.scene_rev, s.object, g);
+  if (s.grid && s.grid_key == key) return;
+  std::vector<Polygon> obstacles;
+  for (const Obstacle& o : s.scene->obstacles) obstacles.push_back(o.polygon);
+  progress_ = 0;
+  publish("building");
+  auto t0 = std::chrono::steady_clock::now();
+  OccupancyGrid grid;
+  try {
+    grid = buildOccupancy(s.object.polygon, obstacles, g, [this](int done, int total) {
+      progress_ = total ? double(done) / total : 1.0;
+      return !cancel_.load();
+    });
+  } catch (const Cancelled&) {
+    progress_ = 0;
+    publish("idle", "C-space build cancelled");
+    throw std::runtime_error("cancelled");
+  }
+  s.cspace_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  s.grid = std::make_shared<const OccupancyGrid>(std::move(grid));
+  s.occupied = s.grid->occupiedCount();
+  s.grid_key = key;
+  progress_ = 1;
+  s.engine.reset();
+  s.path.reset();
+}
+
+PlannedPath Session::doPlan() {
+  doBuildCSpace();
+  State& s = *st_;
+  PlanOptions o;
+  parseSearchKind(s.params.choice("search"), o.kind);
+  o.cancel = &cancel_;
+  publish("planning");
+  PlannedPath p = planPath(*s.grid, s.task.start, s.task.goal, o);
+  s.path = std::make_shared<const PlannedPath>(p);
+  s.plan_message = p.found ? "" : p.reason;
+  publish("idle", s.plan_message);
+  return p;
+}
+
+void Session::ensureEngine() {
+  State& s = *st_;
+  if (s.engine) return;
+  doBuildCSpace();
+  nlohmann::json key = nlohmann::json::object();
+  for (const char* k : kControllerKeys) key[k] = s.params.get(k);
+  std::string lk = std::to_string(s.scene_rev) + "|" + s.object.id + "|" + key.dump();
+  const uint64_t seed = uint64_t(s.params.integer("seed"));
+  PushEnvironment env = environmentOf(*s.scene, s.object);
+  if (!s.library || s.library_key != lk) {
+    PushParams pp = pushParamsOf(s.params, &s.object);
+    pp.step = s.params.num("table_sim_step");
+    PushEnvironment free = env;
+    free.obstacles.clear();
+    free.workspace = {-1e3, -1e3, 1e3, 1e3};
+    s.library = std::make_shared<ControllerLibrary>(s.object.polygon, controllerParamsOf(s.params),
+                                                    makePushSimulator(env, pp, seed), makePushSimulator(free, pp, seed));
+    s.library_key = lk;
+  }
+  WorldFactory f;
+  {
+    std::lock_guard<std::mutex> l(backendMutex());
+    auto it = backendMap().find(s.backend);
+    if (it == backendMap().end()) throw InputError("", "/backend", "unknown backend '" + s.backend + "'");
+    f = it->second;
+  }
+  s.world = f(env, s.params, pushParamsOf(s.params, &s.object), s.task.start, seed);
+  s.engine = std::make_unique<Engine>(s.grid, s.library, s.world, s.task, engineParamsOf(s.params));
+  s.trail.clear();
+  s.sensed_trail.clear();
+  if (auto t = s.world->truePose()) s.trail.push_back(*t);
+}
+
+LogRecord Session::doStep() {
+  ensureEngine();
+  State& s = *st_;
+  Engine& e = *s.engine;
+  if (e.finished()) {
+    publish(e.metrics().success ? "succeeded" : "failed", e.metrics().failure);
+    return e.log().empty() ? LogRecord{} : e.log().back();
+  }
+  LogRecord r = e.step();
+  auto t = s.world->truePose();
+  s.trail.push_back(t ? *t : r.sensed);
+  s.sensed_trail.push_back(r.sensed);
+  if (e.finished()) publish(e.metrics().success ? "succeeded" : "failed", e.metrics().failure);
+  else publish("paused");
+  return r;
+}
+
+RunMetrics Session::doRun() {
+  ensureEngine();
+  State& s = *st_;
+  Engine& e = *s.engine;
+  pause_ = false;
+  while (!e.finished() && !cancel_.load() && !pause_.load()) {
+    const LogRecord& r = e.step();
+    auto t = s.world->truePose();
+    s.trail.push_back(t ? *t : r.sensed);
+    s.sensed_trail.push_back(r.sensed);
+    if (!e.finished()) publish("running");
+  }
+  if (e.finished()) publish(e.metrics().success ? "succeeded" : "failed", e.metrics().failure);
+  else publish("paused", cancel_.load() ? "cancelled" : "paused");
+  return e.metrics();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Synchronous API
+
+void Session::loadScene(const std::string& path_or_name) {
+  Scene sc = ::lcnp::loadScene(resolveScenePath(path_or_name));
+  callSync([&] { doSetScene(sc); });
+}
+
+void Session::setScene(const Scene& scene) {
+  callSync([&] { doSetScene(scene); });
+}
+
+void Session::selectTask(const std::string& id) {
+  callSync([&] { doSelectTask(id); });
+}
+
+void Session::setStart(const Pose2& start) {
+  callSync([&] {
+    State& s = *st_;
+    if (!s.scene) throw InputError("", "", "no scene loaded");
+    if (auto why = outsideWorkspace(s.object.polygon, start, s.scene->workspace)) throw InputError("", "/start", *why);
+    s.task.start = start;
+    invalidate(false, false);
+    publish("idle");
+  });
+}
+
+void Session::setGoal(const Pose2& goal) {
+  callSync([&] {
+    State& s = *st_;
+    if (!s.scene) throw InputError("", "", "no scene loaded");
+    if (auto why = outsideWorkspace(s.object.polygon, goal, s.scene->workspace)) throw InputError("", "/goal", *why);
+    s.task.goal = goal;
+    invalidate(false, false);
+    publish("idle");
+  });
+}
+
+void Session::addObstacle(const Obstacle& o) {
+  callSync([&] {
+    State& s = *st_;
+    if (!s.scene) throw InputError("", "", "no scene loaded");
+    Scene copy = *s.scene;
+    copy.obstacles.push_back(o);
+    validateScene(copy);
+    *s.scene = std::move(copy);
+    s.scene_view = std::make_shared<const Scene>(*s.scene);
+    ++s.scene_rev;
+    invalidate(true, true);
+    publish("idle");
+  });
+}
+
+void Session::moveObstacle(const std::string& id, Vec2 d) {
+  callSync([&] {
+    State& s = *st_;
+    if (!s.scene) throw InputError("", "", "no scene loaded");
+    Scene copy = *s.scene;
+    auto it = std::find_if(copy.obstacles.begin(), copy.obstacles.end(), [&](const Obstacle& o) { return o.id == id; });
+    if (it == copy.obstacles.end()) throw InputError("", "/obstacles", "no obstacle '" + id + "'");
+    it->polygon = translated(it->polygon, d);
+    if (it->wall) {
+      it->wall->from += d;
+      it->wall->to += d;
+    }
+    validateScene(copy);
+    *s.scene = std::move(copy);
+    s.scene_view = std::make_shared<const Scene>(*s.scene);
+    ++s.scene_rev;
+    invalidate(true, true);
+    publish("idle");
+  });
+}
+
+void Session::removeObstacle(const std::string& id) {
+  callSync([&] {
+    State& s = *st_;
+    if (!s.scene) throw InputError("", "", "no scene loaded");
+    auto& obs = s.scene->obstacles;
+    auto it = std::find_if(obs.begin(), obs.end(), [&](const Obstacle& o) { return o.id == id; });
+    if (it == obs.end()) throw InputError("", "/obstacles", "no obstacle '" + id + "'");
+    obs.erase(it);
+    s.scene_view = std::make_shared<const Scene>(*s.scene);
+    ++s.scene_rev;
+    invalidate(true, true);
+    publish("idle");
+  });
+}
+
+void Session::setParam(const std::string& name, const nlohmann::json& value) {
+  setParams(nlohmann::json{{name, value}});
+}
+
+void Session::setParams(const nlohmann::json& values) {
+  callSync([&] {
+    State& s = *st_;
+    Params p = s.params;
+    p.fromJson(values);
+    bool gridChanged = p.get("grid_nx") != s.params.get("grid_nx") || p.get("grid_ny") != s.params.get("grid_ny") ||
+                       p.get("grid_nt") != s.params.get("grid_nt");
+    s.params = p;
+    // The controller library checks its own key; the run and the path start again.
+    invalidate(gridChanged, false);
+    publish(s.scene ? "idle" : "empty");
+  });
+}
+
+Params Session::params() const {
+  // From the latest snapshot, so it never waits for a running job.
+  Params p;
+  p.fromJson(snapshot()->params);
+  return p;
+}
+
+void Session::setBackend(const std::string& name) {
+  {
+    std::lock_guard<std::mutex> l(backendMutex());
+    if (!backendMap().count(name)) throw InputError("", "/backend", "unknown backend '" + name + "'");
+  }
+  callSync([&] {
+    st_->backend = name;
+    invalidate(false, false);
+    publish(st_->scene ? "idle" : "empty");
+  });
+}
+
+void Session::buildCSpace() {
+  callSync([&] {
+    doBuildCSpace();
+    publish("idle");
+  });
+}
+PlannedPath Session::plan() { return callSync([&] { return doPlan(); }); }
+LogRecord Session::step() { return callSync([&] { return doStep(); }); }
+RunMetrics Session::run() { return callSync([&] { return doRun(); }); }
+
+void Session::reset() {
+  callSync([&] {
+    State& s = *st_;
+    s.engine.reset();
+    s.world.reset();
+    s.trail.clear();
+    s.sensed_trail.clear();
+    publish(s.scene ? "idle" : "empty");
+  });
+}
+
+void Session::clearControllers() {
+  callSync([&] {
+    invalidate(false, true);
+    publish(st_->scene ? "idle" : "empty");
+  });
+}
+
+std::vector<LogRecord> Session::runLog() const {
+  return const_cast<Session*>(this)->callSync([this] {
+    return st_->engine ? st_->engine->log() : std::vector<LogRecord>{};
+  });
+}
+
+// ---------------------------------------------------------------------------------------------
+// Asynchronous API
+
+namespace {
+template <class F> std::function<void()> guarded(F f, std::function<void(const std::string&)> report) {
+  return [f, report]() {
+    try {
+      f();
+    } catch (const InputError& e) {
+      report(e.what());
+    } catch (const std::exception& e) {
+      report(e.what());
+    }
+  };
+}
+} // namespace
+
+void Session::postBuildCSpace() { post({{"cmd", "build_cspace"}}); }
+void Session::postPlan() { post({{"cmd", "plan"}}); }
+void Session::postStep() { post({{"cmd", "step"}}); }
+void Session::postRun() { post({{"cmd", "run"}}); }
+
+void Session::post(const nlohmann::json& cmd) {
+  enqueue(guarded([this, cmd] { doExecute(cmd); },
+                  [this](const std::string& why) { publish(why == "cancelled" ? "idle" : "error", why); }));
+}
+
+nlohmann::json Session::execute(const nlohmann::json& cmd) {
+  return callSync([&] { return doExecute(cmd); });
+}
+
+namespace {
+Pose2 poseArg(const nlohmann::json& c, const std::string& where) {
+  try {
+    return {c.at("x").get<double>(), c.at("y").get<double>(), degToRad(c.value("theta_deg", 0.0))};
+  } catch (const nlohmann::json::exception&) {
+    throw InputError("", where, "expected {x, y, theta_deg}");
+  }
+}
+Obstacle obstacleArg(const nlohmann::json& j) {
+  if (!j.is_object() || !j.contains("id") || !j["id"].is_string())
+    throw InputError("", "/obstacle/id", "an obstacle needs a string id");
+  Obstacle o;
+  o.id = j["id"].get<std::string>();
+  if (j.contains("polygon")) {
+    o.polygon = polygonFromJson(j["polygon"], "", "/obstacle/polygon");
+  } else if (j.contains("wall")) {
+    try {
+      const auto& w = j["wall"];
+      Wall wall{{w.at("from").at(0).get<double>(), w.at("from").at(1).get<double>()},
+                {w.at("to").at(0).get<double>(), w.at("to").at(1).get<double>()},
+                w.value("thickness", 0.0254)};
+      o.wall = wall;
+      o.polygon.outer = wallRectangle(wall.from, wall.to, wall.thickness);
+    } catch (const nlohmann::json::exception&) {
+      throw InputError("", "/obstacle/wall", "expected {from: [x, y], to: [x, y], thickness}");
+    }
+  } else {
+    throw InputError("", "/obstacle", "an obstacle needs a polygon or a wall");
+  }
+  return o;
+}
+} // namespace
+
+nlohmann::json Session::doExecute(const nlohmann::json& c) {
+  if (!c.is_object() || !c.contains("cmd") || !c["cmd"].is_string())
+    throw InputError("", "/cmd", "a command is an object with a string \"cmd\"");
+  const std::string cmd = c["cmd"].get<std::string>();
+  auto str = [&](const char* k) {
+    if (!c.contains(k) || !c[k].is_string()) throw InputError("", std::string("/") + k, "expected a string");
+    return c[k].get<std::string>();
+  };
+  if (cmd == "load") {
+    if (c.contains("scene") && c["scene"].is_object()) doSetScene(parseScene(c["scene"], "<posted scene>"));
+    else doSetScene(::lcnp::loadScene(resolveScenePath(str("path"))));
+    return {{"ok", true}, {"task", st_->task_id}};
+  }
+  if (cmd == "select_task") { doSelectTask(c.value("id", std::string())); return {{"ok", true}, {"task", st_->task_id}}; }
+  if (cmd == "set_start") { setStart(poseArg(c, "/start")); return {{"ok", true}}; }
+  if (cmd == "set_goal") { setGoal(poseArg(c, "/goal")); return {{"ok", true}}; }
+  if (cmd == "add_obstacle") {
+    if (!c.contains("obstacle")) throw InputError("", "/obstacle", "missing");
+    addObstacle(obstacleArg(c["obstacle"]));
+    return {{"ok", true}};
+  }
+  if (cmd == "move_obstacle") {
+    moveObstacle(str("id"), {c.value("dx", 0.0), c.value("dy", 0.0)});
+    return {{"ok", true}};
+  }
+  if (cmd == "remove_obstacle") { removeObstacle(str("id")); return {{"ok", true}}; }
+  if (cmd == "set_param") { setParam(str("name"), c.at("value")); return {{"ok", true}}; }
+  if (cmd == "set_params") { setParams(c.at("values")); return {{"ok", true}}; }
+  if (cmd == "set_backend") { setBackend(str("name")); return {{"ok", true}}; }
+  if (cmd == "build_cspace") {
+    doBuildCSpace();
+    publish("idle");
+    return {{"ok", true}, {"cspace_ms", st_->cspace_ms}, {"occupied", st_->grid->occupiedCount()}};
+  }
+  if (cmd == "plan") {
+    PlannedPath p = doPlan();
+    nlohmann::json w = nlohmann::json::array();
+    for (const Pose2& q : p.waypoints) w.push_back({q.x, q.y, radToDeg(q.theta)});
+    return {{"ok", true}, {"found", p.found}, {"reason", p.reason}, {"cells", p.cells.size()},
+            {"segments", p.segments.size()}, {"waypoints", w}, {"plan_ms", p.ms}};
+  }
+  if (cmd == "step") {
+    LogRecord r = doStep();
+    return {{"ok", true}, {"record", toJson(r)}};
+  }
+  if (cmd == "run") return {{"ok", true}, {"metrics", toJson(doRun())}};
+  if (cmd == "reset") { reset(); return {{"ok", true}}; }
+  if (cmd == "clear_controllers") { clearControllers(); return {{"ok", true}}; }
+  if (cmd == "pause") { pause(); return {{"ok", true}}; }
+  if (cmd == "cancel") { cancel(); return {{"ok", true}}; }
+  if (cmd == "params") return {{"ok", true}, {"specs", paramSpecsJson()}, {"values", st_->params.toJson()}};
+  if (cmd == "snapshot") return toJson(*snapshot(), c.value("scene", true));
+  throw InputError("", "/cmd", "unknown command '" + cmd + "'");
+}
+
+} // namespace lcnp

@@ -1,0 +1,67 @@
+#pragma once
+// What the GUI and the web client draw, as plain immutable data: produced by the Session after every
+// change, never mutated afterwards (shared_ptr<const Snapshot>).
+#include "core/exec/engine.h"
+#include "core/scene/scene.h"
+
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace lcnp {
+
+struct Snapshot {
+  uint64_t version = 0;          // increases with every published snapshot
+  std::string status = "empty";  // empty, idle, building, planning, running, paused, succeeded, failed, error
+  std::string message;           // last error or notice
+  double progress = 0;           // 0..1 of the current long job
+
+  std::shared_ptr<const Scene> scene;
+  std::string task_id;
+  Task task;                     // with the edited start/goal
+  Polygon object;                // object frame
+  double d_max = 0;
+  std::string backend = "sim";
+  nlohmann::json params;         // {name: value}
+
+  // C-space
+  bool has_cspace = false;
+  GridSpec grid;
+  size_t occupied_cells = 0;
+  double cspace_ms = 0;
+  std::shared_ptr<const OccupancyGrid> occupancy;  // for drawing slices (shared, immutable)
+
+  // nominal path
+  bool has_path = false;
+  std::shared_ptr<const PlannedPath> path;
+  std::string plan_message;      // why no path, when none
+
+  // the run
+  bool has_run = false;
+  std::string engine_state;      // idle, running, succeeded, failed
+  int segment = 0;
+  Pose2 target;
+  std::optional<Pose2> true_pose;
+  Pose2 sensed;
+  Cell cell;
+  std::array<Cell, 6> neighbours{};
+  std::array<bool, 6> neighbour_occupied{};
+  int context = -1;
+  int controller = -1;
+  size_t table_size = 0;
+  std::optional<PushAction> push;  // the push chosen in the last cycle (table frame)
+  std::string outcome;             // of the last cycle
+  std::vector<Pose2> trail;        // true poses (sensed when no truth)
+  std::vector<Pose2> sensed_trail;
+  RunMetrics metrics;
+  std::vector<uint8_t> controllers_built;  // contexts with a controller, in build order
+  std::vector<size_t> controller_sizes;    // table size of each, same order
+};
+
+nlohmann::json toJson(const Snapshot& s, bool with_scene = true);
+
+} // namespace lcnp

@@ -1,0 +1,20 @@
+#pragma once
+// The view data as JSON for the browser client (lengths in metres, angles in degrees, colours as
+// "#rrggbbaa"), so it draws the same things the studio draws.
+#include "core/view/cspace_view.h"
+#include "core/view/scene_view.h"
+
+#include <nlohmann/json.hpp>
+
+namespace lcnp {
+
+std::string colourHex(Rgba c);
+nlohmann::json toJson(const SceneDrawing& d);
+nlohmann::json toJson(const std::vector<DrawLine>& lines);
+/// The slice with its occupancy as a string of '0'/'1' rows (row j = y index, bottom row first).
+nlohmann::json toJson(const SliceDrawing& s);
+nlohmann::json toJson(const ContextHighlight& h);
+/// The palette: {"obstacle": "#4d6185ff", ...}.
+nlohmann::json paletteJson();
+
+} // namespace lcnp

@@ -1,0 +1,51 @@
+#pragma once
+// The synthetic camera: renders a scene as the camera under the glass table sees it (mirrored by
+// its calibration; bright table, dark objects), with blur, Gaussian noise and the optional 5 mm
+// pixel quantization of §5.4. Edges are anti-aliased by 4 × 4 supersampling.
+#include "core/scene/scene.h"
+#include "core/vision/calibration.h"
+
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace lcnp {
+
+struct SyntheticCamera {
+  Calibration calib;
+  double table_level = 200;     // grey level of the lit table
+  double object_level = 50;     // movable objects
+  double obstacle_level = 70;   // static obstacles
+  double noise_sigma = 8;       // grey levels
+  double blur_sigma = 0.8;      // pixels (optics); 0 = none
+  double quantize_m = 0;        // > 0: pixels averaged over squares this wide on the table (§5.4: 0.005)
+};
+
+/// The thesis-like camera: 512 × 484, about 1 px per mm, the 18 in workspace centred, mirrored.
+SyntheticCamera defaultSyntheticCamera(const Box2& workspace = Box2{0, 0, 0.4572, 0.4572});
+
+/// An object of the scene at a table pose.
+struct PlacedObject {
+  std::string id;
+  Pose2 pose;
+};
+
+/// Renders one frame. Objects not in the scene are an InputError; `marks` (table points) are
+/// drawn as dark discs of `mark_radius` metres, for calibration.
+cv::Mat renderFrame(const SyntheticCamera& cam, const Scene& scene, const std::vector<PlacedObject>& objects,
+                    uint64_t seed, const std::vector<Vec2>& marks = {}, double mark_radius = 0.004);
+
+/// Fills pixel-coordinate polygons (outer loop and holes) at `level` into a CV_8U image,
+/// anti-aliased by supersampling; the rest is `background`. Used for frames and model images.
+cv::Mat renderPolygonsPx(int width, int height, const std::vector<std::pair<Polygon, double>>& polys,
+                         double background);
+
+/// Adds blur, quantization and noise to a clean CV_8U render (the camera's sensor effects).
+cv::Mat applySensor(const SyntheticCamera& cam, const cv::Mat& clean, uint64_t seed);
+
+/// Poses of the scene's objects from its tasks' start poses (objects without a task are left out).
+std::vector<PlacedObject> startPoses(const Scene& scene);
+
+} // namespace lcnp

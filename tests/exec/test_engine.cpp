@@ -1,0 +1,244 @@
+#include "core/exec/engine.h"
+#include "core/util/error.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+using namespace lcnp;
+
+namespace {
+Polygon lShape() {
+  Polygon p;
+  p.outer = {{0, 0}, {0.06, 0}, {0.06, 0.02}, {0.02, 0.02}, {0.02, 0.06}, {0, 0.06}};
+  return centredOnCentroid(p);
+}
+constexpr double kStandoff = 0.01;
+// Analytic stand-in for the simulator: the object follows the in-contact part of the push by 80 %
+// and turns with the moment of the push about its centre.
+PushResult fakePush(const Pose2& pose, const PushAction& a) {
+  PushResult r;
+  r.before = pose;
+  r.contact = true;
+  double len = norm(a.delta);
+  Vec2 u = normalized(a.delta);
+  double travel = std::max(0.0, len - kStandoff);
+  Vec2 c = a.start + kStandoff * u - Vec2{pose.x, pose.y};
+  r.after = {pose.x + 0.8 * travel * u.x, pose.y + 0.8 * travel * u.y, pose.theta + 150.0 * cross(c, travel * u)};
+  r.pusher_travel = travel;
+  return r;
+}
+
+struct Rig {
+  std::shared_ptr<OccupancyGrid> grid;
+  std::shared_ptr<ControllerLibrary> lib;
+  std::shared_ptr<SimWorld> world;
+  Task task;
+};
+
+Rig makeRig(uint64_t seed, bool noise, PushSimulator sim = fakePush) {
+  Rig r;
+  GridSpec s{64, 64, 36, {0, 0, 0.6, 0.6}};
+  r.grid = std::make_shared<OccupancyGrid>(s);
+  ControllerParams cp;
+  cp.actions.length_levels = 3;
+  cp.actions.standoff = kStandoff;
+  r.lib = std::make_shared<ControllerLibrary>(lShape(), cp, sim, sim);
+  r.task.id = "t";
+  r.task.start = {0.15, 0.15, 0.5};
+  r.task.goal = {0.4, 0.35, 0.0};
+  r.task.tolerance = {0.01, degToRad(10)};
+  SimWorldConfig wc;
+  wc.seed = seed;
+  wc.sensing_noise = wc.control_noise = noise;
+  wc.errors.position = 0.005;
+  wc.errors.theta = degToRad(5);
+  wc.errors.push_direction = degToRad(5);
+  r.world = std::make_shared<SimWorld>(sim, r.task.start, wc);
+  return r;
+}
+} // namespace
+
+TEST(Engine, ReachesGoalInFreeSpaceWithoutNoise) {
+  Rig r = makeRig(1, false);
+  EngineParams p;
+  Engine e(r.grid, r.lib, r.world, r.task, p);
+  const RunMetrics& m = e.run();
+  EXPECT_TRUE(m.finished);
+  EXPECT_TRUE(m.success) << m.failure;
+  EXPECT_TRUE(m.declared_success);
+  EXPECT_GT(m.steps, 5);
+  EXPECT_LE(m.final_position_error, r.task.tolerance.position);
+  EXPECT_EQ(m.contexts_seen, (std::vector<uint8_t>{0}));  // an empty grid is all free space
+  EXPECT_EQ(m.controllers_built, 1);
+  EXPECT_GT(m.pusher_distance, 0.2);
+  EXPECT_EQ(e.state(), EngineState::Succeeded);
+  ASSERT_FALSE(m.segments.empty());
+  EXPECT_TRUE(m.segments.back().completed);
+}
+
+TEST(Engine, ReachesGoalUnderNoise) {
+  int ok = 0;
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    Rig r = makeRig(seed, true);
+    Engine e(r.grid, r.lib, r.world, r.task, EngineParams{});
+    ok += e.run().success;
+  }
+  EXPECT_GE(ok, 4);
+}
+
+TEST(Engine, SameSeedSameRun) {
+  auto runLog = [](uint64_t seed) {
+    Rig r = makeRig(seed, true);
+    Engine e(r.grid, r.lib, r.world, r.task, EngineParams{});
+    e.run();
+    std::vector<LogRecord> log = e.log();
+    for (auto& rec : log) rec.t = 0;  // wall time differs
+    return toJsonLines(log);
+  };
+  std::string a = runLog(11), b = runLog(11), c = runLog(12);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+}
+
+TEST(Engine, SingleStepsOneCycleAtATime) {
+  Rig r = makeRig(3, true);
+  Engine e(r.grid, r.lib, r.world, r.task, EngineParams{});
+  EXPECT_EQ(e.state(), EngineState::Idle);
+  const LogRecord& a = e.step();
+  EXPECT_EQ(a.cycle, 1);
+  EXPECT_EQ(e.metrics().steps, 1);
+  EXPECT_TRUE(a.push.has_value());
+  EXPECT_TRUE(a.true_pose.has_value());
+  e.step();
+  EXPECT_EQ(e.metrics().cycles, 2);
+  EXPECT_EQ(e.log().size(), 2u);
+}
+
+TEST(Engine, FailsClearlyWhenNoPushMovesTheObject) {
+  PushSimulator dead = [](const Pose2& p, const PushAction&) { PushResult r; r.before = r.after = p; return r; };
+  Rig r = makeRig(1, false, dead);
+  EngineParams p;
+  p.max_replans = 3;
+  Engine e(r.grid, r.lib, r.world, r.task, p);
+  const RunMetrics& m = e.run();
+  EXPECT_FALSE(m.success);
+  EXPECT_EQ(m.replans, 3);
+  EXPECT_NE(m.failure.find("cannot be built"), std::string::npos) << m.failure;
+  EXPECT_EQ(m.steps, 0);
+}
+
+TEST(Engine, StuckControllerReplansThenFails) {
+  // Every push only moves the object in +x: going to a goal in −x leaves nothing that helps.
+  PushSimulator plusX = [](const Pose2& p, const PushAction&) {
+    PushResult r;
+    r.before = p;
+    r.contact = true;
+    r.after = {p.x + 0.01 * std::cos(p.theta), p.y + 0.01 * std::sin(p.theta), p.theta};
+    return r;
+  };
+  Rig r = makeRig(1, false, plusX);
+  r.task.start = {0.4, 0.3, 0};
+  r.task.goal = {0.1, 0.3, 0};
+  r.world->setPose(r.task.start);
+  EngineParams p;
+  p.max_replans = 2;
+  Engine e(r.grid, r.lib, r.world, r.task, p);
+  const RunMetrics& m = e.run();
+  EXPECT_FALSE(m.success);
+  EXPECT_NE(m.failure.find("stuck"), std::string::npos) << m.failure;
+  EXPECT_EQ(m.replans, 2);
+}
+
+TEST(Engine, NoPathIsReported) {
+  Rig r = makeRig(1, false);
+  // Wall all the way across at x index 32 in every slice.
+  for (int k = 0; k < r.grid->spec.nt; ++k)
+    for (int j = 0; j < r.grid->spec.ny; ++j) r.grid->set({32, j, k}, true);
+  Engine e(r.grid, r.lib, r.world, r.task, EngineParams{});
+  EXPECT_FALSE(e.setup());
+  EXPECT_EQ(e.state(), EngineState::Failed);
+  EXPECT_NE(e.metrics().failure.find("no path"), std::string::npos);
+}
+
+TEST(Engine, ContextsAlongAWallAreBuiltAndCounted) {
+  Rig r = makeRig(1, false);
+  // An obstacle band next to the straight path y ≈ 0.15: cells j ≤ 12 occupied in every slice.
+  for (int k = 0; k < r.grid->spec.nt; ++k)
+    for (int j = 0; j <= 12; ++j)
+      for (int i = 0; i < 64; ++i) r.grid->set({i, j, k}, true);
+  r.task.start = {0.1, 0.127, 0};
+  r.task.goal = {0.5, 0.127, 0};
+  r.world->setPose(r.task.start);
+  EngineParams p;
+  p.eps_p = 0;
+  Engine e(r.grid, r.lib, r.world, r.task, p);
+  ASSERT_TRUE(e.setup());
+  // The path runs along the band, so the −y context (bit 3) is expected and prebuilt.
+  EXPECT_NE(r.lib->find(kMinusY), nullptr);
+  const RunMetrics& m = e.run();
+  EXPECT_TRUE(m.success) << m.failure;
+  EXPECT_NE(std::find(m.contexts_seen.begin(), m.contexts_seen.end(), uint8_t(kMinusY)), m.contexts_seen.end());
+  EXPECT_EQ(size_t(m.controllers_built), r.lib->builtCount());
+}
+
+TEST(RunLog, RoundTripsThroughJsonLines) {
+  Rig r = makeRig(5, true);
+  Engine e(r.grid, r.lib, r.world, r.task, EngineParams{});
+  for (int i = 0; i < 5; ++i) e.step();
+  std::string path = std::string(LCNP_BINARY_DIR) + "/test_runlog.jsonl";
+  writeRunLog(path, e.log());
+  auto back = readRunLog(path);
+  ASSERT_EQ(back.size(), e.log().size());
+  EXPECT_EQ(toJsonLines(back), toJsonLines(e.log()));
+  EXPECT_EQ(back[0].cycle, 1);
+  ASSERT_TRUE(back[0].push.has_value());
+  EXPECT_NEAR(back[0].push->delta.x, e.log()[0].push->delta.x, 1e-12);
+  std::remove(path.c_str());
+  EXPECT_THROW(parseJsonLines("{\"cycle\": 1}\n", "x.jsonl"), InputError);
+}
+
+TEST(Metrics, JsonCarriesRunAndSegmentFigures) {
+  Rig r = makeRig(2, false);
+  Engine e(r.grid, r.lib, r.world, r.task, EngineParams{});
+  const RunMetrics& m = e.run();
+  nlohmann::json j = toJson(m);
+  EXPECT_EQ(j["steps"].get<int>(), m.steps);
+  EXPECT_EQ(j["success"].get<bool>(), m.success);
+  EXPECT_TRUE(j["failure"].is_null());
+  EXPECT_EQ(j["segments"].size(), m.segments.size());
+  int segSteps = 0;
+  for (const auto& s : m.segments) segSteps += s.steps;
+  EXPECT_EQ(segSteps, m.steps);  // every push belongs to one segment
+  EXPECT_GE(m.max_deviation, m.meanDeviation());
+  BatchSummary b = summarize({m, m});
+  EXPECT_EQ(b.runs, 2);
+  EXPECT_DOUBLE_EQ(b.successRate(), m.success ? 1.0 : 0.0);
+}
+
+TEST(Engine, LimitCycleIsDetectedAndTheFailedCellsTurnGray) {
+  // The object only ever rocks between two cells: left of x = 0.3 every push moves it +5 mm, right
+  // of it −5 mm, so the controller (learned left of the line) never gets past it.
+  PushSimulator rock = [](const Pose2& p, const PushAction&) {
+    PushResult r;
+    r.before = p;
+    r.contact = true;
+    r.after = p;
+    r.after.x += p.x < 0.3 ? 0.005 : -0.005;
+    return r;
+  };
+  Rig r = makeRig(1, false, rock);
+  r.task.start = {0.296, 0.3, 0};
+  r.task.goal = {0.5, 0.3, 0};
+  r.world->setPose(r.task.start);
+  EngineParams p;
+  p.max_replans = 2;
+  p.max_tries = 1000;
+  Engine e(r.grid, r.lib, r.world, r.task, p);
+  const RunMetrics& m = e.run();
+  EXPECT_FALSE(m.success);
+  EXPECT_NE(m.failure.find("limit cycle"), std::string::npos) << m.failure;
+  EXPECT_EQ(m.replans, 2);
+  EXPECT_LT(m.steps, 3 * (p.limit_cycle_window + 3));
+  EXPECT_GT(std::count(e.marks().begin(), e.marks().end(), uint8_t(kMarkGray)), 0);
+}

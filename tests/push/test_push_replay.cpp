@@ -1,0 +1,127 @@
+// Replaying the 50 recorded MIT pushes (shared/data/mit-push/train): the reader, the calibrated
+// defaults (a test that fails if their errors grow) and leave-one-shape-out calibration.
+#include "core/push/replay.h"
+#include "core/util/error.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <map>
+
+using namespace lcnp;
+
+namespace {
+
+std::string trainDir() { return std::string(LCNP_SHARED_DIR) + "/data/mit-push/train"; }
+
+const std::vector<PushRecord>& records() {
+  static std::vector<PushRecord> recs = [] {
+    std::vector<PushRecord> r;
+    for (const auto& f : listPushRecords(trainDir())) r.push_back(readPushRecord(f));
+    return r;
+  }();
+  return recs;
+}
+
+#define REQUIRE_DATA()                                                                              \
+  if (!std::filesystem::is_directory(trainDir())) GTEST_SKIP() << "no MIT push data at " << trainDir()
+
+const char* kGood = R"({"shape": "sq", "pusher_radius_m": 0.005,
+  "outline_object_frame_m": [[0.05, 0.05], [-0.05, 0.05], [-0.05, -0.05], [0.05, -0.05]],
+  "tip": [[0.0, 0.0, -0.06], [1.0, 0.0, -0.03]], "object": [[0.0, 0.0, 0.0, 0.0], [1.0, 0.0, 0.03, 0.0]]})";
+
+} // namespace
+
+TEST(PushRecord, ParsesAFileAndItsOutline) {
+  const PushRecord r = parsePushRecord(kGood, "good.json");
+  EXPECT_EQ(r.outline.size(), 4u);
+  EXPECT_GT(signedArea(r.outline), 0);  // clockwise outline normalised
+  EXPECT_EQ(r.tip.size(), 2u);
+  EXPECT_DOUBLE_EQ(poseAt(r, 0.5).y, 0.015);
+  // A straight centred push of a square: replay translates it with the tip.
+  const ReplayResult rr = replayPush(r);
+  EXPECT_NEAR(rr.predicted_final.y, 0.03, 1e-9);
+  EXPECT_NEAR(rr.final_position_error_mm, 0.0, 1e-6);
+  EXPECT_NEAR(rr.push_distance_mm, 30.0, 1e-9);
+}
+
+TEST(PushRecord, BadFilesGiveInputErrors) {
+  EXPECT_THROW(parsePushRecord("{", "a.json"), InputError);
+  EXPECT_THROW(parsePushRecord("[]", "a.json"), InputError);
+  std::string missing = kGood;
+  missing.replace(missing.find("pusher_radius_m"), 15, "pusher_radius_x");
+  try {
+    parsePushRecord(missing, "b.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.json_path, "/pusher_radius_m");
+  }
+  std::string bad_row = kGood;
+  bad_row.replace(bad_row.find("[1.0, 0.0, -0.03]"), 17, "[1.0, \"x\", -0.03]");
+  try {
+    parsePushRecord(bad_row, "c.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.json_path, "/tip/1/1");
+  }
+  EXPECT_THROW(readPushRecord("/nonexistent/push.json"), InputError);
+}
+
+TEST(PushReplay, CalibratedDefaultsMatchTheRealPushes) {
+  REQUIRE_DATA();
+  ASSERT_EQ(records().size(), 50u);
+  std::vector<ReplayResult> rs;
+  std::vector<double> follow;
+  for (const PushRecord& r : records()) {
+    rs.push_back(replayPush(r));
+    follow.push_back(rs.back().follow_tip_position_error_mm);
+  }
+  const ErrorStats s = errorStats(rs);
+  std::sort(follow.begin(), follow.end());
+  std::printf("replay of %d pushes: position median %.2f mm p90 %.2f mm; angle median %.2f deg p90 %.2f deg; "
+              "follow-the-tip median %.1f mm\n",
+              s.n, s.median_position_mm, s.p90_position_mm, s.median_angle_deg, s.p90_angle_deg, follow[25]);
+  // The calibrated figures (1.68 mm, p90 8.4 mm, 1.9°), with a little room; the reference model
+  // reaches 1.6 mm / 8.1 mm / 2.5°, the null model 35 mm.
+  EXPECT_LE(s.median_position_mm, 1.9);
+  EXPECT_LE(s.p90_position_mm, 9.0);
+  EXPECT_LE(s.median_angle_deg, 2.3);
+  EXPECT_GT(follow[25], 30.0);
+}
+
+TEST(PushReplay, GridSearchReturnsTheCalibratedConstants) {
+  REQUIRE_DATA();
+  const Calibration c = calibrateReplay(records(), {0.10, kCalibratedMuContact, 0.20},
+                                        {1.0, kCalibratedSupportRadiusFactor, 1.2});
+  EXPECT_DOUBLE_EQ(c.mu_contact, kCalibratedMuContact);
+  EXPECT_DOUBLE_EQ(c.support_radius_factor, kCalibratedSupportRadiusFactor);
+}
+
+TEST(PushReplay, CalibrationCarriesToAShapeLeftOut) {
+  REQUIRE_DATA();
+  std::map<std::string, int> shapes;
+  for (const PushRecord& r : records()) ++shapes[r.shape];
+  ASSERT_GE(shapes.size(), 3u);
+  for (const auto& [held, count] : shapes) {
+    std::vector<PushRecord> train, test;
+    for (const PushRecord& r : records()) (r.shape == held ? test : train).push_back(r);
+    const Calibration c = calibrateReplay(train, {0.10, 0.15, 0.20}, {0.9, 1.0, 1.1});
+    ReplayOptions o;
+    o.mu_contact = c.mu_contact;
+    o.support_radius_factor = c.support_radius_factor;
+    std::vector<ReplayResult> rs;
+    std::vector<double> follow;
+    for (const PushRecord& r : test) {
+      rs.push_back(replayPush(r, o));
+      follow.push_back(rs.back().follow_tip_position_error_mm);
+    }
+    std::sort(follow.begin(), follow.end());
+    const ErrorStats s = errorStats(rs);
+    std::printf("left out %s (%d): fitted mu %.2f factor %.2f -> position median %.2f mm, angle median %.2f deg\n",
+                held.c_str(), count, c.mu_contact, c.support_radius_factor, s.median_position_mm, s.median_angle_deg);
+    // On the unseen shape the model still predicts far better than following the tip.
+    EXPECT_LT(s.median_position_mm, 8.0) << held;
+    EXPECT_LT(s.median_position_mm, 0.3 * follow[follow.size() / 2]) << held;
+    EXPECT_LT(s.median_angle_deg, 4.0) << held;
+  }
+}

@@ -1,0 +1,104 @@
+#pragma once
+// The studio's one door to the engine: a thin layer over lcnp::Session (core/session/). It keeps the
+// editor's scene, hands it to the Session a moment after the last edit, and reads the Session's
+// snapshots. Planning and runs are posted to the Session's worker, so the UI never waits on them.
+// The facet mesh for the 3-D view is not in the snapshot yet, so it is computed here in a
+// background thread from the snapshot's object and obstacles (view data only).
+#include "core/cspace/cspace.h"
+#include "core/plan/planner.h"
+#include "core/scene/scene.h"
+#include "core/session/session.h"
+
+#include <atomic>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace lcnp::ui {
+
+struct CSpaceStatus {
+  bool building = false;
+  float progress = 0;       // 0..1
+  std::string phase;        // "slices", "facets", "waiting", "" when idle
+  std::string error;        // why the scene was refused or the last job failed
+};
+
+/// The C-space as the views need it: the Session's grid and the facet mesh computed here.
+struct CSpaceData {
+  std::shared_ptr<const OccupancyGrid> grid;
+  double build_ms = 0;
+  std::shared_ptr<const FacetMesh> mesh;  // null while the facets are being computed
+  size_t facet_count = 0;
+};
+
+class EngineAdapter {
+ public:
+  EngineAdapter();
+  ~EngineAdapter();
+  EngineAdapter(const EngineAdapter&) = delete;
+  EngineAdapter& operator=(const EngineAdapter&) = delete;
+
+  /// Takes the editor's scene after a load or an edit; the Session gets it once edits settle.
+  void setScene(const Scene& s, int task);
+  /// Hands a pending scene to the Session now (after a load, before a plan or a run).
+  void flush() { if (pending_) pushScene(); }
+  const Scene& scene() const { return scene_; }
+  int task() const { return task_; }
+
+  /// Once per frame: hands over a settled scene, reads the latest snapshot, paces runs.
+  void poll();
+  /// Blocks until the C-space (and its facets) of the current scene are ready (scripts).
+  bool waitCSpace(double timeout_s);
+  /// Blocks until the Session has no queued or running work (scripts).
+  bool waitIdle(double timeout_s);
+  CSpaceStatus status() const;
+  std::shared_ptr<const CSpaceData> cspace() const { return cspace_; }
+  /// Increments whenever cspace() changes (so views re-upload).
+  uint64_t cspaceVersion() const { return version_; }
+  /// The object and obstacles the current grid was built from.
+  const Polygon& objectLocal() const { return object_; }
+  const std::vector<Polygon>& obstacles() const { return obstacles_; }
+
+  /// Posts planning with the given search; the result shows in path() when done.
+  void plan(SearchKind kind);
+  /// The nominal path (the run's, once a run replanned), or null.
+  std::shared_ptr<const PlannedPath> path() const;
+
+  // ---- runs: paced single steps at speed() steps per second, or the Session's own run when 0
+  void step();
+  void run();
+  void pause();
+  void reset();
+  bool running() const { return running_; }
+  float speed = 8.0f;
+  /// Synchronous steps for scripts; false when the run has finished before n steps.
+  bool stepNow(int n);
+
+  /// The Session's latest snapshot (never null).
+  std::shared_ptr<const Snapshot> snapshot() const { return snap_; }
+  Session& session() { return session_; }
+
+ private:
+  struct FacetJob;
+  void pushScene();
+  void takeSnapshot();
+  Session session_;
+  std::shared_ptr<const Snapshot> snap_;
+  Scene scene_;
+  int task_ = 0;
+  bool pending_ = false;       // the Session has not seen the latest edit
+  double changed_at_ = 0;
+  std::string error_;
+  std::shared_ptr<const OccupancyGrid> grid_seen_;
+  std::shared_ptr<const CSpaceData> cspace_;
+  Polygon object_;
+  std::vector<Polygon> obstacles_;
+  uint64_t version_ = 0;
+  std::shared_ptr<FacetJob> facets_;
+  std::vector<std::shared_ptr<FacetJob>> retired_;
+  bool running_ = false;
+  double last_step_ = 0;
+};
+
+} // namespace lcnp::ui

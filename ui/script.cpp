@@ -1,0 +1,284 @@
+#include "ui/script.h"
+
+#include "core/util/error.h"
+#include "core/util/files.h"
+#include "ui/studio.h"
+
+#include <imgui.h>
+
+#include <map>
+
+namespace lcnp::ui {
+namespace {
+
+enum class T { Num, Str, Bool, Any, Pair };
+struct Field {
+  const char* name;
+  T type;
+  bool required;
+};
+struct Spec {
+  std::vector<Field> fields;
+  const char* help;
+};
+
+const std::map<std::string, Spec>& specs() {
+  static const std::map<std::string, Spec> s = {
+      {"load", {{{"file", T::Str, true}}, "open a scene file or library environment"}},
+      {"select_view", {{{"view", T::Str, true}}, "layout: tiled, table (editor), slice, facets, free"}},
+      {"set_theta", {{{"deg", T::Num, true}}, "θ of the slice view and the 3-D slice plane"}},
+      {"set_task", {{{"task", T::Any, true}}, "task id or index"}},
+      {"wait_cspace", {{{"timeout_s", T::Num, false}}, "wait until the C-space is built"}},
+      {"plan", {{{"search", T::Str, false}}, "plan the task (bfs or best); waits for the C-space"}},
+      {"frames", {{{"n", T::Num, true}}, "render n frames"}},
+      {"screenshot", {{{"file", T::Str, true}}, "write a PNG of the window (after two more frames)"}},
+      {"select", {{{"id", T::Str, true}}, "pick an obstacle or object"}},
+      {"move", {{{"id", T::Str, true}, {"x", T::Num, true}, {"y", T::Num, true}, {"theta_deg", T::Num, false},
+                 {"goal", T::Bool, false}},
+                "move an obstacle's centroid, or an object's start (goal: true for its goal)"}},
+      {"rotate", {{{"deg", T::Num, true}}, "turn the selection"}},
+      {"place", {{{"shape", T::Str, true}, {"x", T::Num, true}, {"y", T::Num, true}, {"theta_deg", T::Num, false}},
+                 "add a library shape as an obstacle"}},
+      {"wall", {{{"from", T::Pair, true}, {"to", T::Pair, true}, {"thickness", T::Num, false}}, "add a wall"}},
+      {"delete", {{}, "delete the selection"}},
+      {"duplicate", {{}, "duplicate the selection"}},
+      {"undo", {{}, "undo the last edit"}},
+      {"redo", {{}, "redo"}},
+      {"save", {{{"file", T::Str, true}}, "save the scene (written atomically)"}},
+      {"camera", {{{"yaw_deg", T::Num, false}, {"pitch_deg", T::Num, false}, {"distance", T::Num, false},
+                              {"spin_deg", T::Num, false}},
+                  "3-D view camera; spin_deg turns it that much every frame"}},
+      {"show", {{{"what", T::Str, true}, {"on", T::Bool, true}},
+                "toggle grid, boundary, legend, plane, cutaway or help"}},
+      {"fit", {{}, "fit the 2-D views"}},
+      {"mouse", {{{"x", T::Num, false}, {"y", T::Num, false}, {"down", T::Bool, false}, {"wheel", T::Num, false},
+                  {"shift", T::Bool, false}},
+                 "scripted mouse: window pixels, left button, one wheel event; stays until changed"}},
+      {"zoom", {{{"view", T::Str, true}, {"centre", T::Any, true}, {"scale", T::Num, true}},
+                "centre a 2-D view (table or slice) on [x, y] or on \"cell\" (the current cell), at pixels per metre"}},
+      {"step", {{{"n", T::Num, false}}, "n sense–context–act cycles of the run (default 1)"}},
+      {"run", {{{"timeout_s", T::Num, false}}, "run the task to its end (or the timeout)"}},
+      {"pause", {{}, "pause a run"}},
+      {"reset", {{}, "drop the run; the next step starts from the start"}},
+      {"wait_idle", {{{"timeout_s", T::Num, false}}, "wait until the engine has no work"}},
+  };
+  return s;
+}
+
+bool typeOk(const nlohmann::json& v, T t) {
+  switch (t) {
+    case T::Num: return v.is_number();
+    case T::Str: return v.is_string();
+    case T::Bool: return v.is_boolean();
+    case T::Any: return v.is_string() || v.is_number_integer() || (v.is_array() && v.size() == 2);
+    case T::Pair: return v.is_array() && v.size() == 2 && v[0].is_number() && v[1].is_number();
+  }
+  return false;
+}
+
+} // namespace
+
+std::vector<ScriptAction> loadScript(const std::string& file) {
+  nlohmann::json j = nlohmann::json::parse(readFile(file), nullptr, false);
+  if (j.is_discarded()) throw InputError(file, "", "not valid JSON");
+  if (j.is_object() && j.contains("actions")) j = j["actions"];
+  if (!j.is_array()) throw InputError(file, "", "a script is a JSON list of actions");
+  std::vector<ScriptAction> out;
+  for (size_t i = 0; i < j.size(); ++i) {
+    const std::string at = "/" + std::to_string(i);
+    const auto& a = j[i];
+    if (!a.is_object() || !a.contains("action") || !a["action"].is_string())
+      throw InputError(file, at, "each action is an object with an \"action\" name");
+    std::string name = a["action"];
+    auto it = specs().find(name);
+    if (it == specs().end()) throw InputError(file, at + "/action", "unknown action \"" + name + "\"");
+    for (const Field& f : it->second.fields) {
+      if (!a.contains(f.name)) {
+        if (f.required) throw InputError(file, at, std::string("missing \"") + f.name + "\"");
+        continue;
+      }
+      if (!typeOk(a[f.name], f.type)) throw InputError(file, at + "/" + f.name, "wrong type");
+    }
+    for (auto& [k, v] : a.items()) {
+      if (k == "action") continue;
+      bool known = false;
+      for (const Field& f : it->second.fields) known = known || k == f.name;
+      if (!known) throw InputError(file, at + "/" + k, "unknown field for \"" + name + "\"");
+    }
+    out.push_back({name, a, file + ": action " + std::to_string(i) + " (" + name + ")"});
+  }
+  return out;
+}
+
+std::string scriptHelp() {
+  std::string s;
+  for (const auto& [name, spec] : specs()) {
+    s += "  " + name;
+    for (const Field& f : spec.fields) s += std::string(" ") + (f.required ? "" : "[") + f.name + (f.required ? "" : "]");
+    s += "\n      " + std::string(spec.help) + "\n";
+  }
+  return s;
+}
+
+bool ScriptPlayer::beforeFrame(Studio& st) {
+  if (wait_frames_ > 0) return true;
+  while (next_ < actions_.size()) {
+    const ScriptAction& a = actions_[next_++];
+    const auto& j = a.args;
+    auto fail = [&](const std::string& why) {
+      error_ = a.where + ": " + why;
+      return false;
+    };
+    const std::string& n = a.name;
+    if (n == "load") {
+      std::string err;
+      if (!st.open(j["file"], &err)) return fail(err);
+    } else if (n == "select_view") {
+      Layout l;
+      if (!parseLayout(j["view"], l)) return fail("unknown view \"" + j["view"].get<std::string>() + "\"");
+      st.setLayout(l);
+    } else if (n == "set_theta") {
+      st.setTheta(j["deg"].get<double>());
+    } else if (n == "set_task") {
+      int idx = -1;
+      if (j["task"].is_number_integer()) idx = j["task"];
+      else
+        for (size_t t = 0; t < st.scene().tasks.size(); ++t)
+          if (st.scene().tasks[t].id == j["task"].get<std::string>()) idx = int(t);
+      if (idx < 0 || idx >= int(st.scene().tasks.size())) return fail("no such task");
+      st.setTask(idx);
+    } else if (n == "wait_cspace") {
+      if (!st.engine().waitCSpace(j.value("timeout_s", 120.0)))
+        return fail("C-space not built: " + st.engine().status().error);
+    } else if (n == "plan") {
+      SearchKind kind = SearchKind::BreadthFirst;
+      if (j.contains("search") && !parseSearchKind(j["search"], kind)) return fail("unknown search");
+      if (!st.engine().waitCSpace(120)) return fail("C-space not built: " + st.engine().status().error);
+      st.plan(kind);
+      if (!st.engine().waitIdle(120)) return fail("planning did not finish");
+    } else if (n == "frames") {
+      wait_frames_ = std::max(0, j["n"].get<int>());
+      return true;
+    } else if (n == "screenshot") {
+      pending_shot_ = j["file"];
+      wait_frames_ = 2;  // a new auto-sized window shows on its second frame
+      return true;
+    } else if (n == "select") {
+      st.select(j["id"]);
+    } else if (n == "move") {
+      Pose2 p{j["x"].get<double>(), j["y"].get<double>(), 0};
+      bool goal = j.value("goal", false);
+      const Task* t = nullptr;
+      for (const Task& tk : st.scene().tasks)
+        if (tk.object == j["id"].get<std::string>()) t = &tk;
+      p.theta = j.contains("theta_deg") ? degToRad(j["theta_deg"].get<double>())
+                                        : (t ? (goal ? t->goal.theta : t->start.theta) : 0.0);
+      if (!st.moveTo(j["id"], p, goal)) return fail("no obstacle or object \"" + j["id"].get<std::string>() + "\"");
+    } else if (n == "rotate") {
+      if (st.selected().empty()) return fail("nothing selected");
+      st.rotateSelected(degToRad(j["deg"].get<double>()));
+    } else if (n == "place") {
+      size_t before = st.scene().obstacles.size();
+      st.placeShape(j["shape"], {j["x"].get<double>(), j["y"].get<double>(), degToRad(j.value("theta_deg", 0.0))});
+      if (st.scene().obstacles.size() == before) return fail("unknown shape \"" + j["shape"].get<std::string>() + "\"");
+    } else if (n == "wall") {
+      Vec2 f{j["from"][0].get<double>(), j["from"][1].get<double>()}, t{j["to"][0].get<double>(), j["to"][1].get<double>()};
+      double th = j.value("thickness", 0.0254);
+      std::string id;
+      st.edit([&](Scene& s) { id = addWall(s, f, t, th); });
+      st.select(id);
+    } else if (n == "delete") {
+      st.deleteSelected();
+    } else if (n == "duplicate") {
+      st.duplicateSelected();
+    } else if (n == "undo") {
+      st.undo();
+    } else if (n == "redo") {
+      st.redo();
+    } else if (n == "save") {
+      std::string err;
+      if (!st.save(j["file"], &err)) return fail(err);
+    } else if (n == "camera") {
+      OrbitCamera& c = st.settings().camera;
+      if (j.contains("yaw_deg")) c.yaw = float(degToRad(j["yaw_deg"].get<double>()));
+      if (j.contains("pitch_deg")) c.pitch = float(degToRad(j["pitch_deg"].get<double>()));
+      if (j.contains("distance")) c.distance = j["distance"].get<float>();
+      if (j.contains("spin_deg")) st.setSpin(float(degToRad(j["spin_deg"].get<double>())));
+    } else if (n == "show") {
+      const std::string w = j["what"];
+      const bool on = j["on"];
+      Settings& s = st.settings();
+      if (w == "grid") s.show_grid = on;
+      else if (w == "boundary") s.show_boundary = on;
+      else if (w == "legend") s.show_legend = on;
+      else if (w == "plane") s.show_plane = on;
+      else if (w == "cutaway") s.cutaway = on;
+      else if (w == "help") st.showHelp(on);
+      else return fail("unknown \"what\": " + w);
+    } else if (n == "fit") {
+      st.fitViews();
+    } else if (n == "mouse") {
+      mouse_active_ = true;
+      mouse_x_ = j.value("x", mouse_x_);
+      mouse_y_ = j.value("y", mouse_y_);
+      mouse_down_ = j.value("down", mouse_down_);
+      wheel_ = j.value("wheel", 0.0f);
+      shift_ = j.value("shift", false);
+      wait_frames_ = 1;  // input needs a frame to be seen
+      return true;
+    } else if (n == "zoom") {
+      Vec2 c;
+      if (j["centre"].is_string()) {
+        if (j["centre"] != "cell") return fail("centre is [x, y] or \"cell\"");
+        auto cs = st.engine().cspace();
+        auto cell = st.currentCellForScript();
+        if (!cs || !cell) return fail("no current cell");
+        Pose2 p = cs->grid->spec.cellCentre(*cell);
+        c = {p.x, p.y};
+      } else if (j["centre"].is_array() && j["centre"][0].is_number() && j["centre"][1].is_number()) {
+        c = {j["centre"][0].get<double>(), j["centre"][1].get<double>()};
+      } else {
+        return fail("centre is [x, y] or \"cell\"");
+      }
+      if (!st.setView2D(j["view"], c, j["scale"].get<double>())) return fail("view is table or slice, scale > 0");
+    } else if (n == "step") {
+      if (!st.engine().waitCSpace(120)) return fail("C-space not built: " + st.engine().status().error);
+      st.engine().stepNow(std::max(1, j.value("n", 1)));
+      if (!st.engine().status().error.empty()) return fail(st.engine().status().error);
+    } else if (n == "run") {
+      st.engine().speed = 0;
+      st.engine().run();
+      if (!st.engine().waitIdle(j.value("timeout_s", 120.0))) {
+        st.engine().pause();
+        return fail("the run did not finish in time");
+      }
+    } else if (n == "pause") {
+      st.engine().pause();
+    } else if (n == "reset") {
+      st.engine().reset();
+    } else if (n == "wait_idle") {
+      if (!st.engine().waitIdle(j.value("timeout_s", 120.0))) return fail("the engine stayed busy");
+    }
+  }
+  return true;
+}
+
+void ScriptPlayer::injectInput() {
+  if (!mouse_active_) return;
+  ImGuiIO& io = ImGui::GetIO();
+  io.MousePos = {mouse_x_, mouse_y_};
+  io.MouseDown[0] = mouse_down_;
+  io.MouseWheel = wheel_;
+  io.KeyShift = shift_;
+  wheel_ = 0;  // one wheel event per action
+}
+
+void ScriptPlayer::afterFrame(Studio& st) {
+  if (wait_frames_ > 0 && --wait_frames_ == 0 && !pending_shot_.empty()) {
+    st.setScreenshotRequest(pending_shot_);  // taken at the end of the next frame,
+    pending_shot_.clear();
+    wait_frames_ = 1;                        // before any later action changes the picture
+  }
+}
+
+} // namespace lcnp::ui

@@ -1,0 +1,694 @@
+// [SECTION] lifecycle · files · menus · shortcuts · side panel · status bar · modals · help
+#include "ui/studio.h"
+
+#include "core/scene/scene_io.h"
+#include "core/util/error.h"
+#include "ui/gl.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+
+namespace lcnp::ui {
+
+// ---------------------------------------------------------------- [SECTION] lifecycle
+
+Studio::Studio(GLFWwindow* window, Settings settings, std::string settings_dir, bool scripted)
+    : window_(window), settings_dir_(std::move(settings_dir)), scripted_(scripted), settings_(std::move(settings)) {
+  try {
+    shapes_ = listShapes();
+  } catch (const std::exception& e) {
+    status_ = std::string("shape library: ") + e.what();
+  }
+}
+
+Studio::~Studio() {
+  slice_tex_.release();
+}
+
+void Studio::saveSettingsNow() {
+  if (settings_dir_.empty()) return;
+  if (!scripted_) glfwGetWindowSize(window_, &settings_.window_w, &settings_.window_h);
+  saveSettings(settings_dir_, settings_);
+}
+
+// ---------------------------------------------------------------- [SECTION] files
+
+void Studio::applyScene(Scene s, const std::string& file, bool clean) {
+  scene_ = std::move(s);
+  if (task_ >= int(scene_.tasks.size())) task_ = 0;
+  engine_.setScene(scene_, task_);
+  engine_.flush();
+  if (!file.empty()) file_ = file;
+  if (clean) dirty_ = false;
+}
+
+bool Studio::open(const std::string& path, std::string* error) {
+  try {
+    std::string resolved = resolveScenePath(path);
+    Scene s = loadScene(resolved);
+    history_.clear();
+    selected_.clear();
+    task_ = 0;
+    std::string abs = std::filesystem::absolute(resolved).string();
+    applyScene(std::move(s), abs, true);
+    // a new scene shows the slice of its start; reopening the last scene keeps the persisted θ
+    const bool keep_theta = first_open_ && abs == settings_.last_scene;
+    first_open_ = false;
+    if (!scene_.tasks.empty() && !keep_theta) setTheta(radToDeg(scene_.tasks[0].start.theta));
+    addRecent(settings_, abs);
+    settings_.last_scene = abs;
+    fitViews();
+    status_ = "opened " + abs;
+    return true;
+  } catch (const std::exception& e) {
+    if (error) *error = e.what();
+    status_ = std::string("open failed: ") + e.what();
+    return false;
+  }
+}
+
+bool Studio::save(const std::string& path, std::string* error) {
+  std::string target = path.empty() ? file_ : path;
+  if (target.empty()) {
+    if (error) *error = "no file name";
+    return false;
+  }
+  try {
+    validateScene(scene_);
+    saveScene(scene_, target);  // writeFileAtomic inside
+    file_ = std::filesystem::absolute(target).string();
+    dirty_ = false;
+    addRecent(settings_, file_);
+    status_ = "saved " + file_;
+    return true;
+  } catch (const std::exception& e) {
+    if (error) *error = e.what();
+    status_ = std::string("save failed: ") + e.what();
+    return false;
+  }
+}
+
+void Studio::requestOpen(const std::string& path) {
+  auto go = [this, path] {
+    std::string err;
+    if (!open(path, &err)) status_ = "open failed: " + err;
+  };
+  if (dirty_) {
+    after_unsaved_ = go;
+    unsaved_modal_ = true;
+  } else {
+    go();
+  }
+}
+
+bool Studio::requestQuit() {
+  if (!dirty_ || scripted_) {
+    quit_now_ = true;
+    return true;
+  }
+  after_unsaved_ = [this] { quit_now_ = true; };
+  unsaved_modal_ = true;
+  return false;
+}
+
+// ---------------------------------------------------------------- [SECTION] state changes
+
+void Studio::setTheta(double deg) {
+  settings_.theta_deg = std::fmod(std::fmod(deg, 360.0) + 360.0, 360.0);
+}
+
+bool Studio::setView2D(const std::string& which, Vec2 centre, double scale) {
+  View2D* v = which == "table" ? &table_view_ : which == "slice" ? &slice_view_ : nullptr;
+  if (!v || !(scale > 0)) return false;
+  v->centre = centre;
+  v->scale = scale;
+  return true;
+}
+
+void Studio::setTask(int t) {
+  if (t < 0 || t >= int(scene_.tasks.size())) return;
+  task_ = t;
+  engine_.setScene(scene_, task_);
+  setTheta(radToDeg(scene_.tasks[size_t(t)].start.theta));
+}
+
+void Studio::plan(SearchKind kind) {
+  engine_.plan(kind);
+  status_ = std::string("planning (") + searchKindName(kind) + ")";
+}
+
+void Studio::edit(const std::function<void(Scene&)>& change) {
+  Scene before = scene_;
+  change(scene_);
+  history_.push(before);
+  dirty_ = true;
+  engine_.setScene(scene_, task_);
+}
+
+void Studio::undo() {
+  if (history_.undo(scene_)) {
+    dirty_ = true;
+    engine_.setScene(scene_, task_);
+    status_ = "undo";
+  }
+}
+
+void Studio::redo() {
+  if (history_.redo(scene_)) {
+    dirty_ = true;
+    engine_.setScene(scene_, task_);
+    status_ = "redo";
+  }
+}
+
+void Studio::deleteSelected() {
+  if (selected_.empty()) return;
+  std::string id = selected_;
+  Scene probe = scene_;
+  if (!deleteById(probe, id)) return;
+  edit([&](Scene& s) { deleteById(s, id); });
+  if (task_ >= int(scene_.tasks.size())) task_ = 0;
+  selected_.clear();
+  status_ = "deleted " + id;
+}
+
+void Studio::duplicateSelected() {
+  std::string id = selected_, copy;
+  Scene probe = scene_;
+  if (duplicateObstacle(probe, id).empty()) return;
+  edit([&](Scene& s) { copy = duplicateObstacle(s, id); });
+  selected_ = copy;
+  status_ = "duplicated " + id + " as " + copy;
+}
+
+void Studio::rotateSelected(double dtheta) {
+  for (size_t i = 0; i < scene_.obstacles.size(); ++i)
+    if (scene_.obstacles[i].id == selected_) {
+      edit([&](Scene& s) { rotateObstacle(s, int(i), dtheta); });
+      return;
+    }
+  for (size_t t = 0; t < scene_.tasks.size(); ++t)
+    if (scene_.tasks[t].object == selected_ && int(t) == task_) {
+      edit([&](Scene& s) { s.tasks[t].start.theta = wrapTwoPi(s.tasks[t].start.theta + dtheta); });
+      return;
+    }
+}
+
+bool Studio::moveTo(const std::string& id, const Pose2& pose, bool goal) {
+  for (size_t i = 0; i < scene_.obstacles.size(); ++i)
+    if (scene_.obstacles[i].id == id) {
+      Vec2 c = areaCentroid(scene_.obstacles[i].polygon);
+      edit([&](Scene& s) {
+        translateObstacle(s, int(i), Vec2{pose.x, pose.y} - c);
+      });
+      return true;
+    }
+  for (size_t t = 0; t < scene_.tasks.size(); ++t)
+    if (scene_.tasks[t].object == id) {
+      edit([&](Scene& s) { (goal ? s.tasks[t].goal : s.tasks[t].start) = pose; });
+      return true;
+    }
+  return false;
+}
+
+void Studio::placeShape(const std::string& shape, const Pose2& pose) {
+  std::string id;
+  try {
+    Scene probe = scene_;
+    addShapeObstacle(probe, shape, pose);  // throws on an unknown shape before touching the scene
+    edit([&](Scene& s) { id = addShapeObstacle(s, shape, pose); });
+    selected_ = id;
+    status_ = "placed " + id;
+  } catch (const std::exception& e) {
+    status_ = std::string("cannot place: ") + e.what();
+  }
+}
+
+// ---------------------------------------------------------------- [SECTION] menus and shortcuts
+
+
+void Studio::menuBar() {
+  if (!ImGui::BeginMainMenuBar()) return;
+  if (ImGui::BeginMenu("File")) {
+    if (ImGui::MenuItem("Open...", "Ctrl+O")) {
+      open_modal_ = true;
+      std::snprintf(path_buf_, sizeof path_buf_, "%s", file_.c_str());
+    }
+    if (ImGui::BeginMenu("Open recent", !settings_.recent.empty())) {
+      for (const std::string& r : settings_.recent)
+        if (ImGui::MenuItem(r.c_str())) requestOpen(r);
+      ImGui::EndMenu();
+    }
+    if (ImGui::MenuItem("Save", "Ctrl+S", false, !file_.empty())) save();
+    if (ImGui::MenuItem("Save As...")) {
+      save_as_modal_ = true;
+      std::snprintf(path_buf_, sizeof path_buf_, "%s", file_.c_str());
+    }
+    ImGui::Separator();
+    if (ImGui::MenuItem("Screenshot", "Ctrl+P")) {
+      char name[64];
+      std::time_t now = std::time(nullptr);
+      std::strftime(name, sizeof name, "lcnp-studio-%Y%m%d-%H%M%S.png", std::localtime(&now));
+      screenshot_request_ = name;
+    }
+    ImGui::Separator();
+    if (ImGui::MenuItem("Quit", "Ctrl+Q")) requestQuit();
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("Edit")) {
+    if (ImGui::MenuItem("Undo", "Ctrl+Z", false, history_.canUndo())) undo();
+    if (ImGui::MenuItem("Redo", "Ctrl+Y", false, history_.canRedo())) redo();
+    ImGui::Separator();
+    if (ImGui::MenuItem("Delete", "Del", false, !selected_.empty())) deleteSelected();
+    if (ImGui::MenuItem("Duplicate", "Ctrl+D", false, !selected_.empty())) duplicateSelected();
+    ImGui::MenuItem("Snap to 1/4 inch", nullptr, &settings_.snap);
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("View")) {
+    for (Layout l : {Layout::Tiled, Layout::Table, Layout::Slice, Layout::Facets, Layout::Free}) {
+      static const char* labels[] = {"All views (tiled)", "Table / editor", "C-space slice", "3-D facets",
+                                     "Free windows"};
+      static const char* keys[] = {"1", "2", "3", "4", "5"};
+      if (ImGui::MenuItem(labels[int(l)], keys[int(l)], settings_.layout == l)) setLayout(l);
+    }
+    ImGui::Separator();
+    ImGui::MenuItem("Inch grid", "G", &settings_.show_grid);
+    ImGui::MenuItem("C-obstacle boundary", "B", &settings_.show_boundary);
+    ImGui::MenuItem("Slice plane in 3-D", nullptr, &settings_.show_plane);
+    ImGui::MenuItem("Cut the 3-D view above the slice", "C", &settings_.cutaway);
+    ImGui::MenuItem("Legends", "L", &settings_.show_legend);
+    if (ImGui::MenuItem("Fit views", "F")) fitViews();
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("Run")) {
+    if (ImGui::MenuItem("Plan (breadth-first)")) plan(SearchKind::BreadthFirst);
+    if (ImGui::MenuItem("Plan (best-first)")) plan(SearchKind::BestFirst);
+    ImGui::Separator();
+    if (ImGui::MenuItem(engine_.running() ? "Pause" : "Run", "Space")) engine_.running() ? engine_.pause() : engine_.run();
+    if (ImGui::MenuItem("Single step", "O")) engine_.step();
+    if (ImGui::MenuItem("Reset", "R")) engine_.reset();
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("Help")) {
+    ImGui::MenuItem("Shortcuts", "F1", &show_help_);
+    ImGui::MenuItem("About", nullptr, &show_about_);
+    ImGui::EndMenu();
+  }
+  ImGui::EndMainMenuBar();
+}
+
+void Studio::shortcuts() {
+  ImGuiIO& io = ImGui::GetIO();
+  if (io.WantTextInput) return;
+  auto pressed = [](int key) { return ImGui::IsKeyPressed(key, false); };
+  const bool ctrl = io.KeyCtrl;
+  if (ctrl && pressed(GLFW_KEY_S)) {
+    if (file_.empty()) save_as_modal_ = true; else save();
+  }
+  if (ctrl && pressed(GLFW_KEY_O)) {
+    open_modal_ = true;
+    std::snprintf(path_buf_, sizeof path_buf_, "%s", file_.c_str());
+  }
+  if (ctrl && pressed(GLFW_KEY_Z)) undo();
+  if (ctrl && pressed(GLFW_KEY_Y)) redo();
+  if (ctrl && pressed(GLFW_KEY_D)) duplicateSelected();
+  if (ctrl && pressed(GLFW_KEY_Q)) requestQuit();
+  if (ctrl && pressed(GLFW_KEY_P)) {
+    char name[64];
+    std::time_t now = std::time(nullptr);
+    std::strftime(name, sizeof name, "lcnp-studio-%Y%m%d-%H%M%S.png", std::localtime(&now));
+    screenshot_request_ = name;
+  }
+  if (pressed(GLFW_KEY_F1)) show_help_ = !show_help_;
+  if (ctrl) return;
+  if (pressed(GLFW_KEY_SPACE)) engine_.running() ? engine_.pause() : engine_.run();
+  if (pressed(GLFW_KEY_O)) engine_.step();
+  if (pressed(GLFW_KEY_R)) engine_.reset();
+  if (pressed(GLFW_KEY_DELETE) || pressed(GLFW_KEY_BACKSPACE)) deleteSelected();
+  if (pressed(GLFW_KEY_ESCAPE)) {
+    tool_ = Tool::Select;
+    drag_ = Drag::None;
+  }
+  if (pressed(GLFW_KEY_G)) settings_.show_grid = !settings_.show_grid;
+  if (pressed(GLFW_KEY_B)) settings_.show_boundary = !settings_.show_boundary;
+  if (pressed(GLFW_KEY_L)) settings_.show_legend = !settings_.show_legend;
+  if (pressed(GLFW_KEY_F)) fitViews();
+  if (pressed(GLFW_KEY_C)) settings_.cutaway = !settings_.cutaway;
+  for (int n = 0; n < 5; ++n)
+    if (pressed(GLFW_KEY_1 + n)) setLayout(Layout(n));
+  if (pressed(GLFW_KEY_LEFT_BRACKET)) setTheta(settings_.theta_deg - 360.0 / std::max(1, scene_.grid.nt));
+  if (pressed(GLFW_KEY_RIGHT_BRACKET)) setTheta(settings_.theta_deg + 360.0 / std::max(1, scene_.grid.nt));
+}
+
+// ---------------------------------------------------------------- [SECTION] layout and frame
+
+void Studio::layoutWindow(const char* name, ImVec2 pos, ImVec2 size) {
+  (void)name;
+  const bool fixed = settings_.layout != Layout::Free;
+  ImGuiCond cond = (fixed || relayout_) ? ImGuiCond_Always : ImGuiCond_FirstUseEver;
+  ImGui::SetNextWindowPos(pos, cond);
+  ImGui::SetNextWindowSize(size, cond);
+}
+
+void Studio::frame() {
+  ++frame_no_;
+  // during a run the slice follows the current cell (unless turned off in the Run panel)
+  if (auto snap = engine_.snapshot(); settings_.follow && snap->has_run && snap->context >= 0 && snap->version != followed_)
+    if (auto c = currentCell()) {
+      setTheta(360.0 * c->k / std::max(1, scene_.grid.nt));
+      followed_ = snap->version;
+    }
+  // report a finished plan once
+  if (auto p = engine_.path(); p && p != reported_path_) {
+    reported_path_ = p;
+    status_ = p->found ? "path: " + std::to_string(p->cells.size()) + " cells, " + std::to_string(p->segments.size()) +
+                             " segments, " + std::to_string(p->expanded) + " expanded in " +
+                             std::to_string(int(p->ms)) + " ms"
+                       : "no path: " + p->reason;
+  }
+  shortcuts();
+  menuBar();
+  const ImGuiViewport* vp = ImGui::GetMainViewport();
+  const float top = vp->WorkPos.y, status_h = ImGui::GetFrameHeight() + 6;
+  const float W = vp->WorkSize.x, H = vp->WorkSize.y - status_h;
+  const float pw = std::min(settings_.panel_width, W * 0.45f);
+  const float x0 = vp->WorkPos.x + pw, w = W - pw;
+
+  layoutWindow("Scene", {vp->WorkPos.x, top}, {pw, H});
+  sidePanel();
+  const Layout L = settings_.layout;
+  if (L == Layout::Tiled || L == Layout::Free) {
+    const float tw = std::floor(w * 0.5f), hh = std::floor(H * 0.5f);
+    layoutWindow("Table", {x0, top}, {tw, H});
+    tableView();
+    layoutWindow("C-space slice", {x0 + tw, top}, {w - tw, hh});
+    sliceView();
+    layoutWindow("C-space facets (3-D)", {x0 + tw, top + hh}, {w - tw, H - hh});
+    facetView();
+  } else {
+    layoutWindow("view", {x0, top}, {w, H});
+    if (L == Layout::Table) tableView();
+    if (L == Layout::Slice) sliceView();
+    if (L == Layout::Facets) facetView();
+  }
+  statusBar();
+  modals();
+  helpOverlay();
+  relayout_ = false;
+}
+
+// ---------------------------------------------------------------- [SECTION] side panel
+
+void Studio::sidePanel() {
+  ImGuiWindowFlags flags = settings_.layout == Layout::Free ? 0 : ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoCollapse;
+  if (!ImGui::Begin("Scene", nullptr, flags)) {
+    ImGui::End();
+    return;
+  }
+  if (settings_.layout != Layout::Free) settings_.panel_width = ImGui::GetWindowWidth();
+  ImGui::Text("%s%s", scene_.name.empty() ? "(unnamed)" : scene_.name.c_str(), dirty_ ? "  *modified*" : "");
+  ImGui::TextDisabled("%s", file_.empty() ? "not saved yet" : std::filesystem::path(file_).filename().c_str());
+  if (!scene_.tasks.empty()) {
+    const Task& t = scene_.tasks[size_t(task_)];
+    if (ImGui::BeginCombo("task", t.id.c_str())) {
+      for (size_t i = 0; i < scene_.tasks.size(); ++i)
+        if (ImGui::Selectable(scene_.tasks[i].id.c_str(), int(i) == task_)) setTask(int(i));
+      ImGui::EndCombo();
+    }
+    ImGui::Text("object %s", t.object.c_str());
+    ImGui::Text("start %.3f %.3f %.0f°", t.start.x, t.start.y, radToDeg(t.start.theta));
+    ImGui::Text("goal  %.3f %.3f %.0f°", t.goal.x, t.goal.y, radToDeg(t.goal.theta));
+  } else {
+    ImGui::TextDisabled("no task in this scene");
+  }
+
+  if (ImGui::CollapsingHeader("C-space", ImGuiTreeNodeFlags_DefaultOpen)) {
+    CSpaceStatus st = engine_.status();
+    auto cs = engine_.cspace();
+    ImGui::Text("grid %d × %d × %d", scene_.grid.nx, scene_.grid.ny, scene_.grid.nt);
+    if (!st.error.empty()) {
+      ImGui::PushStyleColor(ImGuiCol_Text, ImVec4{1, 0.4f, 0.3f, 1});
+      ImGui::TextWrapped("engine: %s", st.error.c_str());
+      ImGui::PopStyleColor();
+    }
+    if (st.building) {
+      char label[64];
+      std::snprintf(label, sizeof label, "%s %.0f%%", st.phase.c_str(), st.progress * 100);
+      ImGui::ProgressBar(st.phase == "facets" ? -1.0f * float(ImGui::GetTime()) : st.progress, {-1, 0}, label);
+    } else if (cs) {
+      ImGui::Text("built in %.0f ms, %zu facets", cs->build_ms, cs->facet_count);
+      ImGui::Text("occupied %.1f%% of cells", 100.0 * double(cs->grid->occupiedCount()) / double(cs->grid->occ.size()));
+    }
+    float th = float(settings_.theta_deg);
+    ImGui::SetNextItemWidth(-110);
+    if (ImGui::SliderFloat("θ deg", &th, 0, 360, "%.1f")) setTheta(th);
+    ImGui::SameLine();
+    if (ImGui::SmallButton("start") && !scene_.tasks.empty())
+      setTheta(radToDeg(scene_.tasks[size_t(task_)].start.theta));
+    ImGui::Text("slice k = %d of %d ([ and ] step)", shownSlice(), scene_.grid.nt);
+  }
+
+  if (ImGui::CollapsingHeader("Plan", ImGuiTreeNodeFlags_DefaultOpen)) {
+    static int kind = 0;
+    ImGui::RadioButton("breadth-first", &kind, 0);
+    ImGui::SameLine();
+    ImGui::RadioButton("best-first", &kind, 1);
+    if (ImGui::Button("Plan", {-1, 0})) plan(kind ? SearchKind::BestFirst : SearchKind::BreadthFirst);
+    if (auto p = engine_.path()) {
+      if (p->found)
+        ImGui::Text("%zu cells, %zu segments\n%zu expanded in %.1f ms", p->cells.size(), p->segments.size(),
+                    p->expanded, p->ms);
+      else
+        ImGui::TextColored({1, 0.4f, 0.3f, 1}, "no path: %s", p->reason.c_str());
+    }
+  }
+  if (ImGui::CollapsingHeader("Run", ImGuiTreeNodeFlags_DefaultOpen)) runPanel();
+
+  if (ImGui::CollapsingHeader("Context", ImGuiTreeNodeFlags_DefaultOpen)) drawContextPanel();
+
+  if (ImGui::CollapsingHeader("Editor", ImGuiTreeNodeFlags_DefaultOpen)) {
+    int tool = int(tool_);
+    ImGui::RadioButton("select", &tool, 0);
+    ImGui::SameLine();
+    ImGui::RadioButton("place", &tool, 1);
+    ImGui::SameLine();
+    ImGui::RadioButton("wall", &tool, 2);
+    tool_ = Tool(tool);
+    ImGui::SameLine();
+    ImGui::Checkbox("snap", &settings_.snap);
+    if (!selected_.empty()) {
+      ImGui::Text("selected: %s", selected_.c_str());
+      if (ImGui::SmallButton("-15°")) rotateSelected(degToRad(-15));
+      ImGui::SameLine();
+      if (ImGui::SmallButton("+15°")) rotateSelected(degToRad(15));
+      ImGui::SameLine();
+      if (ImGui::SmallButton("duplicate")) duplicateSelected();
+      ImGui::SameLine();
+      if (ImGui::SmallButton("delete")) deleteSelected();
+    } else {
+      ImGui::TextDisabled("click a shape to select; drag to move;\nwheel or the handle to turn it");
+    }
+    ImGui::InputTextWithHint("##filter", "filter shapes", palette_filter_, sizeof palette_filter_);
+    ImGui::BeginChild("palette", {0, 150}, true);
+    for (const std::string& s : shapes_) {
+      if (palette_filter_[0] && s.find(palette_filter_) == std::string::npos) continue;
+      if (ImGui::Selectable(s.c_str(), tool_ == Tool::Place && place_shape_ == s)) {
+        place_shape_ = s;
+        tool_ = Tool::Place;
+      }
+      if (ImGui::BeginPopupContextItem()) {
+        if (ImGui::MenuItem("Use as the task's object") && !scene_.tasks.empty()) {
+          std::string shape = s;
+          int t = task_;
+          try {
+            Scene probe = scene_;
+            setObjectShape(probe, t, shape);
+            edit([&](Scene& sc) { setObjectShape(sc, t, shape); });
+          } catch (const std::exception& e) {
+            status_ = e.what();
+          }
+        }
+        ImGui::EndPopup();
+      }
+    }
+    ImGui::EndChild();
+    ImGui::TextDisabled("click a shape, then the table to place;\nright-click: use as the object");
+  }
+  ImGui::End();
+}
+
+// ---------------------------------------------------------------- [SECTION] status bar, modals, help
+
+void Studio::statusBar() {
+  const ImGuiViewport* vp = ImGui::GetMainViewport();
+  const float h = ImGui::GetFrameHeight() + 6;
+  ImGui::SetNextWindowPos({vp->WorkPos.x, vp->WorkPos.y + vp->WorkSize.y - h});
+  ImGui::SetNextWindowSize({vp->WorkSize.x, h});
+  ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, {8, 3});
+  ImGui::Begin("##status", nullptr,
+               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings |
+                   ImGuiWindowFlags_NoBringToFrontOnFocus);
+  CSpaceStatus st = engine_.status();
+  if (st.building) {
+    ImGui::ProgressBar(st.phase == "facets" ? 1.0f : st.progress, {160, 0}, st.phase.c_str());
+    ImGui::SameLine();
+  }
+  if (!st.error.empty()) ImGui::TextColored({1, 0.45f, 0.35f, 1}, "engine refused the scene (see the Scene panel)");
+  else ImGui::TextUnformatted(status_.c_str());
+  ImGui::SameLine(std::max(ImGui::GetWindowWidth() - 170, 0.0f));
+  ImGui::TextDisabled("%.0f fps  F1 help", ImGui::GetIO().Framerate);
+  ImGui::End();
+  ImGui::PopStyleVar();
+}
+
+void Studio::modals() {
+  if (open_modal_) { ImGui::OpenPopup("Open scene"); open_modal_ = false; modal_error_.clear(); }
+  if (save_as_modal_) { ImGui::OpenPopup("Save scene as"); save_as_modal_ = false; modal_error_.clear(); }
+  if (unsaved_modal_) { ImGui::OpenPopup("Unsaved changes"); unsaved_modal_ = false; }
+
+  const ImVec2 centre = ImGui::GetMainViewport()->GetCenter();
+  ImGui::SetNextWindowPos(centre, ImGuiCond_Appearing, {0.5f, 0.5f});
+  if (ImGui::BeginPopupModal("Open scene", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::Text("A scene file, or a library environment:");
+    try {
+      for (const std::string& e : listEnvironments())
+        if (ImGui::Selectable(e.c_str())) std::snprintf(path_buf_, sizeof path_buf_, "%s", e.c_str());
+    } catch (...) {
+    }
+    ImGui::SetNextItemWidth(480);
+    bool enter = ImGui::InputText("##path", path_buf_, sizeof path_buf_, ImGuiInputTextFlags_EnterReturnsTrue);
+    if (!modal_error_.empty()) ImGui::TextColored({1, 0.4f, 0.3f, 1}, "%s", modal_error_.c_str());
+    if (ImGui::Button("Open") || enter) {
+      std::string p = path_buf_;
+      ImGui::CloseCurrentPopup();
+      requestOpen(p);
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel")) ImGui::CloseCurrentPopup();
+    ImGui::EndPopup();
+  }
+  ImGui::SetNextWindowPos(centre, ImGuiCond_Appearing, {0.5f, 0.5f});
+  if (ImGui::BeginPopupModal("Save scene as", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::SetNextItemWidth(480);
+    bool enter = ImGui::InputText("##path", path_buf_, sizeof path_buf_, ImGuiInputTextFlags_EnterReturnsTrue);
+    if (!modal_error_.empty()) ImGui::TextColored({1, 0.4f, 0.3f, 1}, "%s", modal_error_.c_str());
+    if (ImGui::Button("Save") || enter) {
+      if (save(path_buf_, &modal_error_)) {
+        ImGui::CloseCurrentPopup();
+        if (after_unsaved_) { auto f = std::move(after_unsaved_); after_unsaved_ = nullptr; f(); }
+      }
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel")) { after_unsaved_ = nullptr; ImGui::CloseCurrentPopup(); }
+    ImGui::EndPopup();
+  }
+  ImGui::SetNextWindowPos(centre, ImGuiCond_Appearing, {0.5f, 0.5f});
+  if (ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::Text("The scene has changes that are not saved.");
+    if (ImGui::Button("Save")) {
+      ImGui::CloseCurrentPopup();
+      if (file_.empty()) {
+        save_as_modal_ = true;  // after_unsaved_ runs once saved
+      } else if (save()) {
+        if (after_unsaved_) { auto f = std::move(after_unsaved_); after_unsaved_ = nullptr; f(); }
+      }
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Discard")) {
+      ImGui::CloseCurrentPopup();
+      dirty_ = false;
+      if (after_unsaved_) { auto f = std::move(after_unsaved_); after_unsaved_ = nullptr; f(); }
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel")) { after_unsaved_ = nullptr; ImGui::CloseCurrentPopup(); }
+    ImGui::EndPopup();
+  }
+}
+
+void Studio::helpOverlay() {
+  if (show_about_) {
+    ImGui::SetNextWindowPos(ImGui::GetMainViewport()->GetCenter(), ImGuiCond_Appearing, {0.5f, 0.5f});
+    ImGui::Begin("About LCNP Studio", &show_about_, ImGuiWindowFlags_AlwaysAutoResize);
+    ImGui::Text("LCNP Studio — Local Control around a Nominal Path");
+    ImGui::Text("after Narasimhan, Task Level Strategies for Robots (MIT 1994)");
+    ImGui::Text("Dear ImGui %s, GLFW %s, %s", IMGUI_VERSION, glfwGetVersionString(),
+                reinterpret_cast<const char*>(glGetString(GL_RENDERER)));
+    ImGui::End();
+  }
+  if (!show_help_) return;
+  const ImGuiViewport* vp = ImGui::GetMainViewport();
+  ImGui::SetNextWindowPos({vp->WorkPos.x + vp->WorkSize.x * 0.5f, vp->WorkPos.y + 60}, ImGuiCond_Always, {0.5f, 0});
+  ImGui::SetNextWindowBgAlpha(0.92f);
+  ImGui::Begin("Shortcuts (F1)", &show_help_, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings);
+  static const char* rows[][2] = {
+      {"Space", "run / pause"},          {"O", "single step"},
+      {"R", "reset the run"},            {"Ctrl+S", "save"},
+      {"Ctrl+O", "open"},                {"Ctrl+Z / Ctrl+Y", "undo / redo"},
+      {"Ctrl+P", "screenshot (PNG in the working folder)"},
+      {"Ctrl+D", "duplicate the selection"}, {"Del", "delete the selection"},
+      {"Esc", "back to the select tool"}, {"[ / ]", "previous / next θ slice"},
+      {"1 … 5", "layout: tiled, table, slice, facets, free"},
+      {"G / B / L", "inch grid / C-obstacle boundary / legends"},
+      {"C", "3-D view: cut away the facets above the slice"},
+      {"F", "fit the 2-D views"},        {"F1", "this help"},
+      {"mouse", "left: select, drag, place; wheel: zoom (turn the selection);"},
+      {"", "right or middle drag: pan; 3-D view: left drag orbits, wheel zooms"},
+      {"files", "drop a scene file on the window to open it"}};
+  if (ImGui::BeginTable("keys", 2, ImGuiTableFlags_RowBg)) {
+    for (const auto& r : rows) {
+      ImGui::TableNextRow();
+      ImGui::TableSetColumnIndex(0);
+      ImGui::TextColored({1, 0.85f, 0.3f, 1}, "%s", r[0]);
+      ImGui::TableSetColumnIndex(1);
+      ImGui::TextUnformatted(r[1]);
+    }
+    ImGui::EndTable();
+  }
+  ImGui::End();
+}
+
+} // namespace lcnp::ui
+
+namespace lcnp::ui {
+
+nlohmann::json Studio::viewGeometry() const {
+  auto v2 = [&](const View2D& v, int drawn) {
+    return nlohmann::json{{"visible", drawn == frame_no_}, {"origin", {v.origin.x, v.origin.y}},
+                          {"size", {v.size.x, v.size.y}}, {"scale", v.scale}, {"centre", {v.centre.x, v.centre.y}}};
+  };
+  nlohmann::json j;
+  j["frame"] = frame_no_;
+  j["layout"] = layoutName(settings_.layout);
+  j["table"] = v2(table_view_, table_frame_);
+  j["slice"] = v2(slice_view_, slice_frame_);
+  j["slice"]["k"] = shownSlice();
+  j["facets"] = {{"visible", facet_frame_ == frame_no_}, {"origin", {facet_origin_.x, facet_origin_.y}},
+                 {"size", {facet_size_.x, facet_size_.y}}, {"triangles", facets_.triangleCount()}};
+  auto snap = engine_.snapshot();
+  if (snap->has_run) {
+    nlohmann::json r = {{"status", snap->status}, {"context", snap->context}, {"controller", snap->controller},
+                        {"table_size", snap->table_size}, {"segment", snap->segment},
+                        {"cell", {snap->cell.i, snap->cell.j, snap->cell.k}},
+                        {"sensed", {snap->sensed.x, snap->sensed.y, snap->sensed.theta}},
+                        {"target", {snap->target.x, snap->target.y, snap->target.theta}}, {"pushes", snap->metrics.steps}};
+    if (snap->true_pose) r["true"] = {snap->true_pose->x, snap->true_pose->y, snap->true_pose->theta};
+    if (snap->push) r["push"] = {snap->push->start.x, snap->push->start.y, snap->push->delta.x, snap->push->delta.y};
+    nlohmann::json nb = nlohmann::json::array();
+    for (int d = 0; d < 6; ++d) nb.push_back({{"cell", {snap->neighbours[d].i, snap->neighbours[d].j, snap->neighbours[d].k}},
+                                              {"occupied", bool(snap->neighbour_occupied[d])}});
+    r["neighbours"] = nb;
+    j["run"] = r;
+  }
+  j["scene"] = {{"file", file_}, {"dirty", dirty_}, {"obstacles", scene_.obstacles.size()}, {"selected", selected_}};
+  if (const auto& p = engine_.path()) {
+    nlohmann::json w = nlohmann::json::array();
+    for (const Pose2& q : p->waypoints) w.push_back({q.x, q.y, q.theta});
+    j["path"] = {{"found", p->found}, {"waypoints", w}, {"cells", p->cells.size()}};
+  }
+  return j;
+}
+
+} // namespace lcnp::ui

@@ -1,0 +1,722 @@
+// [SECTION] View2D · drawing helpers · table view + editor input · slice view · facet view · context panel
+#include "ui/studio.h"
+
+#include "core/scene/scene_io.h"
+#include "ui/gl.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace lcnp::ui {
+
+// ---------------------------------------------------------------- [SECTION] View2D
+
+ImVec2 View2D::toScreen(Vec2 p) const {
+  return {float(origin.x + size.x * 0.5 + (p.x - centre.x) * scale),
+          float(origin.y + size.y * 0.5 - (p.y - centre.y) * scale)};
+}
+
+Vec2 View2D::toWorld(ImVec2 s) const {
+  return {centre.x + (s.x - origin.x - size.x * 0.5) / scale, centre.y - (s.y - origin.y - size.y * 0.5) / scale};
+}
+
+void View2D::fit(const Box2& b) {
+  const double w = std::max(1e-9, b.xmax - b.xmin), h = std::max(1e-9, b.ymax - b.ymin);
+  scale = std::min(size.x / w, size.y / h) * 0.90;
+  centre = {(b.xmin + b.xmax) / 2, (b.ymin + b.ymax) / 2};
+}
+
+// ---------------------------------------------------------------- [SECTION] drawing helpers
+
+namespace {
+
+ImU32 col(Role r, float alpha = 1.0f) { return packRgba(roleColour(r), alpha); }
+ImU32 darker(Role r, float f = 0.6f) {
+  Rgba c = roleColour(r);
+  return packRgba({c.r * f, c.g * f, c.b * f, 1.0f});
+}
+
+// triangles without anti-aliased fringes, so the seams between them stay invisible
+void fillTriangles(ImDrawList* dl, const View2D& v, const std::vector<Triangle2>& tris, ImU32 c) {
+  if (tris.empty()) return;
+  const ImVec2 uv = ImGui::GetFontTexUvWhitePixel();
+  for (size_t start = 0; start < tris.size(); start += 4000) {
+    const size_t n = std::min<size_t>(4000, tris.size() - start);
+    dl->PrimReserve(int(n * 3), int(n * 3));
+    for (size_t t = 0; t < n; ++t)
+      for (int k = 0; k < 3; ++k) {
+        dl->PrimWriteIdx(ImDrawIdx(dl->_VtxCurrentIdx));
+        dl->PrimWriteVtx(v.toScreen(tris[start + t][size_t(k)]), uv, c);
+      }
+  }
+}
+
+void outline(ImDrawList* dl, const View2D& v, const Loop& loop, ImU32 c, float thickness) {
+  if (loop.size() < 2) return;
+  std::vector<ImVec2> pts;
+  pts.reserve(loop.size());
+  for (Vec2 p : loop) pts.push_back(v.toScreen(p));
+  dl->AddPolyline(pts.data(), int(pts.size()), c, ImDrawFlags_Closed, thickness);
+}
+
+void outlinePolygon(ImDrawList* dl, const View2D& v, const Polygon& p, ImU32 c, float thickness) {
+  outline(dl, v, p.outer, c, thickness);
+  for (const Loop& h : p.holes) outline(dl, v, h, c, thickness);
+}
+
+void rectWorld(ImDrawList* dl, const View2D& v, const Box2& b, ImU32 c, bool filled, float thickness = 1.0f) {
+  ImVec2 a = v.toScreen({b.xmin, b.ymax}), z = v.toScreen({b.xmax, b.ymin});
+  if (filled) dl->AddRectFilled(a, z, c);
+  else dl->AddRect(a, z, c, 0, 0, thickness);
+}
+
+// arrow from the pose's reference point along its heading, to show θ
+void headingMark(ImDrawList* dl, const View2D& v, const Pose2& p, ImU32 c, double len) {
+  ImVec2 a = v.toScreen({p.x, p.y});
+  ImVec2 b = v.toScreen(Vec2{p.x, p.y} + rotate(Vec2{len, 0}, p.theta));
+  dl->AddLine(a, b, c, 2.0f);
+  dl->AddCircleFilled(a, 3.0f, c);
+}
+
+void canvasBackground(ImDrawList* dl, ImVec2 o, ImVec2 s) {
+  dl->AddRectFilled(o, {o.x + s.x, o.y + s.y}, IM_COL32(38, 40, 46, 255));
+}
+
+void overlayText(ImDrawList* dl, ImVec2 at, const char* text) {
+  ImVec2 ts = ImGui::CalcTextSize(text);
+  dl->AddRectFilled({at.x - 4, at.y - 2}, {at.x + ts.x + 4, at.y + ts.y + 2}, IM_COL32(20, 22, 26, 200), 3);
+  dl->AddText(at, IM_COL32(235, 235, 235, 255), text);
+}
+
+ImGuiWindowFlags viewFlags(Layout l) {
+  // the canvas covers the window: no background to fill under it (llvmpipe pays for every pixel)
+  ImGuiWindowFlags f = ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse | ImGuiWindowFlags_NoBackground;
+  if (l != Layout::Free) f |= ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse;
+  return f;
+}
+
+double snapTo(double v, double step) { return std::round(v / step) * step; }
+constexpr double kSnap = 0.0254 / 4;
+
+} // namespace
+
+float Studio::legendHeight() const {
+  return settings_.show_legend ? ImGui::GetTextLineHeight() + 10 : 0;
+}
+
+// one row of swatches under a view (so it never covers what the view shows)
+void Studio::drawLegend(ImDrawList* dl, ImVec2 at, float width, std::initializer_list<Role> roles) {
+  if (!settings_.show_legend) return;
+  const float lh = ImGui::GetTextLineHeight();
+  dl->AddRectFilled(at, {at.x + width, at.y + lh + 10}, IM_COL32(24, 26, 30, 255));
+  float x = at.x + 8;
+  const float y = at.y + 5;
+  for (Role r : roles) {
+    const char* name = roleName(r);
+    const float tw = ImGui::CalcTextSize(name).x;
+    if (x + tw + 22 > at.x + width) break;
+    Rgba c = roleColour(r);
+    c.a = std::max(c.a, 0.6f);
+    dl->AddRectFilled({x, y + 2}, {x + 12, y + lh - 2}, packRgba(c));
+    dl->AddRect({x, y + 2}, {x + 12, y + lh - 2}, IM_COL32(0, 0, 0, 200));
+    dl->AddText({x + 16, y}, IM_COL32(225, 225, 225, 255), name);
+    x += tw + 30;
+  }
+}
+
+void Studio::panZoom(View2D& v, bool hovered, bool allow_wheel_zoom) {
+  ImGuiIO& io = ImGui::GetIO();
+  if (hovered && (ImGui::IsMouseDragging(ImGuiMouseButton_Right, 0) || ImGui::IsMouseDragging(ImGuiMouseButton_Middle, 0))) {
+    v.centre.x -= io.MouseDelta.x / v.scale;
+    v.centre.y += io.MouseDelta.y / v.scale;
+  }
+  if (hovered && allow_wheel_zoom && io.MouseWheel != 0) {
+    Vec2 before = v.toWorld(io.MousePos);
+    v.scale *= std::pow(1.15, io.MouseWheel);
+    v.scale = std::clamp(v.scale, 50.0, 1e5);
+    Vec2 after = v.toWorld(io.MousePos);
+    v.centre += before - after;  // keep the point under the cursor still
+  }
+}
+
+std::optional<Cell> Studio::currentCell() const {
+  auto cs = engine_.cspace();
+  if (!cs || scene_.tasks.empty()) return std::nullopt;
+  auto snap = engine_.snapshot();
+  if (snap->has_run && snap->context >= 0 && cs->grid->spec.inRange(snap->cell)) return snap->cell;
+  return cs->grid->spec.cellOf(scene_.tasks[size_t(task_)].start);
+}
+
+std::shared_ptr<const PlannedPath> Studio::shownPath() const {
+  auto p = engine_.path();
+  // a path of a scene the engine refused belongs to the old scene: not drawn over the edited one
+  return p && p->found && engine_.status().error.empty() ? p : nullptr;
+}
+
+std::optional<Pose2> Studio::currentPose() const {
+  auto snap = engine_.snapshot();
+  if (!snap->has_run) return std::nullopt;
+  if (snap->true_pose) return *snap->true_pose;
+  return snap->sensed;
+}
+
+int Studio::shownSlice() const {
+  const int nt = std::max(1, scene_.grid.nt);
+  return int(std::lround(settings_.theta_deg / 360.0 * nt)) % nt;
+}
+
+// ---------------------------------------------------------------- [SECTION] table view
+
+void Studio::applyDragPose(Vec2 target) {
+  if (settings_.snap) target = {snapTo(target.x, kSnap), snapTo(target.y, kSnap)};
+  if (drag_obstacle_ >= 0 && drag_obstacle_ < int(scene_.obstacles.size())) {
+    Vec2 c = areaCentroid(scene_.obstacles[size_t(drag_obstacle_)].polygon);
+    translateObstacle(scene_, drag_obstacle_, target - c);
+  } else if (drag_task_ >= 0 && drag_task_ < int(scene_.tasks.size())) {
+    Pose2& p = drag_goal_ ? scene_.tasks[size_t(drag_task_)].goal : scene_.tasks[size_t(drag_task_)].start;
+    p.x = target.x;
+    p.y = target.y;
+  }
+}
+
+void Studio::applyDragRotation(double dtheta) {
+  if (drag_obstacle_ >= 0 && drag_obstacle_ < int(scene_.obstacles.size())) {
+    rotateObstacle(scene_, drag_obstacle_, dtheta);
+  } else if (drag_task_ >= 0 && drag_task_ < int(scene_.tasks.size())) {
+    Pose2& p = drag_goal_ ? scene_.tasks[size_t(drag_task_)].goal : scene_.tasks[size_t(drag_task_)].start;
+    p.theta = wrapTwoPi(p.theta + dtheta);
+  }
+}
+
+void Studio::tableInput(const SceneDrawing& d, bool hovered) {
+  ImGuiIO& io = ImGui::GetIO();
+  View2D& v = table_view_;
+  const Vec2 m = v.toWorld(io.MousePos);
+  const int sel = [&] {
+    for (size_t i = 0; i < d.shapes.size(); ++i)
+      if (d.shapes[i].id == selected_ && d.shapes[i].role == Role::SelectedObject) return int(i);
+    return -1;
+  }();
+  // the selection's reference point and the rotate handle above it
+  Vec2 ref{};
+  ImVec2 handle{};
+  if (sel >= 0) {
+    const DrawShape& s = d.shapes[size_t(sel)];
+    ref = s.task >= 0 ? Vec2{s.pose.x, s.pose.y} : areaCentroid(s.polygon);
+    Box2 b = bounds(s.polygon);
+    ImVec2 r = v.toScreen(ref);
+    handle = {r.x, v.toScreen({ref.x, b.ymax}).y - 22};
+  }
+  auto beginEdit = [&](const DrawShape& s) {
+    history_.push(scene_);
+    dirty_ = true;
+    drag_obstacle_ = s.obstacle;
+    drag_task_ = s.task;
+    drag_goal_ = s.role == Role::GoalGhost;
+  };
+
+  // wheel: turn the hovered selection, else zoom
+  bool wheel_turns = false;
+  if (hovered && io.MouseWheel != 0 && sel >= 0 && pointInPolygon(d.shapes[size_t(sel)].polygon, m)) {
+    wheel_turns = true;
+    beginEdit(d.shapes[size_t(sel)]);
+    applyDragRotation(degToRad((io.KeyShift ? 1.0 : 5.0) * io.MouseWheel));
+    engine_.setScene(scene_, task_);
+  }
+  panZoom(v, hovered, !wheel_turns);
+
+  if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
+    if (tool_ == Tool::Place && !place_shape_.empty()) {
+      Vec2 at = settings_.snap ? Vec2{snapTo(m.x, kSnap), snapTo(m.y, kSnap)} : m;
+      placeShape(place_shape_, {at.x, at.y, 0});
+      if (!io.KeyShift) tool_ = Tool::Select;  // shift-click places several
+    } else if (tool_ == Tool::Wall) {
+      wall_from_ = settings_.snap ? Vec2{snapTo(m.x, kSnap), snapTo(m.y, kSnap)} : m;
+      drag_ = Drag::Wall;
+    } else if (sel >= 0 && std::hypot(io.MousePos.x - handle.x, io.MousePos.y - handle.y) < 8) {
+      beginEdit(d.shapes[size_t(sel)]);
+      drag_ = Drag::Rotate;
+      drag_angle_ = std::atan2(m.y - ref.y, m.x - ref.x);
+      drag_last_ = ref;
+    } else {
+      int k = pickShape(d, m);
+      if (k >= 0) {
+        const DrawShape& s = d.shapes[size_t(k)];
+        selected_ = s.id;
+        beginEdit(s);
+        Vec2 r = s.task >= 0 ? Vec2{s.pose.x, s.pose.y} : areaCentroid(s.polygon);
+        drag_offset_ = r - m;
+        drag_ = Drag::Move;
+        drag_last_ = m;
+        status_ = (s.role == Role::GoalGhost ? "goal of " : "") + s.id;
+      } else {
+        selected_.clear();
+      }
+    }
+  }
+  if (drag_ != Drag::None && ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+    if (drag_ == Drag::Move && (m.x != drag_last_.x || m.y != drag_last_.y)) {
+      applyDragPose(m + drag_offset_);
+      drag_last_ = m;
+      engine_.setScene(scene_, task_);
+    } else if (drag_ == Drag::Rotate) {
+      double a = std::atan2(m.y - drag_last_.y, m.x - drag_last_.x);
+      // the handle sits above the reference point: its angle is measured from +y
+      if (a != drag_angle_) {
+        applyDragRotation(a - drag_angle_);
+        drag_angle_ = a;
+        engine_.setScene(scene_, task_);
+      }
+    }
+  }
+  if (drag_ != Drag::None && ImGui::IsMouseReleased(ImGuiMouseButton_Left)) {
+    if (drag_ == Drag::Wall) {
+      Vec2 to = settings_.snap ? Vec2{snapTo(m.x, kSnap), snapTo(m.y, kSnap)} : m;
+      if (norm(to - wall_from_) > 0.005) {
+        std::string id;
+        edit([&](Scene& s) { id = addWall(s, wall_from_, to, 0.0254); });
+        selected_ = id;
+        status_ = "added " + id;
+      }
+      tool_ = Tool::Select;
+    }
+    drag_ = Drag::None;
+    drag_obstacle_ = drag_task_ = -1;
+  }
+}
+
+void Studio::tableView() {
+  if (!ImGui::Begin("Table", nullptr, viewFlags(settings_.layout))) {
+    ImGui::End();
+    return;
+  }
+  table_frame_ = frame_no_;
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  View2D& v = table_view_;
+  v.origin = ImGui::GetCursorScreenPos();
+  v.size = ImGui::GetContentRegionAvail();
+  v.size.x = std::max(v.size.x, 50.0f);
+  v.size.y = std::max(v.size.y - legendHeight(), 50.0f);
+  ImGui::InvisibleButton("table-canvas", v.size,
+                         ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight | ImGuiButtonFlags_MouseButtonMiddle);
+  const bool hovered = ImGui::IsItemHovered();
+  if (v.scale == 0) v.fit(scene_.workspace);
+
+  SceneViewOptions opt;
+  opt.task = task_;
+  opt.selected = selected_;
+  opt.grid_spacing = settings_.show_grid ? 0.0254 : 0;
+  opt.current = currentPose();
+  SceneDrawing d = drawScene(scene_, opt);
+  tableInput(d, hovered);
+  if (drag_ != Drag::None) {  // the drag changed the scene: draw what it is now
+    opt.selected = selected_;
+    d = drawScene(scene_, opt);
+  }
+
+  dl->PushClipRect(v.origin, {v.origin.x + v.size.x, v.origin.y + v.size.y}, true);
+  canvasBackground(dl, v.origin, v.size);
+  rectWorld(dl, v, d.workspace, col(Role::Table), true);
+  for (size_t i = 0; i < d.grid.size(); ++i) {
+    const DrawLine& l = d.grid[i];
+    // every sixth inch a little stronger, for reading distances
+    const double off = (l.a.x == l.b.x) ? l.a.x - d.workspace.xmin : l.a.y - d.workspace.ymin;
+    const bool major = std::fmod(off / 0.0254 + 0.5, 6.0) < 1.0;
+    dl->AddLine(v.toScreen(l.a), v.toScreen(l.b), col(Role::InchGrid, major ? 1.0f : 0.55f), major ? 1.5f : 1.0f);
+  }
+  rectWorld(dl, v, d.workspace, col(Role::Workspace), false, 2.0f);
+
+  for (const DrawShape& s : d.shapes) {
+    const bool ghost = s.role == Role::StartGhost || s.role == Role::GoalGhost;
+    fillTriangles(dl, v, s.triangles, col(s.role));
+    outlinePolygon(dl, v, s.polygon, ghost ? col(s.role, 1.0f / std::max(0.01f, roleColour(s.role).a)) : darker(s.role),
+                   ghost ? 2.0f : 1.5f);
+    if (s.task >= 0) headingMark(dl, v, s.pose, ghost ? col(s.role, 2.0f) : darker(s.role, 0.45f), 0.02);
+    // labels where they fit
+    Box2 b = bounds(s.polygon);
+    const char* label = s.role == Role::GoalGhost ? "goal" : s.role == Role::StartGhost ? "start" : s.id.c_str();
+    ImVec2 ts = ImGui::CalcTextSize(label);
+    if ((b.xmax - b.xmin) * v.scale > ts.x + 4 || s.task >= 0) {
+      Vec2 c = areaCentroid(s.polygon);
+      ImVec2 p = v.toScreen(c);
+      if (s.task >= 0) p = v.toScreen({c.x, b.ymin});
+      dl->AddText({p.x - ts.x / 2, s.task >= 0 ? p.y + 2 : p.y - ts.y / 2},
+                  s.role == Role::Obstacle ? IM_COL32(255, 255, 255, 230) : IM_COL32(40, 40, 40, 255), label);
+    }
+  }
+
+  // the nominal path (not when the engine refused the edited scene: it belongs to the old one)
+  if (auto p = shownPath()) {
+    std::vector<ImVec2> pts;
+    for (const Pose2& w : p->waypoints) pts.push_back(v.toScreen({w.x, w.y}));
+    dl->AddPolyline(pts.data(), int(pts.size()), col(Role::Path), 0, 2.5f);
+    for (const ImVec2& q : pts) dl->AddCircleFilled(q, 3.5f, col(Role::Waypoint));
+  }
+
+  drawRunOverlay(dl, v);
+
+  // editor overlays: rotate handle, place preview, wall preview
+  for (const DrawShape& s : d.shapes)
+    if (s.role == Role::SelectedObject) {
+      Vec2 ref = s.task >= 0 ? Vec2{s.pose.x, s.pose.y} : areaCentroid(s.polygon);
+      ImVec2 r = v.toScreen(ref);
+      ImVec2 h{r.x, v.toScreen({ref.x, bounds(s.polygon).ymax}).y - 22};
+      dl->AddLine(r, h, col(Role::SelectedObject), 1.5f);
+      dl->AddCircleFilled(h, 6, col(Role::SelectedObject));
+      dl->AddCircle(h, 6, IM_COL32(60, 40, 0, 255), 0, 1.5f);
+    }
+  const Vec2 m = v.toWorld(ImGui::GetIO().MousePos);
+  if (tool_ == Tool::Place && !place_shape_.empty() && hovered) {
+    if (place_preview_id_ != place_shape_) {
+      try {
+        place_preview_ = loadShape(place_shape_);
+      } catch (...) {
+        place_preview_ = {};
+      }
+      place_preview_id_ = place_shape_;
+    }
+    Vec2 at = settings_.snap ? Vec2{snapTo(m.x, kSnap), snapTo(m.y, kSnap)} : m;
+    Polygon p = transformed(place_preview_, {at.x, at.y, 0});
+    fillTriangles(dl, v, triangulate(p), col(Role::Obstacle, 0.4f));
+    outlinePolygon(dl, v, p, col(Role::Obstacle), 1.5f);
+  }
+  if (drag_ == Drag::Wall) {
+    Polygon w{wallRectangle(wall_from_, m, 0.0254), {}};
+    fillTriangles(dl, v, triangulate(w), col(Role::Obstacle, 0.5f));
+  }
+
+  // scale bar and legend
+  {
+    const ImVec2 o{v.origin.x + 12, v.origin.y + v.size.y - 16};
+    const float inch = float(0.0254 * v.scale);
+    dl->AddLine(o, {o.x + 3 * inch, o.y}, IM_COL32(240, 240, 240, 255), 3.0f);
+    dl->AddText({o.x, o.y - 18}, IM_COL32(240, 240, 240, 255), "3 in");
+  }
+  dl->PopClipRect();
+  drawLegend(dl, {v.origin.x, v.origin.y + v.size.y}, v.size.x,
+             {Role::Obstacle, Role::Object, Role::SelectedObject, Role::StartGhost, Role::GoalGhost, Role::Path});
+  dl->PushClipRect(v.origin, {v.origin.x + v.size.x, v.origin.y + v.size.y}, true);
+  char info[160];
+  std::snprintf(info, sizeof info, "%s  %.0f × %.0f mm%s", scene_.name.c_str(),
+                (scene_.workspace.xmax - scene_.workspace.xmin) * 1000, (scene_.workspace.ymax - scene_.workspace.ymin) * 1000,
+                tool_ == Tool::Place ? "   [place: click the table]" : tool_ == Tool::Wall ? "   [wall: drag on the table]" : "");
+  overlayText(dl, {v.origin.x + v.size.x - ImGui::CalcTextSize(info).x - 12, v.origin.y + 8}, info);
+  if (hovered && m.x >= scene_.workspace.xmin && m.x <= scene_.workspace.xmax && m.y >= scene_.workspace.ymin &&
+      m.y <= scene_.workspace.ymax) {
+    char pos[64];
+    std::snprintf(pos, sizeof pos, "%.1f, %.1f mm", m.x * 1000, m.y * 1000);
+    overlayText(dl, {v.origin.x + v.size.x - ImGui::CalcTextSize(pos).x - 12, v.origin.y + v.size.y - 24}, pos);
+  }
+  dl->PopClipRect();
+  ImGui::End();
+}
+
+// ---------------------------------------------------------------- [SECTION] slice view
+
+void Studio::sliceView() {
+  if (!ImGui::Begin("C-space slice", nullptr, viewFlags(settings_.layout))) {
+    ImGui::End();
+    return;
+  }
+  slice_frame_ = frame_no_;
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  View2D& v = slice_view_;
+  v.origin = ImGui::GetCursorScreenPos();
+  v.size = ImGui::GetContentRegionAvail();
+  v.size.x = std::max(v.size.x, 50.0f);
+  v.size.y = std::max(v.size.y - legendHeight(), 50.0f);
+  ImGui::InvisibleButton("slice-canvas", v.size, ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
+                                                     ImGuiButtonFlags_MouseButtonMiddle);
+  const bool hovered = ImGui::IsItemHovered();
+  if (v.scale == 0) v.fit(scene_.workspace);
+  panZoom(v, hovered, true);
+  // left drag scrubs θ: up/down moves through the slices
+  if (hovered && ImGui::IsMouseDragging(ImGuiMouseButton_Left, 2)) setTheta(settings_.theta_deg - ImGui::GetIO().MouseDelta.y);
+
+  dl->PushClipRect(v.origin, {v.origin.x + v.size.x, v.origin.y + v.size.y}, true);
+  canvasBackground(dl, v.origin, v.size);
+  auto cs = engine_.cspace();
+  const int k = shownSlice();
+  if (cs) {
+    if (slice_version_ != engine_.cspaceVersion() || slice_k_ != k) {
+      slice_ = drawSlice(*cs->grid, k, engine_.objectLocal(), engine_.obstacles());
+      std::vector<uint8_t> rgba = sliceRgba(slice_);
+      slice_tex_.upload(slice_.nx, slice_.ny, rgba.data());
+      slice_version_ = engine_.cspaceVersion();
+      slice_k_ = k;
+    }
+    const Box2& w = slice_.workspace;
+    dl->AddImage((ImTextureID)(intptr_t)slice_tex_.id, v.toScreen({w.xmin, w.ymax}), v.toScreen({w.xmax, w.ymin}),
+                 {0, 1}, {1, 0});
+    // the obstacles themselves, thin, so the grown C-obstacles can be read against them
+    for (const Obstacle& o : scene_.obstacles) outlinePolygon(dl, v, o.polygon, IM_COL32(30, 30, 30, 150), 1.0f);
+    if (settings_.show_boundary) {
+      // beyond the table edge everything is occupied anyway: clip the boundary to the workspace
+      dl->PushClipRect(v.toScreen({w.xmin, w.ymax}), v.toScreen({w.xmax, w.ymin}), true);
+      for (const Segment& s : slice_.boundary)
+        dl->AddLine(v.toScreen(s.a), v.toScreen(s.b), col(Role::CObstacleBoundary), 1.5f);
+      dl->PopClipRect();
+    }
+    // path cells of this slice, then the path's trace
+    if (auto p = shownPath()) {
+      std::vector<ImVec2> pts;
+      for (const Pose2& wp : p->waypoints) pts.push_back(v.toScreen({wp.x, wp.y}));
+      dl->AddPolyline(pts.data(), int(pts.size()), col(Role::Path, 0.5f), 0, 1.5f);
+      const GridSpec& g = cs->grid->spec;
+      for (const Cell& c : p->cells)
+        if (c.k == k) {
+          Box2 b{g.workspace.xmin + c.i * g.dx(), g.workspace.ymin + c.j * g.dy(), 0, 0};
+          b.xmax = b.xmin + g.dx();
+          b.ymax = b.ymin + g.dy();
+          rectWorld(dl, v, b, col(Role::Path), true);
+        }
+    }
+    // the current cell and its in-slice neighbours
+    if (auto c = currentCell()) {
+      ContextHighlight h = contextHighlight(*cs->grid, *c);
+      const bool here = c->k == k;
+      for (int d = 0; d < 4; ++d)
+        rectWorld(dl, v, h.neighbours[size_t(d)].rect, col(h.neighbours[size_t(d)].role, here ? 1.0f : 0.35f), false, 2.0f);
+      rectWorld(dl, v, h.current.rect, col(Role::CurrentCell, here ? 1.0f : 0.35f), true);
+      rectWorld(dl, v, h.current.rect, IM_COL32(0, 0, 0, 255), false, 1.0f);
+      // a ring so the few-pixel cell is easy to find
+      ImVec2 cc = v.toScreen({(h.current.rect.xmin + h.current.rect.xmax) / 2, (h.current.rect.ymin + h.current.rect.ymax) / 2});
+      dl->AddCircle(cc, 14, col(Role::CurrentCell, here ? 1.0f : 0.4f), 0, 2.0f);
+    }
+    char info[160];
+    size_t occ = 0;
+    for (uint8_t b : slice_.occupied) occ += b;
+    std::snprintf(info, sizeof info, "θ = %.1f°   slice %d / %d   %zu of %zu cells occupied", radToDeg(slice_.theta), k,
+                  cs->grid->spec.nt, occ, slice_.occupied.size());
+    overlayText(dl, {v.origin.x + v.size.x - ImGui::CalcTextSize(info).x - 12, v.origin.y + 8}, info);
+    if (hovered) {
+      Vec2 m = v.toWorld(ImGui::GetIO().MousePos);
+      if (auto c = cs->grid->spec.cellOf({m.x, m.y, slice_.theta})) {
+        char tip[96];
+        std::snprintf(tip, sizeof tip, "cell (%d, %d, %d) %s", c->i, c->j, c->k,
+                      cs->grid->occupied(*c) ? "occupied" : "free");
+        overlayText(dl, {v.origin.x + v.size.x - ImGui::CalcTextSize(tip).x - 12, v.origin.y + v.size.y - 24}, tip);
+      }
+    }
+  } else {
+    CSpaceStatus st = engine_.status();
+    char msg[128];
+    if (st.building) std::snprintf(msg, sizeof msg, "building the C-space: %s %.0f%%", st.phase.c_str(), st.progress * 100);
+    else std::snprintf(msg, sizeof msg, "no C-space%s%s", st.error.empty() ? "" : ": ", st.error.c_str());
+    ImVec2 ts = ImGui::CalcTextSize(msg);
+    overlayText(dl, {v.origin.x + (v.size.x - ts.x) / 2, v.origin.y + v.size.y / 2}, msg);
+  }
+  dl->PopClipRect();
+  drawLegend(dl, {v.origin.x, v.origin.y + v.size.y}, v.size.x,
+             {Role::FreeCell, Role::OccupiedCell, Role::CObstacleBoundary, Role::CurrentCell, Role::NeighbourFree,
+              Role::NeighbourOccupied, Role::Path});
+  ImGui::End();
+}
+
+// ---------------------------------------------------------------- [SECTION] facet view
+
+void Studio::facetView() {
+  if (!ImGui::Begin("C-space facets (3-D)", nullptr, viewFlags(settings_.layout))) {
+    ImGui::End();
+    return;
+  }
+  ImVec2 size = ImGui::GetContentRegionAvail();
+  size.x = std::max(size.x, 50.0f);
+  size.y = std::max(size.y - legendHeight(), 50.0f);
+  const ImVec2 origin = ImGui::GetCursorScreenPos();
+  facet_frame_ = frame_no_;
+  facet_origin_ = origin;
+  facet_size_ = size;
+  auto cs = engine_.cspace();
+  const Box2 ws = scene_.workspace;
+  if (facet_version_ != engine_.cspaceVersion()) {
+    facets_.setMesh(cs && cs->mesh ? drawFacets(*cs->mesh, ws) : FacetDrawing{});
+    facet_version_ = engine_.cspaceVersion();
+  }
+  settings_.camera.yaw += spin_;
+  FacetScene fs;
+  fs.camera = settings_.camera;
+  const int nt = std::max(1, scene_.grid.nt);
+  fs.slice_w = float(shownSlice()) / float(nt);
+  fs.show_plane = settings_.show_plane;
+  fs.cutaway = settings_.cutaway;
+  if (!scene_.tasks.empty()) {
+    fs.has_marker = true;
+    fs.marker = cubePoint(currentPose().value_or(scene_.tasks[size_t(task_)].start), ws);
+  }
+  if (auto p = shownPath(); p && cs) {
+    const GridSpec& g = cs->grid->spec;
+    for (const Cell& c : p->cells) fs.path.push_back(cubePoint(g.cellCentre(c), ws));
+    // a θ wrap would draw a line through the cube: break it into its own piece by skipping
+    for (size_t i = 1; i < fs.path.size(); ++i)
+      if (std::abs(fs.path[i][2] - fs.path[i - 1][2]) > 0.5f) fs.path[i][2] = fs.path[i - 1][2];
+  }
+  if (auto c = currentCell(); c && cs) {
+    ContextHighlight h = contextHighlight(*cs->grid, *c);
+    auto box = [&](const CellBox& m, bool filled) {
+      const float w0 = float(m.theta / kTwoPi) - 0.5f / nt;
+      Box3 b{{float((m.rect.xmin - ws.xmin) / (ws.xmax - ws.xmin)), float((m.rect.ymin - ws.ymin) / (ws.ymax - ws.ymin)), w0},
+             {float((m.rect.xmax - ws.xmin) / (ws.xmax - ws.xmin)), float((m.rect.ymax - ws.ymin) / (ws.ymax - ws.ymin)),
+              w0 + 1.0f / nt},
+             m.role, filled};
+      fs.boxes.push_back(b);
+    };
+    box(h.current, true);
+    for (const CellBox& m : h.neighbours) box(m, false);
+  }
+  GLuint tex = facets_.render(int(size.x), int(size.y), fs);
+  ImGui::Image((ImTextureID)(intptr_t)tex, size, {0, 1}, {1, 0});
+  const bool hovered = ImGui::IsItemHovered();
+  ImGuiIO& io = ImGui::GetIO();
+  if (hovered && ImGui::IsMouseDragging(ImGuiMouseButton_Left, 0)) {
+    settings_.camera.yaw -= io.MouseDelta.x * 0.01f;
+    settings_.camera.pitch = std::clamp(settings_.camera.pitch + io.MouseDelta.y * 0.01f, -1.5f, 1.5f);
+  }
+  if (hovered && io.MouseWheel != 0)
+    settings_.camera.distance = std::clamp(settings_.camera.distance * std::pow(0.9f, io.MouseWheel), 0.8f, 8.0f);
+
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  dl->PushClipRect(origin, {origin.x + size.x, origin.y + size.y}, true);
+  auto label = [&](P3 p, const char* text) {
+    float x, y;
+    if (facets_.project(p, x, y)) dl->AddText({origin.x + x, origin.y + y}, IM_COL32(230, 230, 230, 255), text);
+  };
+  label({1.05f, -0.02f, 0}, "x");
+  label({-0.02f, 1.05f, 0}, "y");
+  label({-0.02f, -0.02f, 1.04f}, "θ = 360°");
+  label({-0.06f, -0.06f, 0}, "0");
+  char info[128];
+  if (cs)
+    std::snprintf(info, sizeof info, "%zu facets, %zu triangles   θ plane %.1f°", cs->facet_count, facets_.triangleCount(),
+                  360.0 * shownSlice() / nt);
+  else
+    std::snprintf(info, sizeof info, "building the C-space: %.0f%%", engine_.status().progress * 100);
+  overlayText(dl, {origin.x + size.x - ImGui::CalcTextSize(info).x - 12, origin.y + 8}, info);
+  overlayText(dl, {origin.x + 8, origin.y + size.y - 24}, "drag: orbit   wheel: zoom");
+  dl->PopClipRect();
+  drawLegend(dl, {origin.x, origin.y + size.y}, size.x,
+             {Role::Facet, Role::SlicePlane, Role::TruePose, Role::CurrentCell, Role::NeighbourFree,
+              Role::NeighbourOccupied, Role::Path});
+  ImGui::End();
+}
+
+// ---------------------------------------------------------------- [SECTION] context panel
+
+void Studio::drawContextPanel() {
+  auto cs = engine_.cspace();
+  auto c = currentCell();
+  if (!cs || !c) {
+    ImGui::TextDisabled(cs ? "the start pose is off the grid" : "waiting for the C-space");
+    return;
+  }
+  ContextHighlight h = contextHighlight(*cs->grid, *c);
+  ImGui::Text("cell (%d, %d, %d) %s", c->i, c->j, c->k, h.current.occupied ? "occupied" : "free");
+  ImGui::Text("context %s  index %d", h.bit_string.c_str(), int(h.bits));
+  ImGui::TextDisabled("bits +x −x +y −y +θ −θ");
+  // the neighbourhood as a cross (x right, y up) with ±θ beside it
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const float s = 22, gap = 3;
+  const ImVec2 o = ImGui::GetCursorScreenPos();
+  auto square = [&](float gx, float gy, Role r, const char* text) {
+    ImVec2 a{o.x + gx * (s + gap), o.y + gy * (s + gap)};
+    dl->AddRectFilled(a, {a.x + s, a.y + s}, col(r));
+    dl->AddRect(a, {a.x + s, a.y + s}, IM_COL32(0, 0, 0, 200));
+    ImVec2 ts = ImGui::CalcTextSize(text);
+    dl->AddText({a.x + (s - ts.x) / 2, a.y + (s - ts.y) / 2}, IM_COL32(0, 0, 0, 255), text);
+  };
+  square(1, 1, Role::CurrentCell, "");
+  square(2, 1, h.neighbours[0].role, "+x");
+  square(0, 1, h.neighbours[1].role, "-x");
+  square(1, 0, h.neighbours[2].role, "+y");
+  square(1, 2, h.neighbours[3].role, "-y");
+  square(4, 0.5f, h.neighbours[4].role, "+θ");
+  square(4, 1.5f, h.neighbours[5].role, "-θ");
+  ImGui::Dummy({5 * (s + gap), 3 * (s + gap)});
+  auto snap = engine_.snapshot();
+  if (snap->has_run && snap->context >= 0) {
+    ImGui::Text("controller %d, table of %zu entries", snap->controller, snap->table_size);
+    ImGui::Text("segment %d, target %.3f %.3f %.0f°", snap->segment, snap->target.x, snap->target.y,
+                radToDeg(snap->target.theta));
+    if (snap->push)
+      ImGui::Text("push at %.3f %.3f by %.1f mm", snap->push->start.x, snap->push->start.y, 1000 * norm(snap->push->delta));
+    ImGui::Text("last cycle: %s", snap->outcome.c_str());
+  } else {
+    ImGui::TextDisabled("(the task's start cell; a run shows its own)");
+  }
+}
+
+} // namespace lcnp::ui
+
+namespace lcnp::ui {
+
+// ---------------------------------------------------------------- [SECTION] run overlay and panel
+
+void Studio::drawRunOverlay(ImDrawList* dl, const View2D& v) {
+  auto snap = engine_.snapshot();
+  if (!snap->has_run) return;
+  // trail of true poses
+  if (snap->trail.size() > 1) {
+    std::vector<ImVec2> pts;
+    for (const Pose2& p : snap->trail) pts.push_back(v.toScreen({p.x, p.y}));
+    dl->AddPolyline(pts.data(), int(pts.size()), col(Role::Trail), 0, 2.0f);
+  }
+  // the target waypoint x_{i+1}
+  ImVec2 t = v.toScreen({snap->target.x, snap->target.y});
+  dl->AddCircle(t, 7, col(Role::Target), 0, 2.0f);
+  dl->AddLine({t.x - 10, t.y}, {t.x + 10, t.y}, col(Role::Target), 1.5f);
+  dl->AddLine({t.x, t.y - 10}, {t.x, t.y + 10}, col(Role::Target), 1.5f);
+  // the sensed pose with its error ball
+  if (!snap->trail.empty() || !snap->sensed_trail.empty()) {
+    const Pose2& sp = snap->sensed;
+    dl->AddCircleFilled(v.toScreen({sp.x, sp.y}), float(scene_.errors.position * v.scale), col(Role::SensingBall), 48);
+    dl->AddCircle(v.toScreen({sp.x, sp.y}), float(scene_.errors.position * v.scale), col(Role::SensedPose), 48, 1.0f);
+    if (!snap->object.outer.empty()) outlinePolygon(dl, v, transformed(snap->object, sp), col(Role::SensedPose), 1.5f);
+  }
+  // the chosen push: a dot where the pusher starts, an arrow along its motion
+  if (snap->push) {
+    ImVec2 a = v.toScreen(snap->push->start), b = v.toScreen(snap->push->start + snap->push->delta);
+    dl->AddLine(a, b, col(Role::Push), 2.5f);
+    const float dx = b.x - a.x, dy = b.y - a.y, l = std::max(1.0f, std::hypot(dx, dy));
+    const ImVec2 u{dx / l, dy / l};
+    dl->AddTriangleFilled(b, {b.x - 9 * u.x + 5 * u.y, b.y - 9 * u.y - 5 * u.x},
+                          {b.x - 9 * u.x - 5 * u.y, b.y - 9 * u.y + 5 * u.x}, col(Role::Push));
+    dl->AddCircleFilled(a, 4, col(Role::Push));
+  }
+}
+
+void Studio::runPanel() {
+  auto snap = engine_.snapshot();
+  const bool run = engine_.running();
+  if (ImGui::Button(run ? "Pause" : "Run", {70, 0})) run ? engine_.pause() : engine_.run();
+  ImGui::SameLine();
+  if (ImGui::Button("Step", {60, 0})) engine_.step();
+  ImGui::SameLine();
+  if (ImGui::Button("Reset", {60, 0})) engine_.reset();
+  ImGui::SetNextItemWidth(-110);
+  ImGui::SliderFloat("steps/s", &engine_.speed, 0, 60, engine_.speed <= 0 ? "full speed" : "%.0f");
+  ImGui::Checkbox("slice follows the state", &settings_.follow);
+  ImGui::Text("status: %s%s%s", snap->status.c_str(), snap->message.empty() ? "" : " — ", snap->message.c_str());
+  if (snap->has_run) {
+    const RunMetrics& m = snap->metrics;
+    ImGui::Text("pushes %d, cycles %d, replans %d", m.steps, m.cycles, m.replans);
+    ImGui::Text("deviation max %.1f mm, mean %.1f mm", 1000 * m.max_deviation, 1000 * m.meanDeviation());
+    if (m.finished)
+      ImGui::TextColored(m.success ? ImVec4{0.3f, 0.9f, 0.4f, 1} : ImVec4{1, 0.4f, 0.3f, 1}, "%s: %.1f mm, %.1f° from the goal",
+                         m.success ? "reached" : m.failure.c_str(), 1000 * m.final_position_error,
+                         radToDeg(m.final_theta_error));
+  }
+  if (!snap->controllers_built.empty() && ImGui::TreeNode("controllers", "controllers: %zu", snap->controllers_built.size())) {
+    for (size_t i = 0; i < snap->controllers_built.size(); ++i) {
+      const int c = snap->controllers_built[i];
+      char bits[7];
+      for (int d = 0; d < 6; ++d) bits[d] = (c >> d) & 1 ? '1' : '0';
+      bits[6] = 0;
+      ImGui::Text("%s%2d  %s  %zu entries", c == snap->context ? "> " : "  ", c, bits,
+                  i < snap->controller_sizes.size() ? snap->controller_sizes[i] : 0);
+    }
+    ImGui::TreePop();
+  }
+}
+
+} // namespace lcnp::ui
