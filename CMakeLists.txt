@@ -23,6 +23,8 @@ if(CCACHE_PROGRAM)
 endif()
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# Drop shared libraries nothing uses (OpenCV's CMake config names many): faster process start.
+add_link_options(-Wl,--as-needed)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)

@@ -1,6 +1,7 @@
 // `lcnp cspace` and `lcnp tasks` run as real processes: bad scenes exit 2 with their message, the JSON
 // has its fields, PGM dumps and the slice PNG agree with the grid.
 #include "core/util/files.h"
+#include "tests/cli/cli_run.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -19,44 +20,6 @@ using nlohmann::json;
 namespace fs = std::filesystem;
 
 namespace {
-
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string scratch() {
-  static std::string dir = [] {
-    auto p = fs::temp_directory_path() / ("lcnp-cli-scene-" + std::to_string(::getpid()));
-    fs::create_directories(p);
-    return p.string();
-  }();
-  return dir;
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-Result runLcnp(const std::string& args) {
-  const std::string out = scratch() + "/stdout", err = scratch() + "/stderr";
-  std::string cmd = quote(LCNP_CLI) + " " + args + " >" + quote(out) + " 2>" + quote(err);
-  int status = std::system(cmd.c_str());
-  Result r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
 
 std::string writeScene(const std::string& name, const std::string& text) {
   std::string p = scratch() + "/" + name;
