@@ -81,13 +81,16 @@ double rate(const PushEnvironment& env, const Pose2& pose, const std::vector<Pus
 int main() {
   PushEnvironment env;
   env.object = lShape();
-  PushParams params;  // hull support, μ_c = 0.3, point pusher, 0.5 mm steps
+  PushParams params;  // hull support, μ_c = 0.3, point pusher, the default 0.5 mm steps
   const Pose2 pose{0.2, 0.2, 0.0};
   const std::vector<PushAction> acts = tableActions(env.object, pose, 4, 5, 0.02);
   const double target = 20000.0;
 
   int contacts = 0;
   const double free_rate = rate(env, pose, acts, params, 7, &contacts);
+  PushParams coarse = params;  // 1 mm steps: still within 0.1 mm of the oracle on all but rare stiff cases
+  coarse.step = 0.001;
+  const double coarse_rate = rate(env, pose, acts, coarse, 5, nullptr);
 
   // Against a wall: a wall 1 cm above the L's top, so the 2 cm pushes towards +y end on it.
   PushEnvironment walled = env;
@@ -117,11 +120,14 @@ int main() {
   std::printf("bench_push: L-shape (6 vertices, 1 in x 3 in arms), hull support, point pusher, 2 cm pushes\n");
   std::printf("  free space:      %10.0f pushes/s  (%d of %zu actions touch)   target %.0f  ratio %.2f\n", free_rate,
               contacts, acts.size(), target, free_rate / target);
+  std::printf("  free space, 1 mm steps: %10.0f pushes/s                       target %.0f  ratio %.2f\n", coarse_rate,
+              target, coarse_rate / target);
   std::printf("  against a wall:  %10.0f pushes/s  (%zu actions towards the wall)  target %.0f  ratio %.2f\n", wall_rate,
               up.size(), target, wall_rate / target);
   std::printf("  forward table of %zu actions: %.2f ms  (target 10 ms, ratio %.2f)\n", acts.size(), table, 10.0 / table);
   std::printf("{\"bench\": \"push\", \"unit\": \"pushes/s\", \"ours\": %.0f, \"peer\": %.0f, \"ratio\": %.3f, "
-              "\"wall_pushes_per_s\": %.0f, \"table_ms\": %.3f, \"table_peer_ms\": 10.0}\n",
-              free_rate, target, free_rate / target, wall_rate, table);
+              "\"step_m\": %g, \"pushes_per_s_1mm_step\": %.0f, \"wall_pushes_per_s\": %.0f, \"table_ms\": %.3f, "
+              "\"table_peer_ms\": 10.0}\n",
+              free_rate, target, free_rate / target, params.step, coarse_rate, wall_rate, table);
   return 0;
 }

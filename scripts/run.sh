@@ -1,16 +1,13 @@
 #!/usr/bin/env bash
-# Sets up (Debian packages + build) and runs the main job on the default task.
+# Sets up (Debian packages + build) and runs the main job: LCNP Studio on the default task.
+# With no display it serves the web client instead and prints its URL.
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 build_dir="$here/build"
 bash "$here/scripts/setup.sh" "$build_dir"
 scene="$here/assets/environments/peg-in-hole.json"
 if [ -x "$build_dir/ui/lcnp-studio" ] && [ -n "${DISPLAY:-}" ]; then
-  exec "$build_dir/ui/lcnp-studio" "$scene"
+  exec "$build_dir/ui/lcnp-studio" "$scene" "$@"
 fi
-if [ -x "$build_dir/ui/lcnp-studio" ]; then
-  echo "[run] no display: serving the web client instead"
-  exec "$build_dir/app/lcnp" serve --scene "$scene"
-fi
-echo "[run] the studio is not built yet; showing what the engine builds for the default scene"
-"$build_dir/app/lcnp" cspace "$scene"
+echo "[run] no display (DISPLAY is not set): serving the web client instead"
+exec "$build_dir/app/lcnp" serve --scene "$scene" "$@"

@@ -40,7 +40,7 @@ lcnp_test_suite(car     LIBS lcnp_car)
 # CLI tests run the real executable.
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 if(cli_srcs)
-  lcnp_test_suite(cli LIBS lcnp_util nlohmann_json::nlohmann_json)
+  lcnp_test_suite(cli LIBS lcnp_util nlohmann_json::nlohmann_json ${OpenCV_LIBS})
   add_dependencies(test_cli lcnp)
   target_compile_definitions(test_cli PRIVATE LCNP_CLI="$<TARGET_FILE:lcnp>")
 endif()
@@ -73,4 +73,10 @@ if(TARGET lcnp-studio)
     add_test(NAME ui.${group} COMMAND test_ui --gtest_filter=${group}.*)
     set_tests_properties(ui.${group} PROPERTIES ENVIRONMENT "${LCNP_TEST_ENV}" TIMEOUT 180)
   endforeach()
+endif()
+
+# Web server API tests over real HTTP/WebSocket on 127.0.0.1 (only when the web server is built).
+if(TARGET lcnp_web)
+  lcnp_test_suite(web LIBS lcnp_web)
+  add_dependencies(test_web lcnp)  # tests/web/test_serve_cli.cpp runs `lcnp serve`
 endif()

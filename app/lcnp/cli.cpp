@@ -1,6 +1,8 @@
 #include "app/lcnp/cli.h"
 #include "core/util/error.h"
 
+#include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
@@ -91,6 +93,38 @@ Args parse(const Command& cmd, int argc, char** argv, int first) {
     }
   }
   return a;
+}
+
+const std::string& sceneArgument(const Args& a) {
+  if (a.positional.size() != 1)
+    throw InputError("", "", "expects one SCENE (a path or a library name such as peg-in-hole), got " +
+                                 std::to_string(a.positional.size()) + " arguments");
+  return a.positional[0];
+}
+
+std::array<int, 3> parseGridFlag(const std::string& s) {
+  constexpr int kMaxGridXY = 4096, kMaxGridT = 3600;
+  constexpr double kMaxCells = 64.0 * 1024 * 1024;
+  const std::string bad = "--grid expects NXxNYxNT with positive whole numbers (e.g. 128x128x60), got '" + s + "'";
+  std::array<int, 3> v{};
+  size_t pos = 0;
+  for (int n = 0; n < 3; ++n) {
+    size_t end = pos;
+    while (end < s.size() && std::isdigit((unsigned char)s[end])) ++end;
+    if (end == pos || end - pos > 6) throw InputError("", "", bad);
+    v[n] = std::stoi(s.substr(pos, end - pos));
+    if (v[n] <= 0) throw InputError("", "", bad);
+    pos = end;
+    if (n < 2) {
+      if (pos >= s.size() || (s[pos] != 'x' && s[pos] != 'X')) throw InputError("", "", bad);
+      ++pos;
+    }
+  }
+  if (pos != s.size()) throw InputError("", "", bad);
+  if (v[0] > kMaxGridXY || v[1] > kMaxGridXY || v[2] > kMaxGridT || double(v[0]) * v[1] * v[2] > kMaxCells)
+    throw InputError("", "", "--grid " + s + " is too large (at most " + std::to_string(kMaxGridXY) + " per side, " +
+                                 std::to_string(kMaxGridT) + " slices, 64 Mi cells)");
+  return v;
 }
 
 void printJson(const nlohmann::json& j) { std::cout << j.dump(2) << std::endl; }

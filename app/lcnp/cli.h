@@ -1,6 +1,7 @@
 #pragma once
 // The `lcnp` command line: subcommands register themselves (one file each, cmd_<name>.cpp), so the
 // dispatcher, --help and the tests all read one list.
+#include <array>
 #include <functional>
 #include <map>
 #include <optional>
@@ -47,6 +48,12 @@ const std::map<std::string, Command>& commands();
 /// Parses argv[first..] against a command's flags. Throws InputError on an unknown flag or a
 /// missing value.
 Args parse(const Command& cmd, int argc, char** argv, int first);
+
+/// The single SCENE positional (a path or a library name); InputError otherwise.
+const std::string& sceneArgument(const Args& a);
+
+/// "128x128x60" → {nx, ny, nt}; InputError naming --grid when malformed or too large.
+std::array<int, 3> parseGridFlag(const std::string& s);
 
 /// Prints one JSON object (with --json) on stdout, pretty with two-space indent.
 void printJson(const nlohmann::json& j);

@@ -14,32 +14,7 @@ using nlohmann::json;
 
 namespace {
 
-constexpr int kMaxGridXY = 4096, kMaxGridT = 3600;
-constexpr double kMaxCells = 64.0 * 1024 * 1024;
 
-// "128x128x60" → sizes; InputError naming the flag otherwise.
-GridSize parseGridFlag(const std::string& s) {
-  const std::string bad = "--grid expects NXxNYxNT with positive whole numbers (e.g. 128x128x60), got '" + s + "'";
-  int v[3];
-  size_t pos = 0;
-  for (int n = 0; n < 3; ++n) {
-    size_t end = pos;
-    while (end < s.size() && std::isdigit((unsigned char)s[end])) ++end;
-    if (end == pos || end - pos > 6) throw InputError("", "", bad);
-    v[n] = std::stoi(s.substr(pos, end - pos));
-    if (v[n] <= 0) throw InputError("", "", bad);
-    pos = end;
-    if (n < 2) {
-      if (pos >= s.size() || (s[pos] != 'x' && s[pos] != 'X')) throw InputError("", "", bad);
-      ++pos;
-    }
-  }
-  if (pos != s.size()) throw InputError("", "", bad);
-  if (v[0] > kMaxGridXY || v[1] > kMaxGridXY || v[2] > kMaxGridT || double(v[0]) * v[1] * v[2] > kMaxCells)
-    throw InputError("", "", "--grid " + s + " is too large (at most " + std::to_string(kMaxGridXY) + " per side, " +
-                                 std::to_string(kMaxGridT) + " slices, 64 Mi cells)");
-  return {v[0], v[1], v[2]};
-}
 
 json loopJson(const Loop& l) {
   json a = json::array();
@@ -54,10 +29,7 @@ json polyJson(const Polygon& p) {
 json bgrToRgb(cv::Vec3b c) { return {c[2], c[1], c[0]}; }
 
 int run(const cli::Args& a) {
-  if (a.positional.size() != 1)
-    throw InputError("", "", "expects one SCENE (a path or a library name such as peg-in-hole), got " +
-                                 std::to_string(a.positional.size()) + " arguments");
-  const std::string path = resolveScenePath(a.positional[0]);
+  const std::string path = resolveScenePath(cli::sceneArgument(a));
   Scene scene = loadScene(path);
   for (const std::string& w : scene.warnings) std::cerr << "warning: " << w << "\n";
 
@@ -77,7 +49,10 @@ int run(const cli::Args& a) {
   GridSpec spec;
   spec.workspace = scene.workspace;
   GridSize gs = scene.grid;
-  if (auto g = a.opt("--grid")) gs = parseGridFlag(*g);
+  if (auto g = a.opt("--grid")) {
+    auto v = cli::parseGridFlag(*g);
+    gs = GridSize{v[0], v[1], v[2]};
+  }
   spec.nx = gs.nx;
   spec.ny = gs.ny;
   spec.nt = gs.nt;

@@ -12,25 +12,6 @@ using nlohmann::json;
 
 namespace {
 
-// "128x128x60" → {nx, ny, nt}; InputError naming the flag otherwise (range checks by the parameters).
-std::array<int, 3> gridFlag(const std::string& s) {
-  const std::string bad = "--grid expects NXxNYxNT with positive whole numbers (e.g. 128x128x60), got '" + s + "'";
-  std::array<int, 3> v{};
-  size_t pos = 0;
-  for (int n = 0; n < 3; ++n) {
-    size_t end = pos;
-    while (end < s.size() && std::isdigit((unsigned char)s[end])) ++end;
-    if (end == pos || end - pos > 6) throw InputError("", "", bad);
-    v[n] = std::stoi(s.substr(pos, end - pos));
-    pos = end;
-    if (n < 2) {
-      if (pos >= s.size() || (s[pos] != 'x' && s[pos] != 'X')) throw InputError("", "", bad);
-      ++pos;
-    }
-  }
-  if (pos != s.size()) throw InputError("", "", bad);
-  return v;
-}
 
 // Parameter errors name the flag rather than the parameter's JSON path.
 void setParamFromFlag(Session& s, const std::string& flag, const std::string& name, const json& v) {
@@ -42,18 +23,15 @@ void setParamFromFlag(Session& s, const std::string& flag, const std::string& na
 }
 
 int run(const cli::Args& a) {
-  if (a.positional.size() != 1)
-    throw InputError("", "", "expects one SCENE (a path or a library name such as peg-in-hole), got " +
-                                 std::to_string(a.positional.size()) + " arguments");
   Session s;
-  s.loadScene(a.positional[0]);
+  s.loadScene(cli::sceneArgument(a));
   if (auto t = a.opt("--task")) s.selectTask(*t);
   if (auto k = a.opt("--search")) {
     if (*k != "bfs" && *k != "best") throw InputError("", "", "--search expects bfs or best, got '" + *k + "'");
     setParamFromFlag(s, "--search", "search", *k);
   }
   if (auto g = a.opt("--grid")) {
-    auto v = gridFlag(*g);
+    auto v = cli::parseGridFlag(*g);
     setParamFromFlag(s, "--grid", "grid_nx", v[0]);
     setParamFromFlag(s, "--grid", "grid_ny", v[1]);
     setParamFromFlag(s, "--grid", "grid_nt", v[2]);

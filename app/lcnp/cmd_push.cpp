@@ -56,10 +56,7 @@ const Task* taskFor(const Scene& sc, const std::string& object) {
 }
 
 int run(const cli::Args& a) {
-  if (a.positional.size() != 1)
-    throw InputError("", "", "expects one SCENE (a path or a library name), got " + std::to_string(a.positional.size()) +
-                                 " arguments");
-  const Scene sc = loadScene(resolveScenePath(a.positional[0]));
+  const Scene sc = loadScene(resolveScenePath(cli::sceneArgument(a)));
   std::string id = a.str("--object");
   if (id.empty()) {
     if (sc.objects.size() != 1) throw InputError(sc.source_file, "", "the scene has several objects: choose one with --object");
@@ -136,6 +133,7 @@ int run(const cli::Args& a) {
   out["mode"] = contactModeName(r.mode);
   out["pusher_travel"] = r.pusher_travel;
   out["jammed"] = r.jammed;
+  out["stalled"] = r.stalled;
   out["start_inside"] = r.start_inside;
   out["corner_turns"] = r.corner_turns;
   json cols = json::array();

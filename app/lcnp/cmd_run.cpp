@@ -61,11 +61,8 @@ int batch(Session& s, const cli::Args& a, long seeds) {
 }
 
 int run(const cli::Args& a) {
-  if (a.positional.size() != 1)
-    throw InputError("", "", "expects one SCENE (a path or a library name such as peg-in-hole), got " +
-                                 std::to_string(a.positional.size()) + " arguments");
   Session s;
-  s.loadScene(a.positional[0]);
+  s.loadScene(cli::sceneArgument(a));
   if (auto t = a.opt("--task"); t && *t != "all") s.selectTask(*t);
   if (auto p = a.opt("--params")) {
     json j;

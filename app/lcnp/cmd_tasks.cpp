@@ -15,10 +15,7 @@ json poseJson(const Pose2& p) { return {{"x", p.x}, {"y", p.y}, {"theta_deg", ra
 json idList(const std::vector<std::string>& v) { return json(v); }
 
 int run(const cli::Args& a) {
-  if (a.positional.size() != 1)
-    throw InputError("", "", "expects one SCENE (a path or a library name such as peg-in-hole), got " +
-                                 std::to_string(a.positional.size()) + " arguments");
-  const std::string path = resolveScenePath(a.positional[0]);
+  const std::string path = resolveScenePath(cli::sceneArgument(a));
   Scene s = loadScene(path);
   for (const std::string& w : s.warnings) std::cerr << "warning: " << w << "\n";
 

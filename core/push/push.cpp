@@ -83,12 +83,13 @@ PushResult simulatePush(const PushEnvironment& env, const Pose2& pose, const Pus
   thread_local Cache cache;
   const PushModel& model = cachedModel(cache, env.object, params, rng);
   FreePushOptions opt;
-  opt.step = params.step > 0 ? params.step : 0.001;
+  opt.step = params.step > 0 ? params.step : 0.0005;
   opt.record_steps = record_steps;
   if (env.obstacles.empty()) {
     FreePushResult r = pushFree(model, pose, action, opt);
     r.result.start_inside = r.start_inside;
     r.result.corner_turns = r.corner_turns;
+    r.result.stalled = r.stalled;
     return r.result;
   }
   if (!cache.prepared) cache.prepared = std::make_unique<PreparedObject>(prepareObject(env.object));
@@ -129,6 +130,7 @@ PushResult simulatePush(const PushEnvironment& env, const Pose2& pose, const Pus
   r.result.start_inside = r.start_inside;
   r.result.corner_turns = r.corner_turns;
   r.result.jammed = r.jammed;
+  r.result.stalled = r.stalled;
   graph.update(obj, r.result.after, field, ropt.contact_tol);
   r.result.collisions = graph.collisionContacts();
   return r.result;

@@ -31,7 +31,7 @@ struct PushParams {
   double mu_contact = 0.3;     // pusher–object friction μ_c (friction cone half-angle atan μ_c)
   double mu_support = 0.5;     // object–table friction μ (scales support friction; matters with penalty contacts)
   double pusher_radius = 0.0;  // 0 = point pusher
-  double step = 0.001;         // pusher advance per integration step, metres (RK4: 1 mm agrees with 0.25 mm to ~1e-8 m)
+  double step = 0.0005;        // pusher advance per integration step, metres (RK4)
   SupportModel support;        // Hull, Random3 (redrawn per push from the rng) or explicit Points
   ContactResponse response = ContactResponse::Sequential;
   PenaltyParams penalty;
@@ -72,6 +72,7 @@ struct PushResult {
   std::vector<PushStep> steps;               // filled only when asked (record_steps)
   bool jammed = false;        // an obstacle stopped the object and the pusher stalled against it
   bool start_inside = false;  // the pusher started inside the object: nothing was done
+  bool stalled = false;       // the integration stopped making progress (step bound): ended at the last valid pose
   int corner_turns = 0;       // the pusher went round a vertex onto the next edge
 };
 

@@ -194,7 +194,8 @@ class Integrator {
     return res;
   }
 
-  void rk4(const ContactFeature& f, const double* y0, const double* k1, Vec2 uh, double h, double* out) {
+  void rk4(const ContactFeature& f, const double* y0, const double* k1, Vec2 uh, double h, double* out,
+           double* k4_out = nullptr) {
     double k2[4], k3[4], k4[4], yt[4];
     for (int i = 0; i < 4; ++i) yt[i] = y0[i] + 0.5 * h * k1[i];
     rhs(f, yt, uh, k2);
@@ -203,6 +204,7 @@ class Integrator {
     for (int i = 0; i < 4; ++i) yt[i] = y0[i] + h * k3[i];
     rhs(f, yt, uh, k4);
     for (int i = 0; i < 4; ++i) out[i] = y0[i] + h / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    if (k4_out) std::copy(k4, k4 + 4, k4_out);
   }
 
   double arcPhi(int j, Vec2 v) const {
@@ -233,7 +235,7 @@ class Integrator {
         const double A = dot(nh, p0 - P);
         const double B = nh.x * (p0.y - P.y) - nh.y * (p0.x - P.x);
         const double C = dot(nh, Pe - p0) - m_.radius;
-        const double R = std::hypot(A, B);
+        const double R = std::sqrt(A * A + B * B);
         if (R > 0 && std::abs(C) <= R) {
           const double phi = std::atan2(B, A), del = std::acos(-C / R);
           double best = wrapPi(phi + del), other = wrapPi(phi - del);
@@ -455,6 +457,16 @@ class Integrator {
 
 // Phases shorter than this (a touch of the cone edge at one instant) do not change the push's mode.
 constexpr double kModeMinTravel = 1e-9;
+// Minimum step after an event, as a fraction of the integration step.
+constexpr double kMinStepFraction = 1e-3;
+// Event location by bisection to this fraction of a step. It must stay far below the on-boundary
+// tolerance (1e-9 of the size): a pusher stopped short of an edge's end by more would meet the edge
+// it just left again.
+constexpr double kEventTol = 1e-12;
+// Free-space step control: local error bound per step (metres, angles scaled by the object size) and
+// the largest step as a multiple of the fixed one.
+constexpr double kStepTol = 1e-9;
+constexpr double kMaxStepFactor = 8.0;
 
 ContactMode modeOf(double stick_travel, double slide_travel, bool contact) {
   bool stick = stick_travel > kModeMinTravel, slide = slide_travel > kModeMinTravel;
@@ -487,11 +499,30 @@ void pushSegment(Integrator& I, State& st, ContactFeature& feat, Vec2 P0, Vec2 d
   int cat_c = kNone;
   ContactSolution res_c;
   double k1_c[4];
-  for (int guard = 0; guard < 10000000; ++guard) {
+  // The shortest step taken after an event that flips the contact state at once (chatter at a
+  // stick/slide boundary, often while an obstacle pushes back every step): the bisection must not
+  // shrink the push into ever smaller steps.
+  const double h_min = std::max(kMinStepFraction * opt.step, 1e-12 * S);
+  // Hard bound on iterations: S / h_min steps of progress plus as many events. Reaching it ends the
+  // push at the last valid pose, flagged `stalled`.
+  const long max_iter = 2 * static_cast<long>(std::ceil(S / h_min)) + 1000;
+  // Steps grow above opt.step in smooth phases, except under a pose-dependent wrench (penalty forces
+  // change with every step); a step the contact response changes is redone at opt.step.
+  const bool adaptive = !opt.external_at;
+  double h_free = opt.step;
+  for (long iter = 0;; ++iter) {
+    if (iter >= max_iter) {
+      out.stalled = true;
+      break;
+    }
     const bool use_cache = cached;
     cached = false;
     const double rem = S - s;
-    if (rem <= 1e-13 * S || stalls > 50) break;
+    if (rem <= 1e-13 * S) break;
+    if (stalls > 50) {
+      out.stalled = true;
+      break;
+    }
     if (feat.kind == FeatureKind::Free) {
       double frac;
       ContactFeature hit;
@@ -499,6 +530,12 @@ void pushSegment(Integrator& I, State& st, ContactFeature& feat, Vec2 P0, Vec2 d
         s = S;
         record(ContactMode::None);
         break;
+      }
+      if (stalls > 3 && frac * rem < h_min) {
+        // Grazing: the pusher runs along an edge line through a vertex, and the hit and the
+        // vertex solve disagree at round-off on whether it moves in. Nothing is pushed: move on.
+        s += std::min(h_min, rem);
+        continue;
       }
       s += frac * rem;
       feat = hit;
@@ -512,6 +549,7 @@ void pushSegment(Integrator& I, State& st, ContactFeature& feat, Vec2 P0, Vec2 d
       const Vec2 u = rotate(uh, -st.y[2]);
       VertexAction va = feat.kind == FeatureKind::Vertex ? I.vertexSolve(feat.index, u) : I.apexSolve(feat.index, u);
       if (va.action == kVSeparate) {
+       
         out.result.slipped_off = true;
         feat = {};
         ++stalls;
@@ -519,6 +557,7 @@ void pushSegment(Integrator& I, State& st, ContactFeature& feat, Vec2 P0, Vec2 d
       }
       if (va.action == kVEdge) {
         ++out.corner_turns;
+       
         feat = {FeatureKind::Edge, va.edge, va.lam};
         st.y[3] = va.lam;
         ++stalls;
@@ -535,6 +574,7 @@ void pushSegment(Integrator& I, State& st, ContactFeature& feat, Vec2 P0, Vec2 d
       }
       if (cat0 == kOut) cat0 = kNone;  // numerically at the very end: handled by the event below
       if (res0.kind == ContactKind::None) {
+       
         if (feat.kind == FeatureKind::Arc) out.result.slipped_off = true;
         else out.separated = true;
         feat = {};
@@ -544,13 +584,15 @@ void pushSegment(Integrator& I, State& st, ContactFeature& feat, Vec2 P0, Vec2 d
     }
     out.result.contact = true;
     const bool is_stick = res0.kind == ContactKind::Stick;
-    double h = std::min(opt.step, rem);
+    const bool face = feat.kind == FeatureKind::Edge || feat.kind == FeatureKind::Arc;
+    double h = std::min(adaptive && face ? h_free : opt.step, rem);
     double k1[4];
     if (feat.kind == FeatureKind::Edge || feat.kind == FeatureKind::Arc) std::copy(k1_c, k1_c + 4, k1);
     else I.rhs(feat, st.y, uh, k1);
     const State y0 = st;
+    double k4[4];
     auto adv = [&](double hh, State& o) {
-      I.rk4(feat, y0.y, k1, uh, hh, o.y);
+      I.rk4(feat, y0.y, k1, uh, hh, o.y, k4);
       I.project(feat, y0.y, o.y, Ppos(s + hh));
     };
     State y1;
@@ -558,14 +600,62 @@ void pushSegment(Integrator& I, State& st, ContactFeature& feat, Vec2 P0, Vec2 d
     ContactSolution res1;
     double k1_next[4];
     int cat1 = I.category(feat, y1.y, uh, &res1, k1_next);
+    if (adaptive && face && cat1 == cat0) {
+      // Step control in free space: h/6 |k4 − f(y1)| (k4 is evaluated at the 2nd-order point
+      // y0 + h k3) bounds the local error of a 3rd-order solution — a safe over-estimate of RK4's.
+      // Steps never fall below the fixed step, so accuracy never drops beneath it.
+      const double sc[4] = {1.0, 1.0, m.size, face && feat.kind == FeatureKind::Edge ? m.edges[feat.index].len : m.radius};
+      double err = 0;
+      for (int i = 0; i < 4; ++i) err = std::max(err, std::abs(k4[i] - k1_next[i]) * sc[i]);
+      err *= h / 6.0;
+      if (err > kStepTol && h > opt.step * (1 + 1e-12)) {
+        h_free = std::max(opt.step, h * std::max(0.25, 0.9 * std::pow(kStepTol / err, 0.25)));
+        cached = use_cache;  // redo from the same state: its first stage still holds
+        continue;
+      }
+      h_free = std::clamp(h * std::min(2.0, 0.9 * std::pow(kStepTol / std::max(err, 1e-300), 0.25)), opt.step,
+                          kMaxStepFactor * opt.step);
+    }
     ContactFeature next = feat;
     bool changed = false;
+    double h_old = -1;  // travel in the starting mode when the step runs through an event
     if (cat1 != cat0) {
       double lo = 0, hi = h;
       State ylo = y0, yhi = y1;
-      // Bisection to ~1e-12 of a step (far below the 0.1 µm the pose needs).
-      for (int it = 0; it < 48; ++it) {
-        if (hi - lo <= 1e-12 * h + 1e-16) break;
+      bool located = false;
+      {
+        // Locate the event first on the step's cubic Hermite dense output (one solve per probe
+        // instead of four), then confirm the bracket with two exact RK4 steps.
+        double k_end[4];
+        if ((feat.kind == FeatureKind::Edge || feat.kind == FeatureKind::Arc) && cat1 != kOut)
+          std::copy(k1_next, k1_next + 4, k_end);
+        else
+          I.rhs(feat, y1.y, uh, k_end);
+        auto dense = [&](double hh, State& o) {
+          const double t = hh / h, t2 = t * t, t3 = t2 * t;
+          const double a0 = 2 * t3 - 3 * t2 + 1, b0 = (t3 - 2 * t2 + t) * h, a1 = -2 * t3 + 3 * t2,
+                       b1 = (t3 - t2) * h;
+          for (int i = 0; i < 4; ++i) o.y[i] = a0 * y0.y[i] + b0 * k1[i] + a1 * y1.y[i] + b1 * k_end[i];
+          I.project(feat, y0.y, o.y, Ppos(s + hh));
+        };
+        double dlo = 0, dhi = h;
+        for (int it = 0; it < 48 && dhi - dlo > kEventTol * h + 1e-16; ++it) {
+          const double mid = 0.5 * (dlo + dhi);
+          State ym;
+          dense(mid, ym);
+          (I.category(feat, ym.y, uh) == cat0 ? dlo : dhi) = mid;
+        }
+        State a, b;
+        if (dlo > 0) adv(dlo, a); else a = y0;
+        adv(dhi, b);
+        if ((dlo == 0 || I.category(feat, a.y, uh) == cat0) && I.category(feat, b.y, uh) != cat0) {
+          lo = dlo, hi = dhi, ylo = a, yhi = b;
+          located = true;
+        }
+      }
+      // Otherwise bisection on exact steps to kEventTol of a step.
+      for (int it = 0; it < 48 && !located; ++it) {
+        if (hi - lo <= kEventTol * h + 1e-16) break;
         const double mid = 0.5 * (lo + hi);
         State ym;
         adv(mid, ym);
@@ -584,6 +674,13 @@ void pushSegment(Integrator& I, State& st, ContactFeature& feat, Vec2 P0, Vec2 d
           next = {FeatureKind::Vertex, yhi.y[3] > 0.5 ? (feat.index + 1) % nv : feat.index, 0};
         }
         changed = true;
+      } else if (hi < h_min && h > h_min) {
+        // The state flips at once: take the minimum step through the event (the right-hand side
+        // is re-solved at every RK4 stage, so the step follows the true piecewise dynamics).
+        h_old = hi;
+        h = h_min;
+        adv(h, y1);
+        cat1 = I.category(feat, y1.y, uh);
       } else {
         h = hi;
         y1 = yhi;
@@ -594,6 +691,14 @@ void pushSegment(Integrator& I, State& st, ContactFeature& feat, Vec2 P0, Vec2 d
       Pose2 to = y1.pose();
       PusherMotion pm{Ppos(s), Ppos(s + h), I.contactNormal(feat, y0.y, uh)};
       if (opt.hook(y0.pose(), to, pm)) {
+        if (h > opt.step * (1 + 1e-12)) {
+          // A contact response on a grown step: redo it at the fixed step (the response sees the
+          // same motions as without step control).
+          h_free = opt.step;
+          cached = use_cache;
+          continue;
+        }
+        h_free = opt.step;
         ++out.hooked_steps;
         (is_stick ? so.stick : so.slide) += h;
         s += h;
@@ -608,13 +713,20 @@ void pushSegment(Integrator& I, State& st, ContactFeature& feat, Vec2 P0, Vec2 d
         }
         feat = f.kind == FeatureKind::Free ? ContactFeature{} : f;
         st.y[3] = feat.param;
-        stalls = 0;
+        stalls = h <= 1e-15 * S ? stalls + 1 : 0;
         if (opt.external_at) I.ext_ = opt.external_at(st.pose());
         continue;
       }
     }
     stalls = h <= 1e-15 * S ? stalls + 1 : 0;
-    (is_stick ? so.stick : so.slide) += h;
+    if (h_old >= 0) {
+      // Through an event: the starting mode for its share, the new one for the rest.
+      (is_stick ? so.stick : so.slide) += h_old;
+      if (cat1 == kStick) so.stick += h - h_old;
+      else if (cat1 == kSlidePlus || cat1 == kSlideMinus) so.slide += h - h_old;
+    } else {
+      (is_stick ? so.stick : so.slide) += h;
+    }
     s += h;
     out.result.pusher_travel += h;
     st = y1;

@@ -63,7 +63,7 @@ using StepHook = std::function<bool(const Pose2& from, Pose2& to, const PusherMo
 using WrenchAt = std::function<Wrench(const Pose2& pose)>;
 
 struct FreePushOptions {
-  double step = 0.001;           // pusher travel per integration step, metres (RK4)
+  double step = 0.0005;          // pusher travel per integration step, metres (RK4)
   bool record_steps = false;
   Wrench external;               // constant extra wrench on the object (object frame)
   WrenchAt external_at;          // optional: a pose-dependent one (penalty forces); replaces `external`
@@ -78,6 +78,7 @@ struct FreePushResult {
   bool separated = false;        // the pusher left a face by moving away from it
   bool start_inside = false;     // the pusher started inside the object: nothing was done
   bool jammed = false;           // a contact response left the pusher inside the object: stopped
+  bool stalled = false;          // the push made no progress (or hit the step bound): stopped at the last valid pose
   int hooked_steps = 0;          // steps the hook changed
   std::vector<Pose2> path_poses; // pushPath: the pose at every path point
 };

@@ -190,8 +190,15 @@ StepOutcome stepImpl(const PreparedObject& object, const Pose2& pose, const Pose
   // The pusher's material point and face normal in the object frame, to follow them as it moves.
   Vec2 pusherLocal, pusherNormalLocal;
   if (pusher) {
-    pusherLocal = inverseTransformPoint(pose, pusher->from);
     pusherNormalLocal = rotate(normalized(pusher->normal), -pose.theta);
+    // The face point the tip ends on under the mechanics' motion (the tip may slide along the face),
+    // not the one it starts on: the constraint then puts the tip's end point on the face, so a
+    // rotation of the object cannot leave the tip inside it. The face lies at the outer (along the
+    // inward normal) of the start contact and the mechanics' end contact: either may sit a rounding
+    // step inside, and a target the mechanics did not derive may not follow the tip at all.
+    const Vec2 n = pusherNormalLocal, t = perpLeft(n);
+    const Vec2 a = inverseTransformPoint(pose, pusher->from), b = inverseTransformPoint(target, pusher->to);
+    pusherLocal = dot(b, t) * t + std::min(dot(a, n), dot(b, n)) * n;
   }
   std::vector<DriverConstraint> drivers;
   const double rho = std::max(object.radius, 1e-6);

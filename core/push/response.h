@@ -3,14 +3,16 @@
 //
 // How simulatePush uses it, per integration step (pusher advanced by one step, the pushing mechanics
 // give the object's desired incremental motion `target`):
-//   Sequential: outcome = constrainedStep(obj, pose, target, field, graph, opts);  pose = outcome.pose;
+//   Sequential: outcome = constrainedStep(obj, pose, target, field, graph, PusherStep{...}, opts);
+//               pose = outcome.pose;                  // (the pusher overload keeps the tip out)
 //   Penalty:    forces  = penaltyForces(graph);       // fold into the ICR moment balance with the
 //                                                     // support forces, then compute `target`
 //               updatePenaltyForces(graph, screwBetween(pose, target), params.penalty);
 //               outcome = constrainedStep(...);       // same geometric guard: never inside an obstacle
 // constrainedStep is the sequential method (Fig. 4-16): the motion is clipped at the first contact,
 // the remaining motion is projected so no contact point moves into its obstacle (it slides along the
-// edge, frictionless), and this is repeated until every constraint holds or the motion is used up.
+// edge, frictionless) and the pusher's tip stays out of the object, and this is repeated until every
+// constraint holds or the motion is used up (at most max_iterations rounds).
 #include "core/push/contact_graph.h"
 #include "core/push/push.h"
 

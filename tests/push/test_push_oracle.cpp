@@ -114,7 +114,7 @@ TEST(PushOracle, RandomPushesAgreeWithMinimumPowerOracle) {
     if (excluded(a) || wedgeEvent(a, cases[i].radius)) continue;
     const RandomCase& c = cases[i];
     const PushModel m = makePushModel(c.outline, c.support, c.mu_c, c.radius);
-    FreePushOptions opt;  // the default 1 mm step
+    FreePushOptions opt;  // the default 0.5 mm step
     const FreePushResult r = pushFree(m, c.pose, c.action, opt);
     ++compared;
     const Pose2 p = r.result.after;

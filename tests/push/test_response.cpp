@@ -148,3 +148,24 @@ TEST(ResponsePenalty, RotationLoadsTheCornerThatMovesIn) {
     else EXPECT_EQ(r.f_n, 0.0);
   }
 }
+
+TEST(ResponseSequential, PusherConstraintMakesTheObjectGiveWay) {
+  WallCase w;
+  // Block resting on the wall's face x = 0.2 (right face), pusher on its bottom face moving up 1 mm
+  // while the mechanics proposed no motion at all: the block must give way, sliding along the wall.
+  Pose2 p{0.15 - 1e-8, 0, 0};
+  PusherStep ps{{0.15, -0.05}, {0.1503, -0.049}, {0, 1}};
+  StepOutcome s = constrainedStep(w.obj, p, p, w.field, nullptr, ps);
+  EXPECT_FALSE(penetrates(w.obj, s.pose, w.field));
+  // The face point under the tip's end (0.3 mm along the face) ends at the tip: at least the
+  // pusher's normal advance, and no more (the body may turn a little about it).
+  const Vec2 under = transformPoint(s.pose, inverseTransformPoint(p, Vec2{0.1503, -0.05}));
+  EXPECT_NEAR(under.y, -0.049, 1e-9);
+  EXPECT_NEAR(s.pose.y, 0.001, 1e-7);
+  EXPECT_LE(s.pose.x, 0.15);
+  // Pushing straight into the wall: the obstacle wins, the block stays.
+  PusherStep into{{0.1, 0.0}, {0.101, 0.0}, {1, 0}};
+  StepOutcome t = constrainedStep(w.obj, p, p, w.field, nullptr, into);
+  EXPECT_FALSE(penetrates(w.obj, t.pose, w.field));
+  EXPECT_NEAR(t.pose.x, p.x, 1e-9);
+}

@@ -1,0 +1,93 @@
+// lcnp serve: the web server for remote headless sessions and the browser client (docs/web-api.md).
+#ifdef LCNP_HAVE_WEB
+#include "app/lcnp/cli.h"
+#include "core/scene/scene_io.h"
+#include "core/util/error.h"
+#include "core/util/files.h"
+#include "web/server.h"
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <thread>
+
+using namespace lcnp;
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void onSignal(int) { g_stop = true; }
+
+int run(const cli::Args& a) {
+  web::ServerOptions o;
+  o.bind = a.str("--bind", "127.0.0.1");
+  const long port = a.integer("--port", 8080);
+  if (port < 0 || port > 65535) throw InputError("", "--port", "must be in [0, 65535]");
+  o.port = int(port);
+  o.token = a.str("--token", "");
+  o.static_dir = a.str("--static", "");
+  o.max_sessions = size_t(std::max(1L, a.integer("--max-sessions", 16)));
+  o.idle_timeout_s = a.num("--idle-timeout", 30 * 60);
+  if (!(o.idle_timeout_s > 0)) throw InputError("", "--idle-timeout", "must be > 0 seconds");
+  if (a.has("--scene")) {
+    o.default_scene = a.str("--scene");
+    resolveScenePath(o.default_scene);  // fails early with the list of library names
+  }
+  web::Server server(o);  // refuses a non-loopback bind without a token (InputError → exit 2)
+  try {
+    server.start();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "lcnp serve: %s\n", e.what());
+    return 1;
+  }
+  std::string url = server.url();
+  if (!o.token.empty()) url += "?token=<token>";
+  if (!o.default_scene.empty()) {
+    // The first session, so a browser (or curl) has something to drive at once.
+    web::Request r;
+    r.method = "POST";
+    r.path = "/api/sessions";
+    r.authorization = "Bearer " + o.token;
+    const bool library = [&] { for (auto& n : listEnvironments()) if (n == o.default_scene) return true; return false; }();
+    nlohmann::json body;
+    if (library) body["scene_id"] = o.default_scene;
+    else body["scene"] = nlohmann::json::parse(readFile(resolveScenePath(o.default_scene)), nullptr, false);
+    r.body = body.dump();
+    web::Response resp = server.api().handle(r);
+    if (resp.status != 201) {
+      std::fprintf(stderr, "lcnp serve: --scene %s: %s\n", o.default_scene.c_str(), resp.body.c_str());
+      return 2;
+    }
+    std::printf("session %s (%s)\n", nlohmann::json::parse(resp.body)["id"].get<std::string>().c_str(), o.default_scene.c_str());
+  }
+  // Handlers first: a client that reads the URL may signal us at once.
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  std::printf("LCNP Studio web client: %s\n", url.c_str());
+  std::fflush(stdout);
+  while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  server.stop();
+  std::printf("lcnp serve: stopped\n");
+  return 0;
+}
+
+cli::Register reg({"serve", "serve the REST/WebSocket API and the browser client (remote headless sessions)",
+                   "usage: lcnp serve [--port P] [--bind ADDR] [--token T] [--static DIR] [--scene SCENE]\n"
+                   "                  [--max-sessions N] [--idle-timeout S]\n\n"
+                   "Serves the API of docs/web-api.md under /api/ and the browser client at /.\n"
+                   "  --port P           TCP port (default 8080; 0 = any free port, printed at start)\n"
+                   "  --bind ADDR        address to listen on (default 127.0.0.1); any non-loopback address\n"
+                   "                     requires --token\n"
+                   "  --token T          API requests then need 'Authorization: Bearer T' or ?token=T\n"
+                   "  --static DIR       the browser client's files (default: the source tree's web/static)\n"
+                   "  --scene SCENE      create a first session from this scene file or library name\n"
+                   "  --max-sessions N   live sessions at most (default 16; more get 429)\n"
+                   "  --idle-timeout S   seconds after which an idle session is dropped (default 1800)\n"
+                   "Stops cleanly on Ctrl-C or SIGTERM.",
+                   {{"--port", 1}, {"--bind", 1}, {"--token", 1}, {"--static", 1}, {"--scene", 1},
+                    {"--max-sessions", 1}, {"--idle-timeout", 1}},
+                   run});
+
+} // namespace
+#endif

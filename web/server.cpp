@@ -1,0 +1,309 @@
+#include "web/server.h"
+
+#include "core/util/error.h"
+
+#include <arpa/inet.h>
+#include <civetweb.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstring>
+#include <map>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+namespace lcnp::web {
+
+using nlohmann::json;
+
+namespace {
+
+const char* reasonPhrase(int s) {
+  switch (s) {
+    case 200: return "OK";
+    case 201: return "Created";
+    case 202: return "Accepted";
+    case 400: return "Bad Request";
+    case 401: return "Unauthorized";
+    case 403: return "Forbidden";
+    case 404: return "Not Found";
+    case 405: return "Method Not Allowed";
+    case 409: return "Conflict";
+    case 413: return "Payload Too Large";
+    case 429: return "Too Many Requests";
+    default: return s >= 500 ? "Internal Server Error" : "";
+  }
+}
+
+// One WebSocket client: the session it follows and what it was last sent.
+struct WsClient {
+  std::string session_id;
+  std::shared_ptr<SessionEntry> entry;
+  uint64_t last_version = ~uint64_t(0);
+  std::chrono::steady_clock::time_point last_sent{};
+  bool closing = false;
+};
+
+// "/api/sessions/<id>/ws" → id, or "".
+std::string wsSessionId(const std::string& path) {
+  const std::string pre = "/api/sessions/", suf = "/ws";
+  if (path.size() <= pre.size() + suf.size() || path.rfind(pre, 0) != 0 ||
+      path.compare(path.size() - suf.size(), suf.size(), suf) != 0)
+    return "";
+  std::string id = path.substr(pre.size(), path.size() - pre.size() - suf.size());
+  return id.find('/') == std::string::npos ? id : "";
+}
+
+} // namespace
+
+struct Server::Impl {
+  Server* self = nullptr;
+  std::mutex ws_mu;
+  std::map<const mg_connection*, WsClient> clients;  // guarded by ws_mu
+  std::mutex tick_mu;
+  std::condition_variable tick_cv;
+  bool stopping = false;
+  std::thread ticker;
+
+  void sendText(mg_connection* c, const json& j) {
+    const std::string s = j.dump(-1, ' ', false, json::error_handler_t::replace);
+    mg_websocket_write(c, MG_WEBSOCKET_OPCODE_TEXT, s.data(), s.size());
+  }
+
+  // Streams the state: on every change, and at ≥ 30 Hz while a run goes; expires idle sessions.
+  void tickLoop() {
+    auto last_expire = std::chrono::steady_clock::now();
+    std::unique_lock<std::mutex> l(tick_mu);
+    while (!stopping) {
+      tick_cv.wait_for(l, std::chrono::milliseconds(15));
+      if (stopping) break;
+      l.unlock();
+      const auto now = std::chrono::steady_clock::now();
+      {
+        std::lock_guard<std::mutex> g(ws_mu);
+        for (auto& [conn, cl] : clients) {
+          if (cl.closing) continue;
+          if (!self->api_->sessions().get(cl.session_id)) {
+            sendText(const_cast<mg_connection*>(conn), {{"type", "closed"}, {"reason", "session deleted"}});
+            mg_websocket_write(const_cast<mg_connection*>(conn), MG_WEBSOCKET_OPCODE_CONNECTION_CLOSE, "", 0);
+            cl.closing = true;
+            continue;
+          }
+          auto snap = cl.entry->session->snapshot();
+          const bool running = snap->status == "running" || snap->status == "building" || snap->status == "planning";
+          const bool changed = snap->version != cl.last_version;
+          const double since = std::chrono::duration<double>(now - cl.last_sent).count();
+          if ((changed && since >= 1.0 / 60) || (running && since >= 1.0 / 32)) {
+            sendText(const_cast<mg_connection*>(conn), {{"type", "state"}, {"state", toJson(*snap, false)}});
+            cl.last_version = snap->version;
+            cl.last_sent = now;
+          }
+        }
+      }
+      if (now - last_expire > std::chrono::seconds(1)) {
+        self->api_->sessions().expire();
+        last_expire = now;
+      }
+      l.lock();
+    }
+  }
+
+  static int httpHandler(mg_connection* c, void* cb) {
+    auto* impl = static_cast<Impl*>(cb);
+    const ServerOptions& opt = impl->self->api_->options();
+    const mg_request_info* ri = mg_get_request_info(c);
+    Request r;
+    r.method = ri->request_method ? ri->request_method : "";
+    r.path = ri->local_uri_raw ? ri->local_uri_raw : (ri->local_uri ? ri->local_uri : "/");
+    r.query = ri->query_string ? ri->query_string : "";
+    if (const char* a = mg_get_header(c, "Authorization")) r.authorization = a;
+    bool close_after = false;
+    if (ri->content_length > static_cast<long long>(opt.max_body)) {
+      r.body_too_large = true;
+      close_after = true;  // the body is left unread
+    } else {
+      char buf[16384];
+      while (true) {
+        const int n = mg_read(c, buf, sizeof buf);
+        if (n <= 0) break;
+        r.body.append(buf, size_t(n));
+        if (r.body.size() > opt.max_body) {  // chunked bodies have no length up front
+          r.body_too_large = true;
+          r.body.clear();
+          close_after = true;
+          break;
+        }
+      }
+    }
+    const Response resp = impl->self->api_->handle(r);
+    std::string head = "HTTP/1.1 " + std::to_string(resp.status) + " " + reasonPhrase(resp.status) + "\r\n";
+    head += "Content-Type: " + resp.content_type + "\r\n";
+    head += "Content-Length: " + std::to_string(resp.body.size()) + "\r\n";
+    for (const auto& [k, v] : resp.headers) head += k + ": " + v + "\r\n";
+    head += close_after ? "Connection: close\r\n" : "Connection: keep-alive\r\n";
+    head += "\r\n";
+    if (r.method != "HEAD") head += resp.body;  // one write: a split header/body meets Nagle + delayed ACK
+    mg_write(c, head.data(), head.size());
+    return resp.status;
+  }
+
+  static int wsConnect(const mg_connection* c, void* cb) {
+    auto* impl = static_cast<Impl*>(cb);
+    const mg_request_info* ri = mg_get_request_info(c);
+    Request r;
+    r.method = "GET";
+    r.path = ri->local_uri_raw ? ri->local_uri_raw : "";
+    r.query = ri->query_string ? ri->query_string : "";
+    if (const char* a = mg_get_header(c, "Authorization")) r.authorization = a;
+    if (!impl->self->api_->authorized(r)) return 1;  // refused
+    const std::string id = wsSessionId(r.path);
+    auto entry = impl->self->api_->sessions().get(id);
+    if (id.empty() || !entry) return 1;
+    std::lock_guard<std::mutex> g(impl->ws_mu);
+    WsClient cl;
+    cl.session_id = id;
+    cl.entry = entry;
+    impl->clients[c] = cl;
+    return 0;
+  }
+
+  static void wsReady(mg_connection* c, void* cb) {
+    auto* impl = static_cast<Impl*>(cb);
+    std::lock_guard<std::mutex> g(impl->ws_mu);
+    auto it = impl->clients.find(c);
+    if (it == impl->clients.end()) return;
+    auto snap = it->second.entry->session->snapshot();
+    impl->sendText(c, {{"type", "state"}, {"state", toJson(*snap, false)}});
+    it->second.last_version = snap->version;
+    it->second.last_sent = std::chrono::steady_clock::now();
+  }
+
+  // A text frame is one JSON command, as POST /command; the reply is {"type": "result"|"error", ...}.
+  static int wsData(mg_connection* c, int bits, char* data, size_t len, void* cb) {
+    auto* impl = static_cast<Impl*>(cb);
+    const int opcode = bits & 0xf;
+    if (opcode == MG_WEBSOCKET_OPCODE_CONNECTION_CLOSE) return 0;
+    if (opcode != MG_WEBSOCKET_OPCODE_TEXT) return 1;  // pings and binary frames are ignored
+    std::string id;
+    {
+      std::lock_guard<std::mutex> g(impl->ws_mu);
+      auto it = impl->clients.find(c);
+      if (it == impl->clients.end()) return 0;
+      id = it->second.session_id;
+    }
+    Request r;
+    r.method = "POST";
+    r.path = "/api/sessions/" + id + "/command";
+    r.body.assign(data, len);
+    r.body_too_large = len > impl->self->api_->options().max_body;
+    if (r.body_too_large) r.body.clear();
+    r.authorization = "Bearer " + impl->self->api_->options().token;  // authorized at connect
+    const Response resp = impl->self->api_->handle(r);
+    json body = json::parse(resp.body, nullptr, false);
+    json reply = resp.status < 300 ? json{{"type", "result"}, {"result", body}}
+                                   : json{{"type", "error"}, {"status", resp.status}, {"error", body.value("error", "")}};
+    std::lock_guard<std::mutex> g(impl->ws_mu);
+    impl->sendText(c, reply);
+    return 1;
+  }
+
+  static void wsClose(const mg_connection* c, void* cb) {
+    auto* impl = static_cast<Impl*>(cb);
+    std::lock_guard<std::mutex> g(impl->ws_mu);
+    impl->clients.erase(c);
+  }
+};
+
+Server::Server(ServerOptions opt) : opt_(std::move(opt)) {
+  if (!isLoopback(opt_.bind) && opt_.token.empty())
+    throw InputError("", "--bind", "binding " + opt_.bind + " (reachable from other machines) needs --token");
+  if (opt_.port < 0 || opt_.port > 65535) throw InputError("", "--port", "must be in [0, 65535]");
+  api_ = std::make_unique<Api>(opt_);
+  impl_ = std::make_unique<Impl>();
+  impl_->self = this;
+}
+
+Server::~Server() { stop(); }
+
+void Server::start() {
+  if (ctx_) return;
+  const bool v6 = opt_.bind.find(':') != std::string::npos && opt_.bind.front() != '[';
+  const std::string host = v6 ? "[" + opt_.bind + "]" : (opt_.bind == "localhost" ? "127.0.0.1" : opt_.bind);
+  const std::string ports = host + ":" + std::to_string(opt_.port);
+  const std::string threads = std::to_string(std::max(2, opt_.threads));
+  const char* options[] = {"listening_ports", ports.c_str(), "num_threads", threads.c_str(),
+                           "enable_keep_alive", "yes", "request_timeout_ms", "30000",
+                           "websocket_timeout_ms", "3600000", nullptr};
+  mg_callbacks cbs;
+  std::memset(&cbs, 0, sizeof cbs);
+  cbs.log_message = [](const mg_connection*, const char*) { return 1; };  // quiet; errors go to the client
+  ctx_ = mg_start(&cbs, nullptr, options);
+  if (!ctx_) throw std::runtime_error("cannot listen on " + ports + " (port in use or bad address)");
+  mg_set_request_handler(ctx_, "/", &Impl::httpHandler, impl_.get());
+  mg_set_websocket_handler(ctx_, "/api/sessions/", &Impl::wsConnect, &Impl::wsReady, &Impl::wsData, &Impl::wsClose,
+                           impl_.get());
+  mg_server_port sp[4];
+  const int n = mg_get_server_ports(ctx_, 4, sp);
+  port_ = n > 0 ? sp[0].port : opt_.port;
+  impl_->stopping = false;
+  impl_->ticker = std::thread([this] { impl_->tickLoop(); });
+}
+
+void Server::stop() {
+  if (!ctx_) return;
+  {
+    std::lock_guard<std::mutex> l(impl_->tick_mu);
+    impl_->stopping = true;
+  }
+  impl_->tick_cv.notify_all();
+  if (impl_->ticker.joinable()) impl_->ticker.join();
+  for (auto& e : api_->sessions().list()) e->session->cancel();  // unblocks requests waiting on runs
+  // civetweb's listener polls with a 2 s quantum before it sees the stop flag; a connection wakes it.
+  std::atomic<bool> stopped{false};
+  std::thread stopper([ctx = ctx_, &stopped] { mg_stop(ctx); stopped = true; });
+  for (int i = 0; i < 400 && !stopped; ++i) {  // bounded: mg_stop ends by itself within 2 s anyway
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    wakeListener();
+  }
+  stopper.join();
+  ctx_ = nullptr;
+}
+
+void Server::wakeListener() const {
+  const bool v6 = opt_.bind.find(':') != std::string::npos;
+  const int fd = ::socket(v6 ? AF_INET6 : AF_INET, SOCK_STREAM, 0);
+  if (fd < 0) return;
+  if (v6) {
+    sockaddr_in6 a{};
+    a.sin6_family = AF_INET6;
+    a.sin6_port = htons(uint16_t(port_));
+    a.sin6_addr = in6addr_loopback;
+    (void)::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
+  } else {
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(uint16_t(port_));
+    if (isLoopback(opt_.bind) || opt_.bind == "0.0.0.0" || ::inet_pton(AF_INET, opt_.bind.c_str(), &a.sin_addr) != 1)
+      a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    (void)::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
+  }
+  ::close(fd);
+}
+
+std::string Server::url() const {
+  const bool v6 = opt_.bind.find(':') != std::string::npos && opt_.bind.front() != '[';
+  const std::string host = v6 ? "[" + opt_.bind + "]" : opt_.bind;
+  return "http://" + host + ":" + std::to_string(port_) + "/";
+}
+
+size_t Server::webSocketClients() const {
+  std::lock_guard<std::mutex> g(impl_->ws_mu);
+  return impl_->clients.size();
+}
+
+} // namespace lcnp::web

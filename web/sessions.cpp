@@ -1,0 +1,92 @@
+#include "web/sessions.h"
+
+#include <random>
+
+namespace lcnp::web {
+
+SessionRegistry::SessionRegistry(size_t max_sessions, double idle_timeout_s)
+    : max_(max_sessions), idle_s_(idle_timeout_s) {}
+
+SessionRegistry::~SessionRegistry() {
+  std::map<std::string, std::shared_ptr<SessionEntry>> dead;
+  {
+    std::lock_guard<std::mutex> l(mu_);
+    dead.swap(map_);
+  }
+  for (auto& [id, e] : dead)
+    if (e->session) e->session->cancel();
+}
+
+// Unguessable ids: a session id is a capability when several clients share a server.
+std::string SessionRegistry::newId() {
+  static thread_local std::mt19937_64 rng{std::random_device{}()};
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%016llx%04llx", static_cast<unsigned long long>(rng()),
+                static_cast<unsigned long long>(++counter_ & 0xffff));
+  return buf;
+}
+
+std::string SessionRegistry::add(std::unique_ptr<Session> s) {
+  expire();
+  auto e = std::make_shared<SessionEntry>();
+  e->session = std::move(s);
+  e->created = e->last_used = std::chrono::steady_clock::now();
+  std::lock_guard<std::mutex> l(mu_);
+  if (map_.size() >= max_) return "";
+  do e->id = newId(); while (map_.count(e->id));
+  map_[e->id] = e;
+  return e->id;
+}
+
+std::shared_ptr<SessionEntry> SessionRegistry::get(const std::string& id) {
+  std::lock_guard<std::mutex> l(mu_);
+  auto it = map_.find(id);
+  if (it == map_.end()) return nullptr;
+  it->second->last_used = std::chrono::steady_clock::now();
+  return it->second;
+}
+
+bool SessionRegistry::remove(const std::string& id) {
+  std::shared_ptr<SessionEntry> e;
+  {
+    std::lock_guard<std::mutex> l(mu_);
+    auto it = map_.find(id);
+    if (it == map_.end()) return false;
+    e = it->second;
+    map_.erase(it);
+  }
+  e->session->cancel();  // the Session is destroyed (joined) when the last request lets go of it
+  return true;
+}
+
+size_t SessionRegistry::expire() {
+  std::vector<std::shared_ptr<SessionEntry>> dead;
+  {
+    std::lock_guard<std::mutex> l(mu_);
+    const auto now = std::chrono::steady_clock::now();
+    for (auto it = map_.begin(); it != map_.end();) {
+      const double idle = std::chrono::duration<double>(now - it->second->last_used).count();
+      if (idle > idle_s_ && !it->second->session->busy()) {
+        dead.push_back(it->second);
+        it = map_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+  }
+  return dead.size();  // destroyed here, outside the lock
+}
+
+std::vector<std::shared_ptr<SessionEntry>> SessionRegistry::list() {
+  std::lock_guard<std::mutex> l(mu_);
+  std::vector<std::shared_ptr<SessionEntry>> v;
+  for (auto& [id, e] : map_) v.push_back(e);
+  return v;
+}
+
+size_t SessionRegistry::size() {
+  std::lock_guard<std::mutex> l(mu_);
+  return map_.size();
+}
+
+} // namespace lcnp::web

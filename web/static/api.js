@@ -1,0 +1,47 @@
+// The REST and WebSocket API (docs/web-api.md). The token comes from the page's ?token= and is sent
+// as a Bearer header (and as ?token= where a header cannot be set: images, the WebSocket).
+const params = new URLSearchParams(location.search);
+export const token = params.get('token') || '';
+
+function authHeaders() {
+  return token ? { Authorization: 'Bearer ' + token } : {};
+}
+
+/** A URL carrying the token in the query (for <img src> and the WebSocket). */
+export function withToken(path) {
+  if (!token) return path;
+  return path + (path.includes('?') ? '&' : '?') + 'token=' + encodeURIComponent(token);
+}
+
+/** fetch → JSON; throws an Error carrying the server's {"error"} message and the status. */
+export async function call(method, path, body) {
+  const opts = { method, headers: { ...authHeaders() } };
+  if (body !== undefined) {
+    opts.headers['Content-Type'] = 'application/json';
+    opts.body = JSON.stringify(body);
+  }
+  const r = await fetch(path, opts);
+  const text = await r.text();
+  let j = null;
+  try { j = text ? JSON.parse(text) : null; } catch (e) { j = null; }
+  if (!r.ok) {
+    const err = new Error((j && j.error) || r.statusText || 'HTTP ' + r.status);
+    err.status = r.status;
+    throw err;
+  }
+  return j;
+}
+
+/** Opens the session's state stream; onState(state) per update, onReply(msg) for command results. */
+export function openStream(id, onState, onReply, onClose) {
+  const proto = location.protocol === 'https:' ? 'wss:' : 'ws:';
+  const ws = new WebSocket(proto + '//' + location.host + withToken('/api/sessions/' + id + '/ws'));
+  ws.onmessage = (ev) => {
+    let m;
+    try { m = JSON.parse(ev.data); } catch (e) { return; }
+    if (m.type === 'state') onState(m.state);
+    else onReply(m);
+  };
+  ws.onclose = () => onClose && onClose();
+  return ws;
+}

@@ -1,0 +1,139 @@
+// The table view on a canvas, from the server's plain drawing data (the same SceneDrawing the studio
+// draws): shapes with roles and colours, the nominal path, and the run overlays from the state.
+
+/** Maps table metres to canvas pixels (y up), fitting the workspace with a margin. */
+export function makeView(canvas, ws) {
+  const [x0, y0, x1, y1] = ws;
+  const m = 12;
+  const s = Math.min((canvas.width - 2 * m) / (x1 - x0), (canvas.height - 2 * m) / (y1 - y0));
+  return {
+    s,
+    px: (x, y) => [m + (x - x0) * s, canvas.height - m - (y - y0) * s],
+    toTable: (px, py) => [x0 + (px - m) / s, y0 + (canvas.height - m - py) / s],
+  };
+}
+
+function loopPath(ctx, v, loop) {
+  loop.forEach(([x, y], i) => {
+    const [px, py] = v.px(x, y);
+    if (i === 0) ctx.moveTo(px, py); else ctx.lineTo(px, py);
+  });
+  ctx.closePath();
+}
+
+function fillPolygon(ctx, v, outer, holes, fill, stroke) {
+  ctx.beginPath();
+  loopPath(ctx, v, outer);
+  for (const h of holes || []) loopPath(ctx, v, h);
+  ctx.fillStyle = fill;
+  ctx.fill('evenodd');
+  if (stroke) { ctx.strokeStyle = stroke; ctx.lineWidth = 1; ctx.stroke(); }
+}
+
+/** Even–odd point-in-polygon test on a loop of [x, y]. */
+export function inside(loop, [x, y]) {
+  let c = false;
+  for (let i = 0, j = loop.length - 1; i < loop.length; j = i++) {
+    const [xi, yi] = loop[i], [xj, yj] = loop[j];
+    if ((yi > y) !== (yj > y) && x < ((xj - xi) * (y - yi)) / (yj - yi) + xi) c = !c;
+  }
+  return c;
+}
+
+/** Id of the topmost obstacle under table point p, or null. */
+export function pickObstacle(scene, p) {
+  const shapes = scene.drawing.shapes;
+  for (let i = shapes.length - 1; i >= 0; --i)
+    if (shapes[i].role === 'obstacle' && inside(shapes[i].outer, p)) return shapes[i].id;
+  return null;
+}
+
+/** The object polygon (object frame) placed at pose {x, y, theta_deg}. */
+export function placed(loop, pose) {
+  const t = pose.theta_deg * Math.PI / 180, c = Math.cos(t), s = Math.sin(t);
+  return loop.map(([x, y]) => [pose.x + c * x - s * y, pose.y + s * x + c * y]);
+}
+
+function line(ctx, v, a, b, colour, width) {
+  const [ax, ay] = v.px(a[0], a[1]), [bx, by] = v.px(b[0], b[1]);
+  ctx.beginPath();
+  ctx.moveTo(ax, ay);
+  ctx.lineTo(bx, by);
+  ctx.strokeStyle = colour;
+  ctx.lineWidth = width;
+  ctx.stroke();
+}
+
+function rect(ctx, v, r, colour, width) {
+  const [ax, ay] = v.px(r[0], r[3]), [bx, by] = v.px(r[2], r[1]);
+  ctx.strokeStyle = colour;
+  ctx.lineWidth = width;
+  ctx.strokeRect(ax, ay, bx - ax, by - ay);
+}
+
+/**
+ * Draws everything: scene = GET /scene, state = GET /state (or a WebSocket state), context = GET
+ * /context (or null).
+ */
+export function drawTable(canvas, scene, state, context, drag) {
+  const ctx = canvas.getContext('2d');
+  const pal = scene.palette;
+  const d = scene.drawing;
+  const v = makeView(canvas, d.workspace);
+  ctx.clearRect(0, 0, canvas.width, canvas.height);
+  const [x0, y0, x1, y1] = d.workspace;
+  fillPolygon(ctx, v, [[x0, y0], [x1, y0], [x1, y1], [x0, y1]], [], pal.table, pal.workspace);
+  for (const g of d.grid) line(ctx, v, g.a, g.b, pal['inch-grid'], 0.5);
+
+  const run = state && state.run;
+  const live = run && (run.true || run.sensed);
+  for (const sh of d.shapes) {
+    // During a run the task's object is drawn at its live pose below.
+    if (live && sh.role === 'object' && state.task && sh.id === state.task.object) continue;
+    if (drag && sh.role === 'obstacle' && sh.id === drag.id) {
+      // An obstacle being dragged: drawn at its offset, outlined in the selection colour.
+      const mv = (loop) => loop.map(([x, y]) => [x + drag.dx, y + drag.dy]);
+      fillPolygon(ctx, v, mv(sh.outer), (sh.holes || []).map(mv), sh.colour, pal['selected-object']);
+      continue;
+    }
+    fillPolygon(ctx, v, sh.outer, sh.holes, sh.colour, sh.role === 'obstacle' ? pal.workspace : null);
+  }
+  for (const l of scene.path || []) line(ctx, v, l.a, l.b, pal.path, 2);
+  if (state && state.path && state.path.waypoints)
+    for (const [x, y] of state.path.waypoints) {
+      const [px, py] = v.px(x, y);
+      ctx.fillStyle = pal.waypoint;
+      ctx.fillRect(px - 3, py - 3, 6, 6);
+    }
+  if (!run) return;
+
+  const trail = run.trail || [];
+  for (let i = 1; i < trail.length; ++i) line(ctx, v, trail[i - 1], trail[i], pal.trail, 1.5);
+  if (run.target) {
+    const [tx, ty] = v.px(run.target.x, run.target.y);
+    ctx.strokeStyle = pal.target;
+    ctx.lineWidth = 2;
+    ctx.beginPath();
+    ctx.moveTo(tx - 6, ty); ctx.lineTo(tx + 6, ty); ctx.moveTo(tx, ty - 6); ctx.lineTo(tx, ty + 6);
+    ctx.stroke();
+  }
+  if (state.object && run.sensed) {
+    ctx.setLineDash([4, 3]);
+    fillPolygon(ctx, v, placed(state.object.outer, run.sensed), [], 'rgba(0,0,0,0)', pal['sensed-pose']);
+    ctx.setLineDash([]);
+  }
+  if (state.object && live) {
+    fillPolygon(ctx, v, placed(state.object.outer, live),
+                (state.object.holes || []).map((h) => placed(h, live)), pal['true-pose'], pal.workspace);
+  }
+  if (run.push) {
+    const [sx, sy, dx, dy] = run.push;
+    line(ctx, v, [sx, sy], [sx + dx, sy + dy], pal.push, 2.5);
+  }
+  // The context highlight on top: the current cell and its x/y neighbours (free green, occupied red).
+  if (context) {
+    for (const n of context.neighbours.slice(0, 4))
+      rect(ctx, v, n.rect, n.occupied ? pal['neighbour-occupied'] : pal['neighbour-free'], 2);
+    rect(ctx, v, context.current.rect, pal['current-cell'], 3);
+  }
+}
