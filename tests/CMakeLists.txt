@@ -6,7 +6,8 @@ include(GoogleTest)
 
 set(LCNP_TEST_ENV "LCNP_ASSETS=${LCNP_SOURCE_DIR}/assets")
 # ../shared next to the checkout holds measured data and oracles used by some tests.
-get_filename_component(LCNP_SHARED_DIR "${LCNP_SOURCE_DIR}/../shared" ABSOLUTE)
+get_filename_component(LCNP_SHARED_DEFAULT "${LCNP_SOURCE_DIR}/../shared" ABSOLUTE)
+set(LCNP_SHARED_DIR "${LCNP_SHARED_DEFAULT}" CACHE PATH "Folder with the recorded pushes (data/) and the push oracle (oracles/)")
 
 function(lcnp_test_suite dir)
   cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
