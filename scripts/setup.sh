@@ -28,6 +28,8 @@ if [ -z "${LCNP_SKIP_APT:-}" ]; then
 fi
 
 if [ "$do_build" -eq 1 ]; then
+  # Let ccache hit across clones in different folders (CI builds a fresh clone).
+  export CCACHE_BASEDIR="$here"
   echo "[setup] configuring in $build_dir"
   cmake -S "$here" -B "$build_dir" -DCMAKE_BUILD_TYPE=Release
   echo "[setup] building with $(nproc) jobs"

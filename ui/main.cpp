@@ -18,6 +18,9 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <cerrno>
+#include <cstring>
+#include <unistd.h>
 #include <vector>
 
 using namespace lcnp;
@@ -35,6 +38,7 @@ const char* kUsage =
     "  --script FILE       scripted mode: play a JSON list of UI actions (see below)\n"
     "  --fps               print the frame rate of the last N frames (vsync off)\n"
     "  --persist           in scripted mode, still read and write the settings\n"
+    "  --port P            with no display, the port of the web client served instead (default 8080)\n"
     "  --help              this text\n"
     "Settings and imgui.ini live in $XDG_CONFIG_HOME/lcnp-studio (or ~/.config/lcnp-studio).\n"
     "Script actions:\n";
@@ -45,6 +49,7 @@ struct Options {
   int frames = -1;
   std::string screenshot, script;
   bool fps = false, persist = false;
+  std::string port = "8080";  // for the web client when there is no display
   bool scripted() const { return frames >= 0 || !screenshot.empty() || !script.empty(); }
 };
 
@@ -78,6 +83,8 @@ Options parseArgs(int argc, char** argv) {
       o.fps = true;
     } else if (a == "--persist") {
       o.persist = true;
+    } else if (a == "--port") {
+      o.port = value(i, "--port");
     } else if (!a.empty() && a[0] == '-') {
       throw InputError("", "", "unknown option " + a + " (see --help)");
     } else if (o.scene.empty()) {
@@ -127,6 +134,35 @@ void setStyle() {
   s.Colors[ImGuiCol_TitleBg] = {0.16f, 0.19f, 0.24f, 1.0f};
 }
 
+// With no display, an interactive start serves the browser client instead: `lcnp serve`, found next
+// to this program (installed) or in the build tree's app/ folder.
+[[noreturn]] void serveInstead(const std::string& scene, const std::string& port) {
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  std::string lcnp;
+  for (const auto& c : {self.parent_path() / "lcnp", self.parent_path().parent_path() / "app" / "lcnp"})
+    if (!ec && std::filesystem::exists(c)) {
+      lcnp = c.string();
+      break;
+    }
+  if (lcnp.empty()) {
+    std::fprintf(stderr, "lcnp-studio: and no lcnp executable was found next to it to serve the web client\n");
+    std::exit(1);
+  }
+  std::fprintf(stderr, "lcnp-studio: no display, so serving the web client instead (%s serve)\n", lcnp.c_str());
+  std::vector<std::string> args{lcnp, "serve", "--port", port};
+  if (!scene.empty()) {
+    args.push_back("--scene");
+    args.push_back(scene);
+  }
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  ::execv(lcnp.c_str(), argv.data());
+  std::fprintf(stderr, "lcnp-studio: cannot start %s: %s\n", lcnp.c_str(), std::strerror(errno));
+  std::exit(1);
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -168,6 +204,7 @@ int main(int argc, char** argv) {
                  "  There is no display: set DISPLAY, or run under xvfb-run -a -s \"-screen 0 1280x800x24\" lcnp-studio ...,\n"
                  "  or use the browser client (lcnp serve) where it is built.\n",
                  g_glfw_error.empty() ? "glfwInit failed" : g_glfw_error.c_str());
+    if (!scripted) serveInstead(scene_arg, opt.port);
     return 1;
   }
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);

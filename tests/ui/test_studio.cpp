@@ -342,6 +342,13 @@ TEST(StudioCli, NoDisplaySaysWhyAndFails) {
   EXPECT_NE(r.out.find("cannot open a window"), std::string::npos) << r.out;
 }
 
+TEST(StudioCli, InteractiveStartWithoutDisplayServesTheWebClient) {
+  // No window can open: the studio hands over to `lcnp serve` and prints its URL; timeout stops it.
+  RunResult r = run(kScene + " --port 0", false, "env -u DISPLAY -u WAYLAND_DISPLAY timeout -s TERM 6");
+  EXPECT_NE(r.out.find("serving the web client instead"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("LCNP Studio web client: http://127.0.0.1:"), std::string::npos) << r.out;
+}
+
 TEST(StudioEditor, PlaceDuplicateDeleteUndoRedoMoveAndSave) {
   if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed";
   fs::path saved = outDir() / "edited-scene.json";
