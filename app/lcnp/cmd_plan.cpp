@@ -1,5 +1,6 @@
 // lcnp plan: build the C-space of a scene's task object and plan the nominal path (§4.2.4).
 #include "app/lcnp/cli.h"
+#include "app/lcnp/cli_session.h"
 #include "core/session/session.h"
 #include "core/util/error.h"
 
@@ -13,28 +14,19 @@ using nlohmann::json;
 namespace {
 
 
-// Parameter errors name the flag rather than the parameter's JSON path.
-void setParamFromFlag(Session& s, const std::string& flag, const std::string& name, const json& v) {
-  try {
-    s.setParam(name, v);
-  } catch (const InputError& e) {
-    throw InputError("", "", flag + ": " + e.reason);
-  }
-}
-
 int run(const cli::Args& a) {
   Session s;
   s.loadScene(cli::sceneArgument(a));
   if (auto t = a.opt("--task")) s.selectTask(*t);
   if (auto k = a.opt("--search")) {
     if (*k != "bfs" && *k != "best") throw InputError("", "", "--search expects bfs or best, got '" + *k + "'");
-    setParamFromFlag(s, "--search", "search", *k);
+    cli::setParamFromFlag(s, "--search", "search", *k);
   }
   if (auto g = a.opt("--grid")) {
     auto v = cli::parseGridFlag(*g);
-    setParamFromFlag(s, "--grid", "grid_nx", v[0]);
-    setParamFromFlag(s, "--grid", "grid_ny", v[1]);
-    setParamFromFlag(s, "--grid", "grid_nt", v[2]);
+    cli::setParamFromFlag(s, "--grid", "grid_nx", v[0]);
+    cli::setParamFromFlag(s, "--grid", "grid_ny", v[1]);
+    cli::setParamFromFlag(s, "--grid", "grid_nt", v[2]);
   }
   s.buildCSpace();
   PlannedPath p = s.plan();

@@ -1,5 +1,6 @@
 // lcnp run: one LCNP run of a scene's task in the simulator under the error models (§4.2.5).
 #include "app/lcnp/cli.h"
+#include "app/lcnp/cli_session.h"
 #include "core/session/session.h"
 #include "core/util/error.h"
 
@@ -10,14 +11,6 @@ using namespace lcnp;
 using nlohmann::json;
 
 namespace {
-
-void setParamFromFlag(Session& s, const std::string& flag, const std::string& name, const json& v) {
-  try {
-    s.setParam(name, v);
-  } catch (const InputError& e) {
-    throw InputError("", "", flag + ": " + e.reason);
-  }
-}
 
 // Several seeds (and with --task all every task): the controllers learned in one run are kept for
 // the next runs of the same object, as in the thesis's Fig. 4-32.
@@ -77,8 +70,8 @@ int run(const cli::Args& a) {
       throw InputError("", "", "--params: at " + e.json_path + ": " + e.reason);
     }
   }
-  if (a.has("--seed")) setParamFromFlag(s, "--seed", "seed", a.integer("--seed", 1));
-  if (a.has("--max-steps")) setParamFromFlag(s, "--max-steps", "max_steps", a.integer("--max-steps", 1500));
+  if (a.has("--seed")) cli::setParamFromFlag(s, "--seed", "seed", a.integer("--seed", 1));
+  if (a.has("--max-steps")) cli::setParamFromFlag(s, "--max-steps", "max_steps", a.integer("--max-steps", 1500));
   if (a.has("--free-space-only")) s.setParam("free_space_only", true);
   const long seeds = a.integer("--seeds", 1);
   if (seeds < 1 || seeds > 100000) throw InputError("", "", "--seeds expects a count from 1 to 100000");
