@@ -16,39 +16,6 @@ namespace {
 
 json poseJson(const Pose2& p) { return json::array({p.x, p.y, radToDeg(p.theta)}); }
 
-// A support FILE: {"points": [[x, y], ...], "weights": [...]} in the object frame.
-SupportModel supportFile(const std::string& path) {
-  json j;
-  try {
-    j = json::parse(readFile(path));
-  } catch (const json::parse_error& e) {
-    throw InputError(path, "", std::string("malformed JSON: ") + e.what());
-  }
-  if (!j.is_object() || !j.contains("points") || !j["points"].is_array())
-    throw InputError(path, "/points", "a support file needs a \"points\" list of [x, y]");
-  SupportModel s;
-  s.kind = SupportKind::Points;
-  for (size_t i = 0; i < j["points"].size(); ++i) {
-    const json& p = j["points"][i];
-    if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number())
-      throw InputError(path, "/points/" + std::to_string(i), "expected [x, y]");
-    s.points.push_back({p[0].get<double>(), p[1].get<double>()});
-  }
-  if (j.contains("weights")) {
-    if (!j["weights"].is_array()) throw InputError(path, "/weights", "expected a list of numbers");
-    for (size_t i = 0; i < j["weights"].size(); ++i) {
-      if (!j["weights"][i].is_number()) throw InputError(path, "/weights/" + std::to_string(i), "expected a number");
-      s.weights.push_back(j["weights"][i].get<double>());
-    }
-  }
-  try {
-    (void)explicitSupport(s.points, s.weights);  // validates lengths and signs
-  } catch (const InputError& e) {
-    throw InputError(path, e.json_path, e.reason);
-  }
-  return s;
-}
-
 const Task* taskFor(const Scene& sc, const std::string& object) {
   for (const Task& t : sc.tasks)
     if (t.object == object) return &t;
@@ -86,7 +53,7 @@ int run(const cli::Args& a) {
   if (auto s = a.opt("--support")) {
     if (*s == "hull") params.support = {};
     else if (*s == "random3") params.support.kind = SupportKind::Random3;
-    else params.support = supportFile(*s);
+    else params.support = readSupportFile(*s);
   }
   params.mu_contact = a.num("--mu-contact", params.mu_contact);
   params.mu_support = a.num("--mu-support", params.mu_support);

@@ -44,33 +44,9 @@ json statsJson(const ErrorStats& s) {
           {"p90_angle_error_deg", s.p90_angle_deg}};
 }
 
-SupportSet supportFile(const std::string& path) {
-  json j;
-  try {
-    j = json::parse(readFile(path));
-  } catch (const json::parse_error& e) {
-    throw InputError(path, "", std::string("malformed JSON: ") + e.what());
-  }
-  if (!j.is_object() || !j.contains("points") || !j["points"].is_array())
-    throw InputError(path, "/points", "a support file needs a \"points\" list of [x, y]");
-  std::vector<Vec2> pts;
-  std::vector<double> w;
-  for (size_t i = 0; i < j["points"].size(); ++i) {
-    const json& p = j["points"][i];
-    if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number())
-      throw InputError(path, "/points/" + std::to_string(i), "expected [x, y]");
-    pts.push_back({p[0].get<double>(), p[1].get<double>()});
-  }
-  if (j.contains("weights") && j["weights"].is_array())
-    for (size_t i = 0; i < j["weights"].size(); ++i) {
-      if (!j["weights"][i].is_number()) throw InputError(path, "/weights/" + std::to_string(i), "expected a number");
-      w.push_back(j["weights"][i].get<double>());
-    }
-  try {
-    return explicitSupport(pts, w);
-  } catch (const InputError& e) {
-    throw InputError(path, e.json_path, e.reason);
-  }
+SupportSet supportOf(const std::string& path) {
+  const SupportModel m = readSupportFile(path);
+  return explicitSupport(m.points, m.weights);
 }
 
 int run(const cli::Args& a) {
@@ -90,7 +66,7 @@ int run(const cli::Args& a) {
     else if (*s == "hull") opt.support = ReplaySupport::Hull;
     else {
       opt.support = ReplaySupport::Points;
-      opt.points = supportFile(*s);
+      opt.points = supportOf(*s);
     }
   }
   std::error_code ec;

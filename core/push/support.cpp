@@ -1,6 +1,8 @@
 #include "core/push/support.h"
-
 #include "core/util/error.h"
+#include "core/util/files.h"
+
+#include <nlohmann/json.hpp>
 
 #include <Eigen/Dense>
 
@@ -122,6 +124,39 @@ SupportSet makeSupport(const Polygon& poly, const SupportModel& model, std::mt19
     case SupportKind::Points: return explicitSupport(model.points, model.weights);
   }
   return hullSupport(poly);
+}
+
+SupportModel readSupportFile(const std::string& path) {
+  using nlohmann::json;
+  json j;
+  try {
+    j = json::parse(readFile(path));
+  } catch (const json::parse_error& e) {
+    throw InputError(path, "", std::string("malformed JSON: ") + e.what());
+  }
+  if (!j.is_object() || !j.contains("points") || !j["points"].is_array())
+    throw InputError(path, "/points", "a support file needs a \"points\" list of [x, y]");
+  SupportModel s;
+  s.kind = SupportKind::Points;
+  for (size_t i = 0; i < j["points"].size(); ++i) {
+    const json& p = j["points"][i];
+    if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number())
+      throw InputError(path, "/points/" + std::to_string(i), "expected [x, y]");
+    s.points.push_back({p[0].get<double>(), p[1].get<double>()});
+  }
+  if (j.contains("weights")) {
+    if (!j["weights"].is_array()) throw InputError(path, "/weights", "expected a list of numbers");
+    for (size_t i = 0; i < j["weights"].size(); ++i) {
+      if (!j["weights"][i].is_number()) throw InputError(path, "/weights/" + std::to_string(i), "expected a number");
+      s.weights.push_back(j["weights"][i].get<double>());
+    }
+  }
+  try {
+    (void)explicitSupport(s.points, s.weights);  // validates lengths and signs
+  } catch (const InputError& e) {
+    throw InputError(path, e.json_path, e.reason);
+  }
+  return s;
 }
 
 } // namespace lcnp

@@ -6,6 +6,7 @@
 #include "core/scene/scene.h"
 
 #include <random>
+#include <string>
 #include <vector>
 
 namespace lcnp {
@@ -37,6 +38,10 @@ SupportSet gyrationTriangleSupport(const Polygon& poly);
 SupportSet explicitSupport(const std::vector<Vec2>& points, const std::vector<double>& weights);
 
 /// The support set a model describes (Random3 draws from rng).
+/// Reads a support FILE {"points": [[x, y], ...], "weights": [...]} (object frame) as a Points model;
+/// InputError names the file, the JSON path and the reason.
+SupportModel readSupportFile(const std::string& path);
+
 SupportSet makeSupport(const Polygon& poly, const SupportModel& model, std::mt19937_64& rng);
 
 /// Radius of gyration of the polygon's area about its centroid (with holes).
