@@ -244,6 +244,23 @@ bool Engine::setup() {
 
 const LogRecord& Engine::step() {
   if (finished()) return last_;
+  try {
+    return stepCycle();
+  } catch (const WorldFault& f) {
+    // Hardware trouble (lost link, stale frame, e-stop, a refused push): the run stops and says why.
+    LogRecord rec;
+    rec.cycle = ++m_.cycles;
+    rec.t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+    rec.sensed = last_.sensed;
+    rec.target = target();
+    if (state_ == EngineState::Idle) state_ = EngineState::Running;
+    fail(std::string("world fault: ") + f.what(), rec);
+    log_.push_back(rec);
+    return last_ = rec, last_;
+  }
+}
+
+const LogRecord& Engine::stepCycle() {
   if (state_ == EngineState::Idle && !setup()) return last_;
   LogRecord rec;
   rec.cycle = ++m_.cycles;

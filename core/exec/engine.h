@@ -70,6 +70,7 @@ class Engine {
   double normDistance(const Pose2& a, const Pose2& b) const;
 
  private:
+  const LogRecord& stepCycle();
   bool plan(const Pose2& from, bool replanning);
   void replan(const std::string& why, LogRecord& rec);
   void fail(const std::string& why, LogRecord& rec);

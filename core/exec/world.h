@@ -5,11 +5,30 @@
 #include "core/control/simulator.h"
 #include "core/scene/scene.h"
 
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <memory>
 #include <optional>
 #include <random>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace lcnp {
+
+/// Thrown by a World's sense() or act() when the hardware cannot go on (lost link, stale camera frame,
+/// e-stop, a push refused for safety). The engine ends the run with the reason instead of crashing.
+struct WorldFault : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// An 8-bit grey camera frame (row-major), with the time it was taken.
+struct GrayImage {
+  int width = 0, height = 0;
+  std::vector<uint8_t> pixels;
+  double stamp_s = 0;  // seconds, the source's clock
+};
 
 class World {
  public:
@@ -21,6 +40,14 @@ class World {
   virtual PushResult act(const PushAction& push) = 0;
   /// Ground truth when the world knows it (a simulation); nullopt on hardware.
   virtual std::optional<Pose2> truePose() const { return std::nullopt; }
+
+  // The hardware side, for panels. All three may be called from any thread while sense()/act() run.
+  /// Backend state as JSON (empty object for a simulation). HardwareWorld: see docs/rig-protocol.md.
+  virtual nlohmann::json status() const { return nlohmann::json::object(); }
+  /// Stops all motion now; later act() calls throw WorldFault until the world is made anew.
+  virtual void emergencyStop() {}
+  /// The camera's latest frame, when the world has a camera.
+  virtual std::shared_ptr<const GrayImage> lastFrame() const { return nullptr; }
 };
 
 /// Which error models SimWorld applies (each can be switched off for tests and baselines).

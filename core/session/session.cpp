@@ -1,4 +1,5 @@
 #include "core/session/session.h"
+#include "core/session/session_state.h"
 
 #include "core/cspace/cspace.h"
 #include "core/scene/scene_io.h"
@@ -19,14 +20,13 @@ std::mutex& backendMutex() {
 }
 std::map<std::string, WorldFactory>& backendMap() {
   static std::map<std::string, WorldFactory> m = {
-      {"sim", [](const PushEnvironment& env, const Params& p, const PushParams& pp, const Pose2& start,
-                 uint64_t seed) -> std::shared_ptr<World> {
-         SimWorldConfig c;
-         c.errors = errorModelOf(p);
-         c.control_noise = p.flag("control_noise");
-         c.sensing_noise = p.flag("sensing_noise");
-         c.seed = seed;
-         return std::make_shared<SimWorld>(makePushSimulator(env, pp, seed * 7919 + 17), start, c);
+      {"sim", [](const WorldContext& c) -> std::shared_ptr<World> {
+         SimWorldConfig w;
+         w.errors = errorModelOf(c.params);
+         w.control_noise = c.params.flag("control_noise");
+         w.sensing_noise = c.params.flag("sensing_noise");
+         w.seed = c.seed;
+         return std::make_shared<SimWorld>(makePushSimulator(c.env, c.push, c.seed * 7919 + 17), c.start, w);
        }}};
   return m;
 }
@@ -55,32 +55,6 @@ PushEnvironment environmentOf(const Scene& s, const Object& object) {
 // ---------------------------------------------------------------------------------------------
 // State (worker thread only)
 
-struct Session::State {
-  std::shared_ptr<Scene> scene;             // the editable scene
-  std::shared_ptr<const Scene> scene_view;  // immutable copy for snapshots
-  uint64_t scene_rev = 0;
-  std::string task_id;
-  Task task;
-  Object object;
-  Params params;
-  std::string backend = "sim";
-
-  std::shared_ptr<const OccupancyGrid> grid;
-  std::string grid_key;
-  double cspace_ms = 0;
-  size_t occupied = 0;
-
-  std::shared_ptr<const PlannedPath> path;
-  std::string plan_message;
-
-  std::shared_ptr<ControllerLibrary> library;
-  std::string library_key;
-
-  std::shared_ptr<World> world;
-  std::unique_ptr<Engine> engine;
-  std::vector<Pose2> trail, sensed_trail;
-  std::string status = "empty";
-};
 
 namespace {
 std::string gridKey(uint64_t rev, const Object& o, const GridSpec& g) {
@@ -248,6 +222,13 @@ void Session::publish(const std::string& status, const std::string& message) {
       }
     }
   }
+  if (s.world) snap->hardware = s.world->status();
+  if (s.engine) {
+    std::lock_guard<std::mutex> l(live_mu_);
+    const auto& log = s.engine->log();
+    if (live_log_.size() > log.size()) live_log_.clear();
+    for (size_t i = live_log_.size(); i < log.size(); ++i) live_log_.push_back(log[i]);
+  }
   std::function<void(std::shared_ptr<const Snapshot>)> cb;
   {
     std::lock_guard<std::mutex> l(snap_mu_);
@@ -265,6 +246,7 @@ void Session::invalidate(bool cspace, bool controllers) {
   State& s = *st_;
   if (cspace) {
     s.grid.reset();
+    s.facets.reset();
     s.grid_key.clear();
   }
   if (controllers) {
@@ -277,6 +259,7 @@ void Session::invalidate(bool cspace, bool controllers) {
   s.world.reset();
   s.trail.clear();
   s.sensed_trail.clear();
+  dropLiveWorld();
 }
 
 void Session::doSetScene(Scene sc) {
@@ -384,7 +367,13 @@ void Session::ensureEngine() {
     if (it == backendMap().end()) throw InputError("", "/backend", "unknown backend '" + s.backend + "'");
     f = it->second;
   }
-  s.world = f(env, s.params, pushParamsOf(s.params, &s.object), s.task.start, seed);
+  PushParams wp = pushParamsOf(s.params, &s.object);
+  s.world = f(WorldContext{*s.scene, s.object, env, s.params, wp, s.task.start, seed, s.backend_options});
+  {
+    std::lock_guard<std::mutex> l(live_mu_);
+    live_world_ = s.world;
+    live_log_.clear();
+  }
   s.engine = std::make_unique<Engine>(s.grid, s.library, s.world, s.task, engineParamsOf(s.params));
   s.trail.clear();
   s.sensed_trail.clear();
@@ -539,13 +528,19 @@ Params Session::params() const {
   return p;
 }
 
-void Session::setBackend(const std::string& name) {
+void Session::setBackend(const std::string& name, const nlohmann::json& options) {
   {
     std::lock_guard<std::mutex> l(backendMutex());
-    if (!backendMap().count(name)) throw InputError("", "/backend", "unknown backend '" + name + "'");
+    if (!backendMap().count(name)) {
+      std::string names;
+      for (auto& [k, f] : backendMap()) names += (names.empty() ? "" : ", ") + k;
+      throw InputError("", "/backend", "unknown backend '" + name + "' (backends: " + names + ")");
+    }
   }
+  if (!options.is_object()) throw InputError("", "/options", "backend options must be an object");
   callSync([&] {
     st_->backend = name;
+    st_->backend_options = options;
     invalidate(false, false);
     publish(st_->scene ? "idle" : "empty");
   });
@@ -568,6 +563,7 @@ void Session::reset() {
     s.world.reset();
     s.trail.clear();
     s.sensed_trail.clear();
+    dropLiveWorld();
     publish(s.scene ? "idle" : "empty");
   });
 }
@@ -583,6 +579,51 @@ std::vector<LogRecord> Session::runLog() const {
   return const_cast<Session*>(this)->callSync([this] {
     return st_->engine ? st_->engine->log() : std::vector<LogRecord>{};
   });
+}
+
+std::vector<LogRecord> Session::runLogSoFar() const {
+  std::lock_guard<std::mutex> l(live_mu_);
+  return live_log_;
+}
+
+std::shared_ptr<const FacetMesh> Session::facets() {
+  return callSync([this]() -> std::shared_ptr<const FacetMesh> {
+    doBuildCSpace();
+    State& s = *st_;
+    if (!s.facets) {
+      std::vector<Polygon> obstacles;
+      for (const Obstacle& o : s.scene->obstacles) obstacles.push_back(o.polygon);
+      s.facets = std::make_shared<const FacetMesh>(
+          facetMesh(s.object.polygon, obstacles, computeFacets(s.object.polygon, obstacles)));
+    }
+    publish(s.status == "building" ? "idle" : s.status);
+    return s.facets;
+  });
+}
+
+void Session::dropLiveWorld() {
+  std::lock_guard<std::mutex> l(live_mu_);
+  live_world_.reset();
+  live_log_.clear();
+}
+
+std::shared_ptr<World> Session::liveWorld() const {
+  std::lock_guard<std::mutex> l(live_mu_);
+  return live_world_;
+}
+
+nlohmann::json Session::backendStatus() const {
+  auto w = liveWorld();
+  nlohmann::json j = w ? w->status() : nlohmann::json::object();
+  if (!j.is_object()) j = nlohmann::json::object();
+  j["backend"] = snapshot()->backend;
+  j["live"] = bool(w);
+  return j;
+}
+
+void Session::emergencyStop() {
+  if (auto w = liveWorld()) w->emergencyStop();
+  pause();
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -677,7 +718,12 @@ nlohmann::json Session::doExecute(const nlohmann::json& c) {
   if (cmd == "remove_obstacle") { removeObstacle(str("id")); return {{"ok", true}}; }
   if (cmd == "set_param") { setParam(str("name"), c.at("value")); return {{"ok", true}}; }
   if (cmd == "set_params") { setParams(c.at("values")); return {{"ok", true}}; }
-  if (cmd == "set_backend") { setBackend(str("name")); return {{"ok", true}}; }
+  if (cmd == "set_backend") {
+    setBackend(str("name"), c.value("options", nlohmann::json::object()));
+    return {{"ok", true}, {"backend", st_->backend}};
+  }
+  if (cmd == "estop") { emergencyStop(); return {{"ok", true}}; }
+  if (cmd == "backend_status") return {{"ok", true}, {"status", backendStatus()}};
   if (cmd == "build_cspace") {
     doBuildCSpace();
     publish("idle");

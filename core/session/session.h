@@ -4,7 +4,9 @@
 // the Session owns and can be cancelled. Callers post commands or call the synchronous API (which
 // runs the same command on the worker and waits); they read immutable snapshots. Thread-safe.
 #include "core/control/library.h"
+#include "core/cspace/cspace.h"
 #include "core/exec/engine.h"
+#include "core/session/camera_view.h"
 #include "core/session/params.h"
 #include "core/session/snapshot.h"
 
@@ -22,10 +24,21 @@
 
 namespace lcnp {
 
-/// Makes a World for a backend name ("sim" built in); more backends register here. `push` holds the
-/// simulator settings for the task's object (its own support model and μ_c applied).
-using WorldFactory = std::function<std::shared_ptr<World>(const PushEnvironment& env, const Params& params,
-                                                          const PushParams& push, const Pose2& start, uint64_t seed)>;
+/// What a backend gets to make its World for one run.
+struct WorldContext {
+  const Scene& scene;              // the whole scene (camera calibration, object heights, …)
+  const Object& object;            // the pushed object
+  const PushEnvironment& env;      // the object among the obstacles and the workspace
+  const Params& params;
+  const PushParams& push;          // simulator settings for the object (its support model and μ_c applied)
+  Pose2 start;                     // the task's start (a simulation starts there; hardware ignores it)
+  uint64_t seed = 1;
+  const nlohmann::json& options;   // the backend's options, e.g. {"address": "127.0.0.1:7650"}
+};
+
+/// Makes a World for a backend name ("sim" and "rig" built in). Throws InputError for bad options
+/// and WorldFault when the hardware cannot be reached.
+using WorldFactory = std::function<std::shared_ptr<World>(const WorldContext& ctx)>;
 
 /// The environment the pushed object lives among (the scene's obstacles, the workspace).
 PushEnvironment environmentOf(const Scene& s, const Object& object);
@@ -55,8 +68,9 @@ class Session {
   void setParams(const nlohmann::json& values);
   /// The current values (read from the latest snapshot: never waits for running work).
   Params params() const;
-  /// Chooses the World backend ("sim"; others once registered).
-  void setBackend(const std::string& name);
+  /// Chooses the World backend ("sim", "rig"; others once registered) with its options
+  /// (rig: {"address": "HOST:PORT"}). The next run uses it; no restart needed.
+  void setBackend(const std::string& name, const nlohmann::json& options = nlohmann::json::object());
   static void registerBackend(const std::string& name, WorldFactory f);
   static std::vector<std::string> backends();
 
@@ -74,11 +88,27 @@ class Session {
   void clearControllers();
   /// The current run's log (JSON Lines records); waits for queued and running work.
   std::vector<LogRecord> runLog() const;
+  /// The current run's log as published so far (never waits; complete once the run is idle).
+  std::vector<LogRecord> runLogSoFar() const;
+  /// The facet mesh of the selected object's C-space (computed on first ask, cached with the grid).
+  std::shared_ptr<const FacetMesh> facets();
+
+  // ---- the hardware side (callable from any thread, never waits for a running job) ----
+  /// The live World's status (World::status(); {} when there is no run): arm, link, faults.
+  nlohmann::json backendStatus() const;
+  /// Stops the arm now (World::emergencyStop) and pauses the run.
+  void emergencyStop();
+  /// The live World (null when there is no run), for panels that read its camera.
+  std::shared_ptr<World> liveWorld() const;
+  /// The camera panel: the rig's last frame, or the synthetic camera under the table rendering the
+  /// scene with the pushed object at its current pose; with `detect`, the recognizer's findings
+  /// (biased by the last pose). Reads the latest snapshot, so it never waits for a running job.
+  CameraView camera(bool detect = true) const;
 
   /// Executes one JSON command, e.g. {"cmd": "set_param", "name": "k", "value": 5}; returns a result
   /// object. Commands: load, select_task, set_start, set_goal, add_obstacle, move_obstacle,
   /// remove_obstacle, set_param, set_params, set_backend, build_cspace, plan, step, run, reset,
-  /// clear_controllers, pause, cancel, snapshot, params. Bad commands throw InputError.
+  /// clear_controllers, pause, cancel, estop, backend_status, snapshot, params. Bad commands throw InputError.
   nlohmann::json execute(const nlohmann::json& cmd);
 
   // ---- asynchronous API (returns at once; follow progress in snapshots) ----
@@ -116,9 +146,13 @@ class Session {
   void ensureEngine();
   void invalidate(bool cspace, bool controllers);
   void publish(const std::string& status, const std::string& message = "");
+  void dropLiveWorld();
   nlohmann::json doExecute(const nlohmann::json& cmd);
 
   std::unique_ptr<State> st_;  // touched only on the worker thread
+  mutable std::mutex live_mu_;            // guards live_world_ and live_log_
+  std::shared_ptr<World> live_world_;
+  std::vector<LogRecord> live_log_;
   mutable std::mutex snap_mu_;
   std::shared_ptr<const Snapshot> snap_;
   std::function<void(std::shared_ptr<const Snapshot>)> listener_;

@@ -27,6 +27,7 @@ nlohmann::json toJson(const Snapshot& s, bool with_scene) {
   j["object"] = polygonToJson(s.object);
   j["d_max"] = s.d_max;
   j["backend"] = s.backend;
+  j["hardware"] = s.hardware;
   j["params"] = s.params;
   j["cspace"] = s.has_cspace ? nlohmann::json{{"grid", {s.grid.nx, s.grid.ny, s.grid.nt}},
                                               {"occupied", s.occupied_cells}, {"ms", s.cspace_ms}}

@@ -26,6 +26,7 @@ struct Snapshot {
   Polygon object;                // object frame
   double d_max = 0;
   std::string backend = "sim";
+  nlohmann::json hardware = nlohmann::json::object();  // World::status() of the live world ({} for sim)
   nlohmann::json params;         // {name: value}
 
   // C-space

@@ -1,0 +1,38 @@
+#pragma once
+// The Session's state, touched only on its worker thread. In its own header so that parts of the
+// Session can live in files of their own (session_*.cpp); nothing outside core/session includes it.
+#include "core/cspace/cspace.h"
+#include "core/session/session.h"
+
+namespace lcnp {
+
+struct Session::State {
+  std::shared_ptr<Scene> scene;             // the editable scene
+  std::shared_ptr<const Scene> scene_view;  // immutable copy for snapshots
+  uint64_t scene_rev = 0;
+  std::string task_id;
+  Task task;
+  Object object;
+  Params params;
+  std::string backend = "sim";
+  nlohmann::json backend_options = nlohmann::json::object();  // e.g. {"address": "127.0.0.1:7650"} for the rig
+
+  std::shared_ptr<const OccupancyGrid> grid;
+  std::shared_ptr<const FacetMesh> facets;  // computed on first ask, dropped with the grid
+  std::string grid_key;
+  double cspace_ms = 0;
+  size_t occupied = 0;
+
+  std::shared_ptr<const PlannedPath> path;
+  std::string plan_message;
+
+  std::shared_ptr<ControllerLibrary> library;
+  std::string library_key;
+
+  std::shared_ptr<World> world;
+  std::unique_ptr<Engine> engine;
+  std::vector<Pose2> trail, sensed_trail;
+  std::string status = "empty";
+};
+
+} // namespace lcnp
