@@ -7,6 +7,18 @@ option(LCNP_BUILD_WEB   "Build the civetweb server" ON)
 option(LCNP_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(LCNP_BUILD_BENCH "Build the benchmarks against peers (CGAL, OMPL, OpenCV)" ON)
 option(LCNP_WITH_CGAL   "Build the CGAL oracle tests and benchmarks" ON)
+# `lcnp bench tasks` under mpirun splits its runs across ranks (OpenMPI from Debian); on when found.
+include(CheckLanguage)
+check_language(C)
+if(CMAKE_C_COMPILER)
+  enable_language(C)  # FindMPI's C component needs the C language
+  find_package(MPI COMPONENTS C QUIET)
+endif()
+option(LCNP_WITH_MPI    "Build lcnp with MPI support for batch runs across machines" ${MPI_C_FOUND})
+if(LCNP_WITH_MPI AND NOT MPI_C_FOUND)
+  message(WARNING "LCNP_WITH_MPI is ON but no MPI was found: building without MPI")
+  set(LCNP_WITH_MPI OFF)
+endif()
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

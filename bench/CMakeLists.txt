@@ -5,8 +5,8 @@ find_package(ompl QUIET)
 file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 foreach(src ${bench_srcs})
   get_filename_component(name ${src} NAME_WE)
-  if(name STREQUAL "plan" AND NOT ompl_FOUND)
-    message(STATUS "bench_plan skipped: OMPL not found")
+  if((name STREQUAL "plan" OR name STREQUAL "car") AND NOT ompl_FOUND)
+    message(STATUS "bench_${name} skipped: OMPL not found")
     continue()
   endif()
   add_executable(bench_${name} ${src})
@@ -16,13 +16,15 @@ foreach(src ${bench_srcs})
     target_link_libraries(bench_${name} PRIVATE lcnp_cspace)
   elseif(name STREQUAL "plan")
     target_link_libraries(bench_${name} PRIVATE lcnp_plan)  # C-space + planner against OMPL
+  elseif(name STREQUAL "car")
+    target_link_libraries(bench_${name} PRIVATE lcnp_car)  # the car domain alone against OMPL
   elseif(name STREQUAL "push")
     target_link_libraries(bench_${name} PRIVATE lcnp_push)  # the pushing simulator alone
   else()
     target_link_libraries(bench_${name} PRIVATE lcnp_core)
   endif()
   target_compile_definitions(bench_${name} PRIVATE LCNP_TEST_ASSETS="${LCNP_SOURCE_DIR}/assets")
-  if(name STREQUAL "plan" AND ompl_FOUND)
+  if((name STREQUAL "plan" OR name STREQUAL "car") AND ompl_FOUND)
     target_include_directories(bench_${name} PRIVATE ${OMPL_INCLUDE_DIRS})
     # libompl.so carries its own dependencies; Debian lacks some of the listed dev symlinks
     # (libboost_filesystem.so), so only libraries that exist are linked.

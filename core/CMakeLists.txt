@@ -29,6 +29,7 @@ lcnp_module(robot   DEPS lcnp_arm lcnp_vision lcnp_exec)
 lcnp_module(render  DEPS lcnp_cspace lcnp_scene ${OpenCV_LIBS})
 lcnp_module(view    DEPS lcnp_cspace lcnp_scene)
 lcnp_module(session DEPS lcnp_exec lcnp_car lcnp_robot lcnp_render)
+lcnp_module(experiment DEPS lcnp_session lcnp_render)
 
 # Everything in core, for executables and tests that want it all.
 add_library(lcnp_core INTERFACE)

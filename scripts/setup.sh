@@ -27,6 +27,14 @@ if [ -z "${LCNP_SKIP_APT:-}" ]; then
     python3-numpy python3-scipy >/dev/null
 fi
 
+# The browser test's driver (playwright-core, pinned by tests/browser/package-lock.json; no browser
+# download: the test drives Debian's /usr/bin/chromium).
+if command -v npm >/dev/null 2>&1; then
+  echo "[setup] npm ci in tests/browser"
+  (cd "$here/tests/browser" && npm ci --no-audit --no-fund) \
+    || echo "[setup] npm ci failed: the web.browser test will be skipped"
+fi
+
 if [ "$do_build" -eq 1 ]; then
   # Let ccache hit across clones in different folders (CI builds a fresh clone).
   export CCACHE_BASEDIR="$here"

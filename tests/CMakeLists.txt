@@ -35,8 +35,9 @@ lcnp_test_suite(session LIBS lcnp_session)
 lcnp_test_suite(render  LIBS lcnp_render)
 lcnp_test_suite(vision  LIBS lcnp_vision)
 lcnp_test_suite(arm     LIBS lcnp_arm)
-lcnp_test_suite(robot   LIBS lcnp_robot)
+lcnp_test_suite(robot   LIBS lcnp_robot lcnp_session)
 lcnp_test_suite(car     LIBS lcnp_car)
+lcnp_test_suite(experiment LIBS lcnp_experiment)
 
 # CLI tests run the real executable.
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
@@ -70,7 +71,8 @@ if(TARGET lcnp-studio)
   target_compile_definitions(test_ui PRIVATE LCNP_TEST_ASSETS="${LCNP_SOURCE_DIR}/assets"
     LCNP_BINARY_DIR="${CMAKE_BINARY_DIR}" LCNP_STUDIO="$<TARGET_FILE:lcnp-studio>")
   add_dependencies(test_ui lcnp-studio)
-  foreach(group StudioShots StudioCli StudioEditor StudioSettings StudioRun StudioPerformance)
+  foreach(group StudioShots StudioCli StudioEditor StudioSettings StudioRun StudioPerformance
+                StudioPolygon StudioReplay StudioParams StudioBackend StudioHardware StudioShortcuts StudioFiles)
     add_test(NAME ui.${group} COMMAND test_ui --gtest_filter=${group}.*)
     set_tests_properties(ui.${group} PROPERTIES ENVIRONMENT "${LCNP_TEST_ENV}" TIMEOUT 180)
   endforeach()
@@ -80,4 +82,44 @@ endif()
 if(TARGET lcnp_web)
   lcnp_test_suite(web LIBS lcnp_web)
   add_dependencies(test_web lcnp)  # tests/web/test_serve_cli.cpp runs `lcnp serve`
+
+  # The request and scene parsers' fuzz under AddressSanitizer + UBSan: the web routing and the scene
+  # reader are compiled again with the sanitizers (the rest of the core is linked as built; the
+  # sanitizers' runtime still checks every allocation). Small: six translation units.
+  option(LCNP_WEB_FUZZ_ASAN "Build and run the web/scene parser fuzz test under ASan+UBSan" ON)
+  if(LCNP_WEB_FUZZ_ASAN AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    file(GLOB scene_srcs CONFIGURE_DEPENDS ${LCNP_SOURCE_DIR}/core/scene/*.cpp)
+    add_executable(test_web_fuzz_asan ${CMAKE_CURRENT_SOURCE_DIR}/web/test_fuzz.cpp
+      ${LCNP_SOURCE_DIR}/web/api.cpp ${LCNP_SOURCE_DIR}/web/sessions.cpp ${scene_srcs})
+    target_include_directories(test_web_fuzz_asan PRIVATE ${LCNP_SOURCE_DIR})
+    target_compile_options(test_web_fuzz_asan PRIVATE -O1 -g1 -fno-omit-frame-pointer
+      -fsanitize=address,undefined -fno-sanitize-recover=undefined)
+    target_link_options(test_web_fuzz_asan PRIVATE -fsanitize=address,undefined)
+    target_link_libraries(test_web_fuzz_asan PRIVATE lcnp_core lcnp_view ${OpenCV_LIBS} GTest::gtest_main)
+    target_compile_definitions(test_web_fuzz_asan PRIVATE LCNP_TEST_ASSETS="${LCNP_SOURCE_DIR}/assets"
+      LCNP_WEB_STATIC_DIR="${LCNP_SOURCE_DIR}/web/static")
+    add_test(NAME web.fuzz_asan COMMAND test_web_fuzz_asan)
+    set_tests_properties(web.fuzz_asan PROPERTIES TIMEOUT 300
+      ENVIRONMENT "${LCNP_TEST_ENV};ASAN_OPTIONS=detect_leaks=1:abort_on_error=0;UBSAN_OPTIONS=print_stacktrace=1")
+  endif()
+
+  # The browser client in headless Chromium (tests/browser/run.mjs, playwright-core from npm ci).
+  find_program(LCNP_NODE node)
+  if(LCNP_NODE AND EXISTS /usr/bin/chromium AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/browser/node_modules/playwright-core)
+    set(web_browser_rig "")
+    if(TARGET lcnp-rig)  # the arm panel and the E-STOP against the virtual rig too
+      set(web_browser_rig $<TARGET_FILE:lcnp-rig>)
+    endif()
+    add_test(NAME web.browser COMMAND ${LCNP_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/run.mjs
+      $<TARGET_FILE:lcnp> ${CMAKE_BINARY_DIR}/screenshots/web ${LCNP_SOURCE_DIR}/web/static ${web_browser_rig})
+    set_tests_properties(web.browser PROPERTIES TIMEOUT 180 ENVIRONMENT "${LCNP_TEST_ENV}")
+  elseif(LCNP_NODE AND EXISTS /usr/bin/chromium)
+    message(STATUS "web.browser test skipped: run (cd tests/browser && npm ci) first")
+  endif()
+endif()
+
+# The robot suite also runs the lcnp-rig executable and `lcnp run --backend rig` against it.
+if(TARGET test_robot AND TARGET lcnp-rig AND TARGET lcnp)
+  add_dependencies(test_robot lcnp-rig lcnp)
+  target_compile_definitions(test_robot PRIVATE LCNP_RIG="$<TARGET_FILE:lcnp-rig>" LCNP_CLI="$<TARGET_FILE:lcnp>")
 endif()

@@ -54,6 +54,36 @@ std::string addWall(Scene& s, Vec2 from, Vec2 to, double thickness) {
   return o.id;
 }
 
+std::optional<std::string> checkDrawnPolygon(Loop& outline, const Box2& workspace) {
+  if (outline.size() < 3) return "a polygon needs at least 3 vertices (got " + std::to_string(outline.size()) + ")";
+  for (Vec2 p : outline)
+    if (!workspace.contains(p)) return "a vertex lies off the table";
+  if (auto why = loopProblem(outline)) return *why;
+  if (signedArea(outline) < 0) std::reverse(outline.begin(), outline.end());
+  return std::nullopt;
+}
+
+bool nextEdgeCrosses(const Loop& open, Vec2 next) {
+  if (open.size() < 3) return false;
+  const Vec2 a = open.back();
+  // the edge may touch only its own start vertex: skip the last edge, which shares it
+  for (size_t i = 0; i + 2 < open.size(); ++i)
+    if (segmentsIntersect(open[i], open[i + 1], a, next)) {
+      // closing on the first vertex touches the first edge at that vertex: allowed
+      if (i == 0 && norm(next - open[0]) < 1e-12) continue;
+      return true;
+    }
+  return false;
+}
+
+std::string addPolygonObstacle(Scene& s, const Loop& outline) {
+  Obstacle o;
+  o.id = freshId(s, "polygon");
+  o.polygon.outer = outline;
+  s.obstacles.push_back(o);
+  return o.id;
+}
+
 void translateObstacle(Scene& s, int index, Vec2 d) {
   if (index < 0 || index >= int(s.obstacles.size())) return;
   Obstacle& o = s.obstacles[size_t(index)];

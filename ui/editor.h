@@ -3,6 +3,7 @@
 // (snapshots of the whole scene: scenes are small, and every edit undoes the same way).
 #include "core/scene/scene.h"
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,13 @@ void rotateObstacle(Scene& s, int index, double dtheta);
 bool deleteById(Scene& s, const std::string& id);
 /// Copies the obstacle of that id one inch to the right and up; returns the new id ("" when none).
 std::string duplicateObstacle(Scene& s, const std::string& id);
+/// Checks an outline drawn vertex by vertex: at least 3 vertices, no self-intersection, non-zero
+/// area, inside the workspace. Turns a clockwise outline counter-clockwise. Returns why it is refused.
+std::optional<std::string> checkDrawnPolygon(Loop& outline, const Box2& workspace);
+/// Would the edge from the last vertex to `next` cross an earlier edge of the open outline?
+bool nextEdgeCrosses(const Loop& open, Vec2 next);
+/// Adds a checked outline as an obstacle ("polygon-<n>"); returns its id.
+std::string addPolygonObstacle(Scene& s, const Loop& outline);
 /// Sets the shape of the task's object from the library.
 void setObjectShape(Scene& s, int task, const std::string& shape);
 

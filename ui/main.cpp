@@ -237,7 +237,8 @@ int main(int argc, char** argv) {
     auto studio = std::make_unique<Studio>(window, settings, cfg, scripted);
     glfwSetWindowUserPointer(window, studio.get());
     glfwSetDropCallback(window, [](GLFWwindow* w, int n, const char** paths) {
-      if (n > 0) static_cast<Studio*>(glfwGetWindowUserPointer(w))->requestOpen(paths[0]);
+      std::vector<std::string> files(paths, paths + std::max(0, n));
+      static_cast<Studio*>(glfwGetWindowUserPointer(w))->dropFiles(files);
     });
     if (!scene_arg.empty()) {
       std::string err;
@@ -283,8 +284,7 @@ int main(int argc, char** argv) {
       if (shot.empty() && last && !opt.screenshot.empty()) shot = opt.screenshot;
       if (!shot.empty()) {
         if (writeScreenshot(shot, fw, fh)) {
-          studio->setStatus("screenshot " + shot);
-          if (scripted) {
+          if (scripted) {  // the geometry of the frame in the picture, before the status changes
             std::printf("lcnp-studio: wrote %s (%dx%d)\n", shot.c_str(), fw, fh);
             try {
               writeFileAtomic(shot + ".json", studio->viewGeometry().dump(2) + "\n");
@@ -292,6 +292,7 @@ int main(int argc, char** argv) {
               std::fprintf(stderr, "lcnp-studio: %s\n", e.what());
             }
           }
+          studio->setStatus("screenshot " + shot);
         } else {
           std::fprintf(stderr, "lcnp-studio: cannot write %s\n", shot.c_str());
           if (scripted) code = 1;

@@ -4,6 +4,8 @@
 #include "core/util/files.h"
 #include "ui/studio.h"
 
+#include "ui/gl.h"
+
 #include <imgui.h>
 
 #include <map>
@@ -11,7 +13,7 @@
 namespace lcnp::ui {
 namespace {
 
-enum class T { Num, Str, Bool, Any, Pair };
+enum class T { Num, Str, Bool, Any, Pair, StrList, Obj, Value };
 struct Field {
   const char* name;
   T type;
@@ -25,7 +27,7 @@ struct Spec {
 const std::map<std::string, Spec>& specs() {
   static const std::map<std::string, Spec> s = {
       {"load", {{{"file", T::Str, true}}, "open a scene file or library environment"}},
-      {"select_view", {{{"view", T::Str, true}}, "layout: tiled, table (editor), slice, facets, free"}},
+      {"select_view", {{{"view", T::Str, true}}, "layout: tiled, table (editor), slice, facets, free, hardware (camera + arm)"}},
       {"set_theta", {{{"deg", T::Num, true}}, "θ of the slice view and the 3-D slice plane"}},
       {"set_task", {{{"task", T::Any, true}}, "task id or index"}},
       {"wait_cspace", {{{"timeout_s", T::Num, false}}, "wait until the C-space is built"}},
@@ -61,6 +63,28 @@ const std::map<std::string, Spec>& specs() {
       {"pause", {{}, "pause a run"}},
       {"reset", {{}, "drop the run; the next step starts from the start"}},
       {"wait_idle", {{{"timeout_s", T::Num, false}}, "wait until the engine has no work"}},
+      {"tool", {{{"tool", T::Str, true}}, "editor tool: select, place, wall or polygon"}},
+      {"key", {{{"key", T::Str, true}, {"ctrl", T::Bool, false}, {"shift", T::Bool, false}},
+               "press and release a key (space, o, r, z, y, p, s, enter, escape, backspace, delete, left, right, home, end, "
+               "f1, 1 … 6) as the keyboard would"}},
+      {"drop", {{{"files", T::StrList, true}}, "drop files on the window (a .jsonl replays, else a scene opens)"}},
+      {"answer", {{{"button", T::Str, true}}, "press a button of the open modal: Save, Discard, Cancel, Open"}},
+      {"save_run_log", {{{"file", T::Str, true}}, "write the current run's log (JSON Lines) through File > Save run log"}},
+      {"load_run_log", {{{"file", T::Str, true}}, "replay a run log (fails the script on a bad file; drop does not)"}},
+      {"replay", {{}, "replay the current run's log so far"}},
+      {"scrub", {{{"record", T::Num, true}}, "replay: show record n (0-based; clamped)"}},
+      {"live", {{}, "leave the replay: back to the live run"}},
+      {"panel", {{{"tab", T::Str, true}}, "side panel tab: scene, run, params, backend"}},
+      {"param", {{{"name", T::Str, true}, {"value", T::Value, true}, {"expect_error", T::Bool, false}},
+                 "set a parameter as its control in the Parameters tab does"}},
+      {"backend", {{{"name", T::Str, true}, {"address", T::Str, false}},
+                   "switch the World backend (sim, rig with HOST:PORT) as the Backend tab does; errors show there"}},
+      {"estop", {{}, "press E-STOP"}},
+      {"arm_status", {{{"status", T::Obj, false}},
+                      "show this backend status JSON in the arm panel instead of the live one (none: live again)"}},
+      {"wait_camera", {{{"timeout_s", T::Num, false}}, "wait until the camera panel has a frame of the latest snapshot"}},
+      {"camera_click", {{{"u", T::Num, true}, {"v", T::Num, true}}, "click the camera frame at image pixel (u, v)"}},
+      {"speed", {{{"steps_per_s", T::Num, true}}, "run pacing (0 = the Session's own run at full speed)"}},
   };
   return s;
 }
@@ -72,8 +96,27 @@ bool typeOk(const nlohmann::json& v, T t) {
     case T::Bool: return v.is_boolean();
     case T::Any: return v.is_string() || v.is_number_integer() || (v.is_array() && v.size() == 2);
     case T::Pair: return v.is_array() && v.size() == 2 && v[0].is_number() && v[1].is_number();
+    case T::StrList:
+      if (!v.is_array()) return false;
+      for (const auto& e : v)
+        if (!e.is_string()) return false;
+      return true;
+    case T::Obj: return v.is_object();
+    case T::Value: return v.is_number() || v.is_string() || v.is_boolean();
   }
   return false;
+}
+
+int keyCode(const std::string& k) {
+  static const std::map<std::string, int> keys = {
+      {"space", GLFW_KEY_SPACE}, {"enter", GLFW_KEY_ENTER}, {"escape", GLFW_KEY_ESCAPE}, {"esc", GLFW_KEY_ESCAPE},
+      {"backspace", GLFW_KEY_BACKSPACE}, {"delete", GLFW_KEY_DELETE}, {"left", GLFW_KEY_LEFT}, {"right", GLFW_KEY_RIGHT},
+      {"home", GLFW_KEY_HOME}, {"end", GLFW_KEY_END}, {"f1", GLFW_KEY_F1}, {"[", GLFW_KEY_LEFT_BRACKET},
+      {"]", GLFW_KEY_RIGHT_BRACKET}};
+  if (auto it = keys.find(k); it != keys.end()) return it->second;
+  if (k.size() == 1 && k[0] >= 'a' && k[0] <= 'z') return GLFW_KEY_A + (k[0] - 'a');
+  if (k.size() == 1 && k[0] >= '0' && k[0] <= '9') return GLFW_KEY_0 + (k[0] - '0');
+  return -1;
 }
 
 } // namespace
@@ -99,6 +142,7 @@ std::vector<ScriptAction> loadScript(const std::string& file) {
       }
       if (!typeOk(a[f.name], f.type)) throw InputError(file, at + "/" + f.name, "wrong type");
     }
+    if (name == "key" && keyCode(a["key"]) < 0) throw InputError(file, at + "/key", "unknown key \"" + a["key"].get<std::string>() + "\"");
     for (auto& [k, v] : a.items()) {
       if (k == "action") continue;
       bool known = false;
@@ -258,18 +302,90 @@ bool ScriptPlayer::beforeFrame(Studio& st) {
       st.engine().reset();
     } else if (n == "wait_idle") {
       if (!st.engine().waitIdle(j.value("timeout_s", 120.0))) return fail("the engine stayed busy");
+    } else if (n == "tool") {
+      const std::string t = j["tool"];
+      if (t == "select") st.setTool(Tool::Select);
+      else if (t == "place") st.setTool(Tool::Place);
+      else if (t == "wall") st.setTool(Tool::Wall);
+      else if (t == "polygon") st.setTool(Tool::Polygon);
+      else return fail("unknown tool \"" + t + "\"");
+    } else if (n == "key") {
+      key_ = keyCode(j["key"]);
+      key_ctrl_ = j.value("ctrl", false);
+      key_shift_ = j.value("shift", false);
+      key_phase_ = 1;
+      wait_frames_ = 2;  // one frame down, one frame up
+      return true;
+    } else if (n == "drop") {
+      st.dropFiles(j["files"].get<std::vector<std::string>>());
+      wait_frames_ = 1;
+      return true;
+    } else if (n == "answer") {
+      st.answerModal(j["button"]);
+      wait_frames_ = 1;  // the modal reads it in the next frame
+      return true;
+    } else if (n == "save_run_log") {
+      std::string err;
+      if (!st.saveRunLog(j["file"], &err)) return fail(err);
+    } else if (n == "load_run_log") {
+      std::string err;
+      if (!st.loadRunLog(j["file"], &err)) return fail(err);
+    } else if (n == "replay") {
+      if (!st.replayCurrentRun()) return fail("no run to replay");
+    } else if (n == "scrub") {
+      if (!st.replaying()) return fail("not replaying");
+      st.scrubTo(j["record"].get<int>());
+    } else if (n == "live") {
+      st.stopReplay();
+    } else if (n == "panel") {
+      const std::string t = j["tab"];
+      if (t == "scene") st.selectTab(PanelTab::Scene);
+      else if (t == "run") st.selectTab(PanelTab::Run);
+      else if (t == "params") st.selectTab(PanelTab::Params);
+      else if (t == "backend") st.selectTab(PanelTab::Backend);
+      else return fail("unknown tab \"" + t + "\"");
+    } else if (n == "param") {
+      const bool ok = st.applyParam(j["name"], j["value"]);
+      const bool expect_error = j.value("expect_error", false);
+      if (ok == expect_error) return fail(ok ? "the value was accepted" : st.engine().snapshot()->message);
+      st.engine().waitIdle(30);
+    } else if (n == "backend") {
+      st.applyBackend(j["name"], j.value("address", std::string("127.0.0.1:7650")));
+      st.engine().waitIdle(30);
+    } else if (n == "estop") {
+      st.emergencyStop();
+    } else if (n == "arm_status") {
+      if (j.contains("status")) st.setArmStatusOverride(j["status"]);
+      else st.setArmStatusOverride(std::nullopt);
+    } else if (n == "wait_camera") {
+      if (!st.cameraFeed().waitFor(st.engine().session(), st.engine().snapshot()->version, j.value("timeout_s", 30.0)))
+        return fail("no camera frame in time");
+    } else if (n == "camera_click") {
+      st.cameraClick({j["u"].get<double>(), j["v"].get<double>()});
+    } else if (n == "speed") {
+      st.engine().speed = float(j["steps_per_s"].get<double>());
     }
   }
   return true;
 }
 
 void ScriptPlayer::injectInput() {
-  if (!mouse_active_) return;
   ImGuiIO& io = ImGui::GetIO();
+  if (key_phase_ == 1) {
+    io.KeysDown[key_] = true;
+    io.KeyCtrl = key_ctrl_;
+    io.KeyShift = key_shift_;
+    key_phase_ = 2;
+  } else if (key_phase_ == 2) {
+    io.KeysDown[key_] = false;
+    io.KeyCtrl = io.KeyShift = false;
+    key_phase_ = 0;
+  }
+  if (!mouse_active_) return;
   io.MousePos = {mouse_x_, mouse_y_};
   io.MouseDown[0] = mouse_down_;
   io.MouseWheel = wheel_;
-  io.KeyShift = shift_;
+  io.KeyShift = shift_ || (key_phase_ == 2 && key_shift_);
   wheel_ = 0;  // one wheel event per action
 }
 

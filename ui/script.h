@@ -47,6 +47,8 @@ class ScriptPlayer {
   bool mouse_active_ = false, mouse_down_ = false;
   float mouse_x_ = 0, mouse_y_ = 0, wheel_ = 0;
   bool shift_ = false;
+  int key_ = 0, key_phase_ = 0;  // 1: press in the next frame, 2: release in the next
+  bool key_ctrl_ = false, key_shift_ = false;
 };
 
 } // namespace lcnp::ui

@@ -18,12 +18,13 @@ const char* layoutName(Layout l) {
     case Layout::Slice: return "slice";
     case Layout::Facets: return "facets";
     case Layout::Free: return "free";
+    case Layout::Hardware: return "hardware";
   }
   return "tiled";
 }
 
 bool parseLayout(const std::string& s, Layout& out) {
-  for (Layout l : {Layout::Tiled, Layout::Table, Layout::Slice, Layout::Facets, Layout::Free})
+  for (Layout l : {Layout::Tiled, Layout::Table, Layout::Slice, Layout::Facets, Layout::Free, Layout::Hardware})
     if (s == layoutName(l)) { out = l; return true; }
   if (s == "editor") { out = Layout::Table; return true; }
   return false;

@@ -8,8 +8,8 @@
 
 namespace lcnp::ui {
 
-enum class Layout { Tiled, Table, Slice, Facets, Free };
-const char* layoutName(Layout l);                      // "tiled", "table", "slice", "facets", "free"
+enum class Layout { Tiled, Table, Slice, Facets, Free, Hardware };
+const char* layoutName(Layout l);                      // "tiled", "table", "slice", "facets", "free", "hardware"
 bool parseLayout(const std::string& s, Layout& out);   // also accepts "editor" for table
 
 struct Settings {

@@ -51,6 +51,8 @@ bool Studio::open(const std::string& path, std::string* error) {
     Scene s = loadScene(resolved);
     history_.clear();
     selected_.clear();
+    polygon_pts_.clear();
+    if (replay_) stopReplay();  // a replayed log belongs to the scene it was recorded in
     task_ = 0;
     std::string abs = std::filesystem::absolute(resolved).string();
     applyScene(std::move(s), abs, true);
@@ -89,6 +91,21 @@ bool Studio::save(const std::string& path, std::string* error) {
     status_ = std::string("save failed: ") + e.what();
     return false;
   }
+}
+
+void Studio::dropFiles(const std::vector<std::string>& paths) {
+  auto isLog = [](const std::string& p) { return std::filesystem::path(p).extension() == ".jsonl"; };
+  // a scene first (one at a time), then a log to replay on it
+  for (const std::string& p : paths)
+    if (!isLog(p)) {
+      requestOpen(p);
+      break;
+    }
+  for (const std::string& p : paths)
+    if (isLog(p)) {
+      std::string err;
+      if (!loadRunLog(p, &err)) status_ = "run log not opened: " + err;
+    }
 }
 
 void Studio::requestOpen(const std::string& path) {
@@ -248,6 +265,15 @@ void Studio::menuBar() {
       std::snprintf(path_buf_, sizeof path_buf_, "%s", file_.c_str());
     }
     ImGui::Separator();
+    if (ImGui::MenuItem("Open run log...")) {
+      open_log_modal_ = true;
+      std::snprintf(path_buf_, sizeof path_buf_, "%s", replay_source_ == "this run" ? "" : replay_source_.c_str());
+    }
+    if (ImGui::MenuItem("Save run log...", nullptr, false, engine_.snapshot()->has_run)) {
+      save_log_modal_ = true;
+      std::snprintf(path_buf_, sizeof path_buf_, "run.jsonl");
+    }
+    ImGui::Separator();
     if (ImGui::MenuItem("Screenshot", "Ctrl+P")) {
       char name[64];
       std::time_t now = std::time(nullptr);
@@ -268,10 +294,10 @@ void Studio::menuBar() {
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("View")) {
-    for (Layout l : {Layout::Tiled, Layout::Table, Layout::Slice, Layout::Facets, Layout::Free}) {
+    for (Layout l : {Layout::Tiled, Layout::Table, Layout::Slice, Layout::Facets, Layout::Free, Layout::Hardware}) {
       static const char* labels[] = {"All views (tiled)", "Table / editor", "C-space slice", "3-D facets",
-                                     "Free windows"};
-      static const char* keys[] = {"1", "2", "3", "4", "5"};
+                                     "Free windows", "Camera and arm"};
+      static const char* keys[] = {"1", "2", "3", "4", "5", "6"};
       if (ImGui::MenuItem(labels[int(l)], keys[int(l)], settings_.layout == l)) setLayout(l);
     }
     ImGui::Separator();
@@ -290,6 +316,11 @@ void Studio::menuBar() {
     if (ImGui::MenuItem(engine_.running() ? "Pause" : "Run", "Space")) engine_.running() ? engine_.pause() : engine_.run();
     if (ImGui::MenuItem("Single step", "O")) engine_.step();
     if (ImGui::MenuItem("Reset", "R")) engine_.reset();
+    ImGui::Separator();
+    if (ImGui::MenuItem("Replay this run", nullptr, false, engine_.snapshot()->has_run)) replayCurrentRun();
+    if (ImGui::MenuItem("Back to live", "Esc", false, replay_)) stopReplay();
+    ImGui::Separator();
+    if (ImGui::MenuItem("EMERGENCY STOP")) emergencyStop();
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("Help")) {
@@ -324,6 +355,19 @@ void Studio::shortcuts() {
   }
   if (pressed(GLFW_KEY_F1)) show_help_ = !show_help_;
   if (ctrl) return;
+  if (tool_ == Tool::Polygon && !polygon_pts_.empty()) {
+    if (pressed(GLFW_KEY_ENTER) || pressed(GLFW_KEY_KP_ENTER)) closePolygon();
+    if (pressed(GLFW_KEY_ESCAPE)) cancelPolygon();
+    if (pressed(GLFW_KEY_BACKSPACE) && !polygon_pts_.empty()) polygon_pts_.pop_back();
+    return;
+  }
+  if (replay_) {
+    runLogShortcuts();
+    if (pressed(GLFW_KEY_ESCAPE)) {
+      stopReplay();
+      return;
+    }
+  }
   if (pressed(GLFW_KEY_SPACE)) engine_.running() ? engine_.pause() : engine_.run();
   if (pressed(GLFW_KEY_O)) engine_.step();
   if (pressed(GLFW_KEY_R)) engine_.reset();
@@ -337,8 +381,9 @@ void Studio::shortcuts() {
   if (pressed(GLFW_KEY_L)) settings_.show_legend = !settings_.show_legend;
   if (pressed(GLFW_KEY_F)) fitViews();
   if (pressed(GLFW_KEY_C)) settings_.cutaway = !settings_.cutaway;
-  for (int n = 0; n < 5; ++n)
+  for (int n = 0; n < 6; ++n)
     if (pressed(GLFW_KEY_1 + n)) setLayout(Layout(n));
+  if (pressed(GLFW_KEY_P)) setTool(tool_ == Tool::Polygon ? Tool::Select : Tool::Polygon);
   if (pressed(GLFW_KEY_LEFT_BRACKET)) setTheta(settings_.theta_deg - 360.0 / std::max(1, scene_.grid.nt));
   if (pressed(GLFW_KEY_RIGHT_BRACKET)) setTheta(settings_.theta_deg + 360.0 / std::max(1, scene_.grid.nt));
 }
@@ -356,11 +401,17 @@ void Studio::layoutWindow(const char* name, ImVec2 pos, ImVec2 size) {
 void Studio::frame() {
   ++frame_no_;
   // during a run the slice follows the current cell (unless turned off in the Run panel)
-  if (auto snap = engine_.snapshot(); settings_.follow && snap->has_run && snap->context >= 0 && snap->version != followed_)
-    if (auto c = currentCell()) {
-      setTheta(360.0 * c->k / std::max(1, scene_.grid.nt));
-      followed_ = snap->version;
-    }
+  {
+    auto snap = engine_.snapshot();
+    const RunFrame rf = shownRun();
+    const uint64_t key = replay_ ? (1ull << 62) + uint64_t(replay_index_) : snap->version;
+    if (settings_.follow && rf.has && rf.context >= 0 && key != followed_)
+      if (auto c = currentCell()) {
+        setTheta(360.0 * c->k / std::max(1, scene_.grid.nt));
+        followed_ = key;
+      }
+  }
+  titleBar();
   // report a finished plan once
   if (auto p = engine_.path(); p && p != reported_path_) {
     reported_path_ = p;
@@ -388,6 +439,18 @@ void Studio::frame() {
     sliceView();
     layoutWindow("C-space facets (3-D)", {x0 + tw, top + hh}, {w - tw, H - hh});
     facetView();
+    if (L == Layout::Free) {
+      layoutWindow("Camera", {x0, top}, {w * 0.5f, H * 0.6f});
+      cameraView();
+      layoutWindow("Arm", {x0 + w * 0.5f, top}, {w * 0.5f, H * 0.6f});
+      armView();
+    }
+  } else if (L == Layout::Hardware) {
+    const float cw = std::floor(w * 0.55f);
+    layoutWindow("Camera", {x0, top}, {cw, H});
+    cameraView();
+    layoutWindow("Arm", {x0 + cw, top}, {w - cw, H});
+    armView();
   } else {
     layoutWindow("view", {x0, top}, {w, H});
     if (L == Layout::Table) tableView();
@@ -425,6 +488,40 @@ void Studio::sidePanel() {
     ImGui::TextDisabled("no task in this scene");
   }
 
+  if (!ImGui::BeginTabBar("panel-tabs")) {
+    ImGui::End();
+    return;
+  }
+  auto tab = [&](const char* label, PanelTab t) {
+    const bool want = tab_request_ == int(t);
+    if (!ImGui::BeginTabItem(label, nullptr, want ? ImGuiTabItemFlags_SetSelected : 0)) return false;
+    if (want) tab_request_ = -1;
+    tab_ = t;
+    return true;
+  };
+  const bool scene_tab = tab("Scene", PanelTab::Scene);
+  if (scene_tab) sceneTab();
+  if (scene_tab) ImGui::EndTabItem();
+  if (tab(replay_ ? "Run (REPLAY)###run" : "Run###run", PanelTab::Run)) {
+    if (ImGui::CollapsingHeader("Run", ImGuiTreeNodeFlags_DefaultOpen)) runPanel();
+    if (ImGui::CollapsingHeader("Replay", ImGuiTreeNodeFlags_DefaultOpen)) replayPanel();
+    if (ImGui::CollapsingHeader("Metrics", ImGuiTreeNodeFlags_DefaultOpen)) metricsPanel();
+    if (ImGui::CollapsingHeader("Context", ImGuiTreeNodeFlags_DefaultOpen)) drawContextPanel();
+    ImGui::EndTabItem();
+  }
+  if (tab("Parameters", PanelTab::Params)) {
+    paramsPanel();
+    ImGui::EndTabItem();
+  }
+  if (tab("Backend", PanelTab::Backend)) {
+    backendPanel();
+    ImGui::EndTabItem();
+  }
+  ImGui::EndTabBar();
+  ImGui::End();
+}
+
+void Studio::sceneTab() {
   if (ImGui::CollapsingHeader("C-space", ImGuiTreeNodeFlags_DefaultOpen)) {
     CSpaceStatus st = engine_.status();
     auto cs = engine_.cspace();
@@ -465,9 +562,6 @@ void Studio::sidePanel() {
         ImGui::TextColored({1, 0.4f, 0.3f, 1}, "no path: %s", p->reason.c_str());
     }
   }
-  if (ImGui::CollapsingHeader("Run", ImGuiTreeNodeFlags_DefaultOpen)) runPanel();
-
-  if (ImGui::CollapsingHeader("Context", ImGuiTreeNodeFlags_DefaultOpen)) drawContextPanel();
 
   if (ImGui::CollapsingHeader("Editor", ImGuiTreeNodeFlags_DefaultOpen)) {
     int tool = int(tool_);
@@ -476,9 +570,15 @@ void Studio::sidePanel() {
     ImGui::RadioButton("place", &tool, 1);
     ImGui::SameLine();
     ImGui::RadioButton("wall", &tool, 2);
-    tool_ = Tool(tool);
     ImGui::SameLine();
-    ImGui::Checkbox("snap", &settings_.snap);
+    ImGui::RadioButton("polygon", &tool, 3);
+    if (tool != int(tool_)) setTool(Tool(tool));
+    if (tool_ == Tool::Polygon) {
+      ImGui::TextWrapped("click the vertices; close on the first vertex or with Enter; Backspace drops the last, Esc cancels (%zu so far)",
+                         polygon_pts_.size());
+      if (polygon_pts_.size() >= 3 && ImGui::SmallButton("close polygon")) closePolygon();
+    }
+    ImGui::Checkbox("snap to 1/4 inch", &settings_.snap);
     if (!selected_.empty()) {
       ImGui::Text("selected: %s", selected_.c_str());
       if (ImGui::SmallButton("-15°")) rotateSelected(degToRad(-15));
@@ -517,7 +617,6 @@ void Studio::sidePanel() {
     ImGui::EndChild();
     ImGui::TextDisabled("click a shape, then the table to place;\nright-click: use as the object");
   }
-  ImGui::End();
 }
 
 // ---------------------------------------------------------------- [SECTION] status bar, modals, help
@@ -536,8 +635,35 @@ void Studio::statusBar() {
     ImGui::ProgressBar(st.phase == "facets" ? 1.0f : st.progress, {160, 0}, st.phase.c_str());
     ImGui::SameLine();
   }
+  {
+    auto snap = engine_.snapshot();
+    const bool sim = snap->backend == "sim";
+    const std::string name = sim ? "Sim" : snap->backend == "rig" ? "Rig (hardware)" : snap->backend;
+    ImGui::TextColored(sim ? ImVec4{0.6f, 0.8f, 1, 1} : ImVec4{1, 0.7f, 0.2f, 1}, "[backend: %s]", name.c_str());
+    ImGui::SameLine();
+  }
+  if (replay_) {
+    ImGui::PushStyleColor(ImGuiCol_Button, ImVec4{0.85f, 0.45f, 0.05f, 1});
+    char label[64];
+    std::snprintf(label, sizeof label, "REPLAY %d/%d  (back to live)", replay_index_ + 1, int(replay_log_.size()));
+    if (ImGui::SmallButton(label)) stopReplay();
+    ImGui::PopStyleColor();
+    ImGui::SameLine();
+  }
   if (!st.error.empty()) ImGui::TextColored({1, 0.45f, 0.35f, 1}, "engine refused the scene (see the Scene panel)");
-  else ImGui::TextUnformatted(status_.c_str());
+  else {
+    // cut a long message short of the frame rate (the whole of it in a tooltip)
+    const float room = ImGui::GetWindowWidth() - 180 - ImGui::GetCursorPosX();
+    std::string shown = status_;
+    if (ImGui::CalcTextSize(shown.c_str()).x > room) {
+      while (!shown.empty() && ImGui::CalcTextSize((shown + "...").c_str()).x > room) shown.resize(shown.size() * 9 / 10);
+      while (!shown.empty() && (shown.back() & 0xC0) == 0x80) shown.pop_back();  // no half UTF-8 character
+      if (!shown.empty()) shown.pop_back();
+      shown += "...";
+    }
+    ImGui::TextUnformatted(shown.c_str());
+    if (shown != status_ && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", status_.c_str());
+  }
   ImGui::SameLine(std::max(ImGui::GetWindowWidth() - 170, 0.0f));
   ImGui::TextDisabled("%.0f fps  F1 help", ImGui::GetIO().Framerate);
   ImGui::End();
@@ -548,6 +674,9 @@ void Studio::modals() {
   if (open_modal_) { ImGui::OpenPopup("Open scene"); open_modal_ = false; modal_error_.clear(); }
   if (save_as_modal_) { ImGui::OpenPopup("Save scene as"); save_as_modal_ = false; modal_error_.clear(); }
   if (unsaved_modal_) { ImGui::OpenPopup("Unsaved changes"); unsaved_modal_ = false; }
+  if (open_log_modal_) { ImGui::OpenPopup("Open run log"); open_log_modal_ = false; modal_error_.clear(); }
+  if (save_log_modal_) { ImGui::OpenPopup("Save run log"); save_log_modal_ = false; modal_error_.clear(); }
+  open_modal_name_.clear();
 
   const ImVec2 centre = ImGui::GetMainViewport()->GetCenter();
   ImGui::SetNextWindowPos(centre, ImGuiCond_Appearing, {0.5f, 0.5f});
@@ -587,8 +716,9 @@ void Studio::modals() {
   }
   ImGui::SetNextWindowPos(centre, ImGuiCond_Appearing, {0.5f, 0.5f});
   if (ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    open_modal_name_ = "Unsaved changes";
     ImGui::Text("The scene has changes that are not saved.");
-    if (ImGui::Button("Save")) {
+    if (ImGui::Button("Save") || answered("Save")) {
       ImGui::CloseCurrentPopup();
       if (file_.empty()) {
         save_as_modal_ = true;  // after_unsaved_ runs once saved
@@ -597,15 +727,40 @@ void Studio::modals() {
       }
     }
     ImGui::SameLine();
-    if (ImGui::Button("Discard")) {
+    if (ImGui::Button("Discard") || answered("Discard")) {
       ImGui::CloseCurrentPopup();
       dirty_ = false;
       if (after_unsaved_) { auto f = std::move(after_unsaved_); after_unsaved_ = nullptr; f(); }
     }
     ImGui::SameLine();
-    if (ImGui::Button("Cancel")) { after_unsaved_ = nullptr; ImGui::CloseCurrentPopup(); }
+    if (ImGui::Button("Cancel") || answered("Cancel")) { after_unsaved_ = nullptr; ImGui::CloseCurrentPopup(); }
     ImGui::EndPopup();
   }
+  // run logs: a path each, errors shown in the dialog
+  for (const bool saving : {false, true}) {
+    const char* name = saving ? "Save run log" : "Open run log";
+    ImGui::SetNextWindowPos(centre, ImGuiCond_Appearing, {0.5f, 0.5f});
+    if (!ImGui::BeginPopupModal(name, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) continue;
+    open_modal_name_ = name;
+    ImGui::Text(saving ? "Write the current run's log (JSON Lines) to:" : "A run log (.jsonl) to replay:");
+    ImGui::SetNextItemWidth(480);
+    bool enter = ImGui::InputText("##path", path_buf_, sizeof path_buf_, ImGuiInputTextFlags_EnterReturnsTrue);
+    if (!modal_error_.empty()) ImGui::TextColored({1, 0.4f, 0.3f, 1}, "%s", modal_error_.c_str());
+    if (ImGui::Button(saving ? "Save" : "Open") || enter || answered(saving ? "Save" : "Open")) {
+      const bool ok = saving ? saveRunLog(path_buf_, &modal_error_) : loadRunLog(path_buf_, &modal_error_);
+      if (ok) ImGui::CloseCurrentPopup();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel") || answered("Cancel")) ImGui::CloseCurrentPopup();
+    ImGui::EndPopup();
+  }
+  modal_answer_.clear();  // an answer for a modal that is not open is dropped
+}
+
+bool Studio::answered(const char* button) {
+  if (modal_answer_ != button) return false;
+  modal_answer_.clear();
+  return true;
 }
 
 void Studio::helpOverlay() {
@@ -630,13 +785,16 @@ void Studio::helpOverlay() {
       {"Ctrl+P", "screenshot (PNG in the working folder)"},
       {"Ctrl+D", "duplicate the selection"}, {"Del", "delete the selection"},
       {"Esc", "back to the select tool"}, {"[ / ]", "previous / next θ slice"},
-      {"1 … 5", "layout: tiled, table, slice, facets, free"},
+      {"1 … 6", "layout: tiled, table, slice, facets, free, camera + arm"},
+      {"P", "polygon tool: click vertices, Enter or the first vertex closes, Esc cancels"},
+      {"← / → , Home / End", "replay: previous / next record, first / last"},
+      {"Esc", "replay: back to the live run"},
       {"G / B / L", "inch grid / C-obstacle boundary / legends"},
       {"C", "3-D view: cut away the facets above the slice"},
       {"F", "fit the 2-D views"},        {"F1", "this help"},
       {"mouse", "left: select, drag, place; wheel: zoom (turn the selection);"},
       {"", "right or middle drag: pan; 3-D view: left drag orbits, wheel zooms"},
-      {"files", "drop a scene file on the window to open it"}};
+      {"files", "drop a scene file on the window to open it, a .jsonl run log to replay it"}};
   if (ImGui::BeginTable("keys", 2, ImGuiTableFlags_RowBg)) {
     for (const auto& r : rows) {
       ImGui::TableNextRow();
@@ -683,6 +841,53 @@ nlohmann::json Studio::viewGeometry() const {
     j["run"] = r;
   }
   j["scene"] = {{"file", file_}, {"dirty", dirty_}, {"obstacles", scene_.obstacles.size()}, {"selected", selected_}};
+  {
+    nlohmann::json ids = nlohmann::json::array();
+    for (const Obstacle& o : scene_.obstacles) ids.push_back(o.id);
+    j["scene"]["obstacle_ids"] = ids;
+  }
+  j["modal"] = open_modal_name_;
+  j["status_text"] = status_;
+  j["tool"] = tool_ == Tool::Polygon ? "polygon" : tool_ == Tool::Place ? "place" : tool_ == Tool::Wall ? "wall" : "select";
+  {
+    nlohmann::json d = nlohmann::json::array();
+    for (Vec2 p : polygon_pts_) d.push_back({p.x, p.y});
+    j["polygon_draft"] = d;
+  }
+  j["replay"] = {{"active", replay_}, {"index", replay_index_}, {"records", replay_log_.size()}, {"source", replay_source_}};
+  if (replay_) {
+    RunFrame f = shownRun();
+    nlohmann::json r = {{"record", f.record}, {"cycle", f.cycle}, {"context", f.context}, {"segment", f.segment},
+                        {"cell", {f.cell.i, f.cell.j, f.cell.k}}, {"sensed", {f.sensed.x, f.sensed.y, f.sensed.theta}},
+                        {"target", {f.target.x, f.target.y, f.target.theta}}, {"pushes", f.pushes}};
+    if (f.true_pose) r["true"] = {f.true_pose->x, f.true_pose->y, f.true_pose->theta};
+    if (f.push) r["push"] = {f.push->start.x, f.push->start.y, f.push->delta.x, f.push->delta.y};
+    j["replay"]["shown"] = r;
+  }
+  if (metrics_frame_ == frame_no_) j["metrics"] = metrics_geom_;
+  j["panel_tab"] = tab_ == PanelTab::Run ? "run" : tab_ == PanelTab::Params ? "params" : tab_ == PanelTab::Backend ? "backend" : "scene";
+  j["params"] = snap->params;
+  {
+    nlohmann::json e = nlohmann::json::object();
+    for (const auto& [k, v] : param_errors_) e[k] = v;
+    j["param_errors"] = e;
+  }
+  j["backend"] = {{"active", snap->backend}, {"choice", backend_choice_}, {"address", std::string(address_buf_)},
+                  {"error", backend_error_}, {"status", snap->status}, {"message", snap->message}};
+  j["arm"] = {{"visible", arm_frame_ == frame_no_}, {"origin", {arm_origin_.x, arm_origin_.y}}, {"size", {arm_size_.x, arm_size_.y}},
+              {"estop", {estop_min_.x, estop_min_.y, estop_max_.x, estop_max_.y}}, {"estops", estops_},
+              {"status", arm_override_ ? *arm_override_ : arm_status_}, {"preview", arm_preview_}};
+  {
+    nlohmann::json c = {{"visible", camera_frame_ == frame_no_}, {"image_origin", {camera_img_origin_.x, camera_img_origin_.y}},
+                        {"image_scale", camera_img_scale_}};
+    if (auto v = camera_.latest()) {
+      c["view"] = toJson(*v);
+      c["of_snapshot"] = camera_.viewOfSnapshot();
+    }
+    if (camera_click_px_) c["click_px"] = {camera_click_px_->x, camera_click_px_->y};
+    if (camera_click_table_) c["click_table"] = {camera_click_table_->x, camera_click_table_->y};
+    j["camera"] = c;
+  }
   if (const auto& p = engine_.path()) {
     nlohmann::json w = nlohmann::json::array();
     for (const Pose2& q : p->waypoints) w.push_back({q.x, q.y, q.theta});

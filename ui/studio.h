@@ -3,6 +3,9 @@
 //   studio.cpp          lifecycle, files (open/save/unsaved guard), menus, shortcuts, side panel, modals
 //   views.cpp           table view (with the editor's mouse handling), slice view, facet view, run overlay
 //   engine_adapter.cpp  the only door to the engine: lcnp::Session (plus the facet mesh for drawing)
+//   panels.cpp          run log replay and metrics, parameters, backend switch, arm and camera panels
+//   run_frame.cpp       what the run overlay shows, from the live snapshot or a replayed record
+//   camera_feed.cpp     Session::camera() on a background std::async, the last result kept
 //   editor.cpp          scene edits and the undo/redo stack (scene snapshots)
 //   facet_renderer.cpp  OpenGL 3.3 core rendering of the 3-D view into a texture
 //   script.cpp          scripted UI actions for tests (--script)
@@ -11,15 +14,18 @@
 // What is drawn comes from core/view (plain data, shared with the web client).
 #include "core/view/cspace_view.h"
 #include "core/view/scene_view.h"
+#include "ui/camera_feed.h"
 #include "ui/editor.h"
 #include "ui/engine_adapter.h"
 #include "ui/facet_renderer.h"
+#include "ui/run_frame.h"
 #include "ui/settings.h"
 
 #include <imgui.h>
 #include <nlohmann/json.hpp>
 
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -38,7 +44,10 @@ struct View2D {
   void fit(const Box2& b);
 };
 
-enum class Tool { Select, Place, Wall };
+enum class Tool { Select, Place, Wall, Polygon };
+
+/// The side panel's tabs.
+enum class PanelTab { Scene, Run, Params, Backend };
 
 class Studio {
  public:
@@ -54,6 +63,12 @@ class Studio {
   const std::string& file() const { return file_; }
   /// Open a file dropped on the window (asks about unsaved changes first).
   void requestOpen(const std::string& path);
+  /// Files dropped on the window: a .jsonl opens as a run log for replay, anything else as a scene.
+  void dropFiles(const std::vector<std::string>& paths);
+  /// Reads a run log and replays it; on a bad file keeps the state, false with the message.
+  bool loadRunLog(const std::string& path, std::string* error = nullptr);
+  /// Writes the current run's log (JSON Lines, atomically); false with the message.
+  bool saveRunLog(const std::string& path, std::string* error = nullptr);
   /// The window's close button / Quit: asks about unsaved changes; true when it may close now.
   bool requestQuit();
   bool quitRequested() const { return quit_now_; }
@@ -85,6 +100,42 @@ class Studio {
   bool moveTo(const std::string& id, const Pose2& pose, bool goal);
   void placeShape(const std::string& shape, const Pose2& pose);
   void showHelp(bool on) { show_help_ = on; }
+  void setTool(Tool t);
+  Tool tool() const { return tool_; }
+  // ---- polygon drawing (Tool::Polygon): vertices clicked one by one
+  void addPolygonVertex(Vec2 p);
+  /// Closes the drawn outline: checked, made CCW and added as an obstacle (undoable); false with
+  /// the reason in the status bar when refused (the vertices stay for fixing).
+  bool closePolygon();
+  void cancelPolygon();
+  const Loop& polygonDraft() const { return polygon_pts_; }
+  // ---- replay of a run log
+  /// Replays these records instead of the live run (the views show the scrubbed record).
+  void startReplay(std::vector<LogRecord> log, const std::string& source);
+  /// Replays the current run's log so far.
+  bool replayCurrentRun();
+  void stopReplay();
+  bool replaying() const { return replay_; }
+  void scrubTo(int record);
+  int replayIndex() const { return replay_index_; }
+  int replayCount() const { return int(replay_log_.size()); }
+  /// The run state the views draw: the scrubbed record when replaying, else the live run.
+  RunFrame shownRun() const;
+  // ---- parameters and backend
+  /// Checks a value against the declared list and posts it to the Session; false with the message
+  /// (also shown beside the control).
+  bool applyParam(const std::string& name, const nlohmann::json& value);
+  /// Posts the backend switch; false with the message when the name or options are refused.
+  bool applyBackend(const std::string& name, const std::string& address);
+  void emergencyStop();
+  /// Shows this status JSON in the arm panel instead of the live one (a recorded status; tests).
+  void setArmStatusOverride(std::optional<nlohmann::json> j) { arm_override_ = std::move(j); }
+  void selectTab(PanelTab t) { tab_request_ = int(t); }
+  /// Answers the open modal as if its button were clicked ("Save", "Discard", "Cancel").
+  void answerModal(const std::string& button) { modal_answer_ = button; }
+  CameraFeed& cameraFeed() { return camera_; }
+  /// A click on the camera frame at these image pixels (shows the table point under it).
+  void cameraClick(Vec2 pixel);
   /// Turns the 3-D camera by this many radians every frame (demos, render-rate measurements).
   void setSpin(float radians_per_frame) { spin_ = radians_per_frame; }
   /// Sets a 2-D view's zoom: "table" or "slice", the world point at its centre, pixels per metre.
@@ -102,6 +153,7 @@ class Studio {
   void menuBar();
   void shortcuts();
   void sidePanel();
+  void sceneTab();
   void statusBar();
   void modals();
   void helpOverlay();
@@ -120,6 +172,17 @@ class Studio {
   /// The found path to draw, or null.
   std::shared_ptr<const PlannedPath> shownPath() const;
   void runPanel();
+  // panels.cpp
+  void replayPanel();
+  void metricsPanel();
+  void paramsPanel();
+  void backendPanel();
+  void cameraView();
+  void armView();
+  void drawArm(ImDrawList* dl, ImVec2 origin, ImVec2 size, const nlohmann::json& status);
+  nlohmann::json armStatus();
+  void runLogShortcuts();
+  void titleBar();
   void drawRunOverlay(ImDrawList* dl, const View2D& v);
   int shownSlice() const;
 
@@ -143,6 +206,10 @@ class Studio {
 
   // modals
   bool open_modal_ = false, save_as_modal_ = false, unsaved_modal_ = false;
+  bool open_log_modal_ = false, save_log_modal_ = false;
+  std::string modal_answer_;  // a scripted button press for the open modal
+  std::string open_modal_name_;  // the modal shown in the last frame ("" when none)
+  bool answered(const char* button);
   std::function<void()> after_unsaved_;  // what to do once saved or discarded
   char path_buf_[1024] = {0};
   std::string modal_error_;
@@ -163,6 +230,7 @@ class Studio {
   double drag_angle_ = 0;
   Polygon place_preview_;    // the palette shape being placed (object frame)
   std::string place_preview_id_;
+  Loop polygon_pts_;         // the outline being drawn
   void panZoom(View2D& v, bool hovered, bool allow_wheel_zoom);
   void applyDragPose(Vec2 target);
   void applyDragRotation(double dtheta);
@@ -181,6 +249,43 @@ class Studio {
   int frame_no_ = 0;
   int table_frame_ = -1, slice_frame_ = -1, facet_frame_ = -1;  // last frame each view was drawn
   ImVec2 facet_origin_{0, 0}, facet_size_{0, 0};
+
+  // side panel tabs
+  int tab_request_ = -1;
+  PanelTab tab_ = PanelTab::Scene;
+
+  // replay
+  bool replay_ = false;
+  std::vector<LogRecord> replay_log_;
+  std::string replay_source_;
+  int replay_index_ = 0;
+  // metrics: the live log copied once per snapshot
+  uint64_t metrics_version_ = ~0ull;
+  std::vector<LogRecord> live_log_;
+  nlohmann::json metrics_geom_;  // what the metrics panel drew, for the geometry sidecar
+  int metrics_frame_ = -1;
+
+  // parameters and backend
+  std::map<std::string, std::string> param_errors_;
+  std::string backend_choice_ = "sim";
+  char address_buf_[256] = "127.0.0.1:7650";
+  std::string backend_error_;
+  std::string title_shown_;
+
+  // arm and camera panels
+  std::optional<nlohmann::json> arm_override_;
+  nlohmann::json arm_preview_ = nlohmann::json::object(), arm_preview_key_;  // the Sim's planPush preview
+  nlohmann::json arm_status_ = nlohmann::json::object();
+  double arm_status_at_ = -1;
+  int estops_ = 0;
+  int arm_frame_ = -1, camera_frame_ = -1;
+  ImVec2 arm_origin_{0, 0}, arm_size_{0, 0}, estop_min_{0, 0}, estop_max_{0, 0};
+  CameraFeed camera_;       // after engine_: destroyed first, while the Session is alive
+  Texture camera_tex_;
+  uint64_t camera_tex_version_ = ~0ull;
+  ImVec2 camera_img_origin_{0, 0};
+  float camera_img_scale_ = 1;  // screen pixels per image pixel
+  std::optional<Vec2> camera_click_px_, camera_click_table_;
 };
 
 } // namespace lcnp::ui

@@ -143,8 +143,9 @@ void Studio::panZoom(View2D& v, bool hovered, bool allow_wheel_zoom) {
 std::optional<Cell> Studio::currentCell() const {
   auto cs = engine_.cspace();
   if (!cs || scene_.tasks.empty()) return std::nullopt;
-  auto snap = engine_.snapshot();
-  if (snap->has_run && snap->context >= 0 && cs->grid->spec.inRange(snap->cell)) return snap->cell;
+  const RunFrame f = shownRun();
+  if (f.has && f.context >= 0 && cs->grid->spec.inRange(f.cell)) return f.cell;
+  if (f.has && f.replay) return cs->grid->spec.cellOf(f.pose());
   return cs->grid->spec.cellOf(scene_.tasks[size_t(task_)].start);
 }
 
@@ -155,10 +156,10 @@ std::shared_ptr<const PlannedPath> Studio::shownPath() const {
 }
 
 std::optional<Pose2> Studio::currentPose() const {
-  auto snap = engine_.snapshot();
-  if (!snap->has_run) return std::nullopt;
-  if (snap->true_pose) return *snap->true_pose;
-  return snap->sensed;
+  const RunFrame f = shownRun();
+  // a run that failed before its first reading (a rig not reached) has no pose to show
+  if (!f.has || (f.trail.empty() && !f.true_pose)) return std::nullopt;
+  return f.pose();
 }
 
 int Studio::shownSlice() const {
@@ -227,7 +228,14 @@ void Studio::tableInput(const SceneDrawing& d, bool hovered) {
   panZoom(v, hovered, !wheel_turns);
 
   if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
-    if (tool_ == Tool::Place && !place_shape_.empty()) {
+    if (tool_ == Tool::Polygon) {
+      // a click near the first vertex closes the outline
+      const bool near_first = polygon_pts_.size() >= 3 &&
+                              std::hypot(io.MousePos.x - v.toScreen(polygon_pts_[0]).x,
+                                         io.MousePos.y - v.toScreen(polygon_pts_[0]).y) < 8;
+      if (near_first) closePolygon();
+      else addPolygonVertex(settings_.snap ? Vec2{snapTo(m.x, kSnap), snapTo(m.y, kSnap)} : m);
+    } else if (tool_ == Tool::Place && !place_shape_.empty()) {
       Vec2 at = settings_.snap ? Vec2{snapTo(m.x, kSnap), snapTo(m.y, kSnap)} : m;
       placeShape(place_shape_, {at.x, at.y, 0});
       if (!io.KeyShift) tool_ = Tool::Select;  // shift-click places several
@@ -385,6 +393,18 @@ void Studio::tableView() {
     Polygon w{wallRectangle(wall_from_, m, 0.0254), {}};
     fillTriangles(dl, v, triangulate(w), col(Role::Obstacle, 0.5f));
   }
+  if (tool_ == Tool::Polygon && !polygon_pts_.empty()) {
+    // the outline so far, the rubber band to the cursor (red when it would cross an edge)
+    std::vector<ImVec2> pts;
+    for (Vec2 p : polygon_pts_) pts.push_back(v.toScreen(p));
+    dl->AddPolyline(pts.data(), int(pts.size()), col(Role::SelectedObject), 0, 2.0f);
+    if (hovered) {
+      const bool bad = nextEdgeCrosses(polygon_pts_, m);
+      dl->AddLine(pts.back(), ImGui::GetIO().MousePos, bad ? IM_COL32(255, 60, 40, 255) : col(Role::SelectedObject, 0.7f), 1.5f);
+    }
+    for (size_t i = 0; i < pts.size(); ++i) dl->AddCircleFilled(pts[i], i == 0 ? 6.0f : 4.0f, col(Role::SelectedObject));
+    if (pts.size() >= 3) dl->AddCircle(pts[0], 9, IM_COL32(255, 255, 255, 220), 0, 1.5f);  // "click here to close"
+  }
 
   // scale bar and legend
   {
@@ -400,7 +420,8 @@ void Studio::tableView() {
   char info[160];
   std::snprintf(info, sizeof info, "%s  %.0f × %.0f mm%s", scene_.name.c_str(),
                 (scene_.workspace.xmax - scene_.workspace.xmin) * 1000, (scene_.workspace.ymax - scene_.workspace.ymin) * 1000,
-                tool_ == Tool::Place ? "   [place: click the table]" : tool_ == Tool::Wall ? "   [wall: drag on the table]" : "");
+                tool_ == Tool::Place ? "   [place: click the table]" : tool_ == Tool::Wall ? "   [wall: drag on the table]"
+                : tool_ == Tool::Polygon ? "   [polygon: click vertices, Enter closes, Esc cancels]" : "");
   overlayText(dl, {v.origin.x + v.size.x - ImGui::CalcTextSize(info).x - 12, v.origin.y + 8}, info);
   if (hovered && m.x >= scene_.workspace.xmin && m.x <= scene_.workspace.xmax && m.y >= scene_.workspace.ymin &&
       m.y <= scene_.workspace.ymax) {
@@ -634,13 +655,14 @@ void Studio::drawContextPanel() {
   square(4, 1.5f, h.neighbours[5].role, "-θ");
   ImGui::Dummy({5 * (s + gap), 3 * (s + gap)});
   auto snap = engine_.snapshot();
-  if (snap->has_run && snap->context >= 0) {
-    ImGui::Text("controller %d, table of %zu entries", snap->controller, snap->table_size);
-    ImGui::Text("segment %d, target %.3f %.3f %.0f°", snap->segment, snap->target.x, snap->target.y,
-                radToDeg(snap->target.theta));
-    if (snap->push)
-      ImGui::Text("push at %.3f %.3f by %.1f mm", snap->push->start.x, snap->push->start.y, 1000 * norm(snap->push->delta));
-    ImGui::Text("last cycle: %s", snap->outcome.c_str());
+  const RunFrame f = shownRun();
+  if (f.has && f.context >= 0) {
+    if (f.replay) ImGui::TextColored({1, 0.6f, 0.1f, 1}, "REPLAY record %d (cycle %d)", f.record + 1, f.cycle);
+    if (f.replay) ImGui::Text("controller %d", f.controller);
+    else ImGui::Text("controller %d, table of %zu entries", snap->controller, snap->table_size);
+    ImGui::Text("segment %d, target %.3f %.3f %.0f°", f.segment, f.target.x, f.target.y, radToDeg(f.target.theta));
+    if (f.push) ImGui::Text("push at %.3f %.3f by %.1f mm", f.push->start.x, f.push->start.y, 1000 * norm(f.push->delta));
+    ImGui::Text("%s: %s", f.replay ? "this cycle" : "last cycle", f.outcome.c_str());
   } else {
     ImGui::TextDisabled("(the task's start cell; a run shows its own)");
   }
@@ -653,8 +675,10 @@ namespace lcnp::ui {
 // ---------------------------------------------------------------- [SECTION] run overlay and panel
 
 void Studio::drawRunOverlay(ImDrawList* dl, const View2D& v) {
-  auto snap = engine_.snapshot();
-  if (!snap->has_run) return;
+  auto snapshot = engine_.snapshot();
+  const RunFrame f = shownRun();
+  if (!f.has) return;
+  const RunFrame* snap = &f;
   // trail of true poses
   if (snap->trail.size() > 1) {
     std::vector<ImVec2> pts;
@@ -671,7 +695,7 @@ void Studio::drawRunOverlay(ImDrawList* dl, const View2D& v) {
     const Pose2& sp = snap->sensed;
     dl->AddCircleFilled(v.toScreen({sp.x, sp.y}), float(scene_.errors.position * v.scale), col(Role::SensingBall), 48);
     dl->AddCircle(v.toScreen({sp.x, sp.y}), float(scene_.errors.position * v.scale), col(Role::SensedPose), 48, 1.0f);
-    if (!snap->object.outer.empty()) outlinePolygon(dl, v, transformed(snap->object, sp), col(Role::SensedPose), 1.5f);
+    if (!snapshot->object.outer.empty()) outlinePolygon(dl, v, transformed(snapshot->object, sp), col(Role::SensedPose), 1.5f);
   }
   // the chosen push: a dot where the pusher starts, an arrow along its motion
   if (snap->push) {

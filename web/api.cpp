@@ -9,6 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -104,14 +105,37 @@ json sessionSummary(const SessionEntry& e) {
 }
 
 // Commands that must not queue behind running work (the worker is busy with the run itself).
-bool immediateCommand(const std::string& cmd) { return cmd == "pause" || cmd == "cancel" || cmd == "snapshot"; }
+// The e-stop and the backend status above all: they must reach a running hardware World at once.
+bool immediateCommand(const std::string& cmd) {
+  return cmd == "pause" || cmd == "cancel" || cmd == "snapshot" || cmd == "estop" || cmd == "backend_status";
+}
 
 json runImmediate(Session& s, const json& c) {
   const std::string cmd = c["cmd"].get<std::string>();
   if (cmd == "pause") s.pause();
   else if (cmd == "cancel") s.cancel();
-  else return toJson(*s.snapshot(), c.value("scene", true));
+  else if (cmd == "estop") s.emergencyStop();
+  else if (cmd == "backend_status") return {{"ok", true}, {"status", s.backendStatus()}};
+  else return stateJson(s, c.value("scene", true));
   return {{"ok", true}};
+}
+
+// Parses "i,j,k" (integers) into a cell; false when malformed.
+bool parseCell(const std::string& v, Cell& c) {
+  int* out[3] = {&c.i, &c.j, &c.k};
+  size_t pos = 0;
+  for (int n = 0; n < 3; ++n) {
+    const size_t end = n < 2 ? v.find(',', pos) : v.size();
+    if (end == std::string::npos) return false;
+    const std::string part = v.substr(pos, end - pos);
+    char* e = nullptr;
+    errno = 0;
+    const long x = std::strtol(part.c_str(), &e, 10);
+    if (part.empty() || *e != '\0' || errno == ERANGE || x < -1000000 || x > 1000000) return false;
+    *out[n] = int(x);
+    pos = end + 1;
+  }
+  return true;
 }
 
 // Runs one Session command for a remote client: only library scenes may be loaded by name (a
@@ -166,6 +190,12 @@ std::string contentType(const fs::path& p) {
 }
 
 } // namespace
+
+json stateJson(const Session& s, bool with_scene) {
+  json j = toJson(*s.snapshot(), with_scene);
+  j["backend_status"] = s.backendStatus();
+  return j;
+}
 
 Response jsonResponse(int status, const json& j) {
   Response r;
@@ -336,7 +366,7 @@ Response Api::sessionRoute(const Request& r, const std::string& id, const std::s
     requireMethod(r, {"GET"});
     bool found = false;
     const std::string sc = queryParam(r.query, "scene", &found);
-    return jsonResponse(200, toJson(*s.snapshot(), found && (sc == "1" || sc == "true")));
+    return jsonResponse(200, stateJson(s, found && (sc == "1" || sc == "true")));
   }
   if (sub == "scene") {
     requireMethod(r, {"GET"});
@@ -439,17 +469,94 @@ Response Api::sessionRoute(const Request& r, const std::string& id, const std::s
   }
   if (sub == "context") {
     // The context highlight of the run's current cell (DESIGN.md neighbour order), with geometry.
+    // With ?cell=i,j,k: the same geometry for any cell of the grid (a replayed record's cell).
     requireMethod(r, {"GET"});
+    bool has_cell = false;
+    const std::string cs = queryParam(r.query, "cell", &has_cell);
     auto snap = s.snapshot();
+    if (has_cell) {
+      Cell c;
+      if (!parseCell(cs, c)) fail(400, "cell must be three integers i,j,k");
+      if (!snap->occupancy) fail(409, "no C-space yet: POST /api/sessions/" + id + "/build_cspace (or /plan) first");
+      const GridSpec& g = snap->occupancy->spec;
+      if (c.i < 0 || c.j < 0 || c.i >= g.nx || c.j >= g.ny || c.k < 0 || c.k >= g.nt)
+        fail(400, "cell outside the grid " + std::to_string(g.nx) + "×" + std::to_string(g.ny) + "×" + std::to_string(g.nt));
+      return jsonResponse(200, toJson(contextHighlight(*snap->occupancy, c)));
+    }
     if (!snap->occupancy || !snap->has_run) fail(409, "no run yet: the context exists once a step has run");
     return jsonResponse(200, toJson(contextHighlight(*snap->occupancy, snap->cell)));
   }
   if (sub == "log") {
+    // The records published so far: never waits, so it works while a run goes (complete once idle).
     requireMethod(r, {"GET"});
-    if (working(s)) fail(409, "the session is busy (" + s.snapshot()->status + "); the log is ready when it pauses");
     Response resp;
     resp.content_type = "application/x-ndjson";
-    resp.body = toJsonLines(s.runLog());
+    resp.body = toJsonLines(s.runLogSoFar());
+    resp.headers["Content-Disposition"] = "attachment; filename=\"run-" + id + ".jsonl\"";
+    resp.headers["Cache-Control"] = "no-store";
+    return resp;
+  }
+  if (sub == "facets") {
+    // The facet mesh of the C-space (cspace.h FacetMesh), θ in degrees as everywhere in the API.
+    requireMethod(r, {"GET"});
+    if (working(s)) fail(409, "the session is busy (" + s.snapshot()->status + "); pause or cancel it first");
+    if (!s.snapshot()->scene) fail(409, "the session has no scene");
+    std::shared_ptr<const FacetMesh> m = s.facets();
+    if (!m) fail(409, "no facet mesh for this session");
+    json v = json::array(), t = json::array();
+    for (const auto& p : m->vertices) v.push_back({p[0], p[1], radToDeg(p[2])});
+    for (const auto& tr : m->triangles) t.push_back({tr[0], tr[1], tr[2]});
+    auto snap = s.snapshot();
+    json ws = json();
+    if (snap->scene) {
+      const Box2 b = snap->scene->workspace;
+      ws = {b.xmin, b.ymin, b.xmax, b.ymax};
+    }
+    return jsonResponse(200, {{"object", snap->task.object}, {"workspace", ws}, {"vertex_count", m->vertices.size()},
+                              {"triangle_count", m->triangles.size()}, {"vertices", v}, {"triangles", t}});
+  }
+  if (sub == "backend") {
+    // GET: the active backend, the ones available and the live World's status; POST chooses one.
+    requireMethod(r, {"GET", "POST"});
+    if (r.method == "POST") {
+      const json body = parseBody(r);
+      if (!body.contains("name") || !body["name"].is_string()) fail(400, "\"name\" must be a backend name (string)");
+      const json options = body.contains("options") ? body["options"] : json::object();
+      if (!options.is_object()) fail(400, "\"options\" must be an object, e.g. {\"address\": \"HOST:PORT\"}");
+      if (options.contains("address") && !options["address"].is_string())
+        fail(400, "\"options.address\" must be a string HOST:PORT");
+      const std::string name = body["name"].get<std::string>();
+      const auto names = Session::backends();
+      if (std::find(names.begin(), names.end(), name) == names.end())
+        fail(400, "unknown backend '" + name + "' (available: " + joinNames(names) + ")");
+      if (working(s)) fail(409, "the session is busy (" + s.snapshot()->status + "); pause or cancel it first");
+      s.setBackend(name, options);
+    }
+    return jsonResponse(200, {{"backend", s.snapshot()->backend}, {"backends", Session::backends()},
+                              {"status", s.backendStatus()}});
+  }
+  if (sub == "estop") {
+    // Never queued, never refused: stops the live World's motion and pauses the run.
+    requireMethod(r, {"POST"});
+    const bool live = s.liveWorld() != nullptr;
+    s.emergencyStop();
+    return jsonResponse(200, {{"ok", true}, {"live", live}, {"status", s.backendStatus()}});
+  }
+  if (sub == "camera" || sub == "camera.png") {
+    // The camera panel: the frame the backend sees (or the synthetic camera under the table) and,
+    // for the JSON, what the recognizer finds in it. Reads the latest snapshot: never waits.
+    requireMethod(r, {"GET"});
+    bool has_detect = false;
+    const std::string d = queryParam(r.query, "detect", &has_detect);
+    if (has_detect && d != "0" && d != "1" && d != "true" && d != "false") fail(400, "detect must be 0 or 1");
+    const bool detect = sub == "camera" && !(has_detect && (d == "0" || d == "false"));
+    const CameraView v = s.camera(detect);
+    if (sub == "camera") return jsonResponse(200, toJson(v));
+    if (!v.frame) fail(409, v.message.empty() ? std::string("no camera frame yet") : v.message);
+    const std::vector<uint8_t> png = framePng(v);
+    if (png.empty()) fail(500, "PNG encoding failed");
+    Response resp = pngResponse(png);
+    resp.headers["Cache-Control"] = "no-store";
     return resp;
   }
   if (sub == "ws") fail(400, "this route is a WebSocket: connect with an Upgrade: websocket request");

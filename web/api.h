@@ -44,6 +44,9 @@ class Api {
   SessionRegistry reg_;
 };
 
+/// The session's state for clients: the Snapshot JSON plus "backend_status" (Session::backendStatus()).
+nlohmann::json stateJson(const Session& s, bool with_scene);
+
 /// A JSON error response {"error": why}.
 Response errorResponse(int status, const std::string& why);
 Response jsonResponse(int status, const nlohmann::json& j);

@@ -46,6 +46,7 @@ struct WsClient {
   std::shared_ptr<SessionEntry> entry;
   uint64_t last_version = ~uint64_t(0);
   std::chrono::steady_clock::time_point last_sent{};
+  std::string last_backend;  // the backend status last sent (a rig's changes without a new snapshot)
   bool closing = false;
 };
 
@@ -94,13 +95,21 @@ struct Server::Impl {
             cl.closing = true;
             continue;
           }
-          auto snap = cl.entry->session->snapshot();
+          const Session& session = *cl.entry->session;
+          auto snap = session.snapshot();
           const bool running = snap->status == "running" || snap->status == "building" || snap->status == "planning";
           const bool changed = snap->version != cl.last_version;
           const double since = std::chrono::duration<double>(now - cl.last_sent).count();
-          if ((changed && since >= 1.0 / 60) || (running && since >= 1.0 / 32)) {
-            sendText(const_cast<mg_connection*>(conn), {{"type", "state"}, {"state", toJson(*snap, false)}});
+          // The hardware's status changes on its own (link, heartbeat, arm): sent at up to 10 Hz.
+          json bs = session.backendStatus();
+          std::string bs_text = bs.dump(-1, ' ', false, json::error_handler_t::replace);
+          const bool hw_changed = bs_text != cl.last_backend;
+          if ((changed && since >= 1.0 / 60) || (running && since >= 1.0 / 32) || (hw_changed && since >= 0.1)) {
+            json st = toJson(*snap, false);
+            st["backend_status"] = std::move(bs);
+            sendText(const_cast<mg_connection*>(conn), {{"type", "state"}, {"state", st}});
             cl.last_version = snap->version;
+            cl.last_backend = std::move(bs_text);
             cl.last_sent = now;
           }
         }
@@ -177,8 +186,12 @@ struct Server::Impl {
     std::lock_guard<std::mutex> g(impl->ws_mu);
     auto it = impl->clients.find(c);
     if (it == impl->clients.end()) return;
-    auto snap = it->second.entry->session->snapshot();
-    impl->sendText(c, {{"type", "state"}, {"state", toJson(*snap, false)}});
+    const Session& session = *it->second.entry->session;
+    auto snap = session.snapshot();
+    json st = toJson(*snap, false);
+    st["backend_status"] = session.backendStatus();
+    it->second.last_backend = st["backend_status"].dump(-1, ' ', false, json::error_handler_t::replace);
+    impl->sendText(c, {{"type", "state"}, {"state", st}});
     it->second.last_version = snap->version;
     it->second.last_sent = std::chrono::steady_clock::now();
   }

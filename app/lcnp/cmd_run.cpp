@@ -73,6 +73,11 @@ int run(const cli::Args& a) {
   if (a.has("--seed")) cli::setParamFromFlag(s, "--seed", "seed", a.integer("--seed", 1));
   if (a.has("--max-steps")) cli::setParamFromFlag(s, "--max-steps", "max_steps", a.integer("--max-steps", 1500));
   if (a.has("--free-space-only")) s.setParam("free_space_only", true);
+  // --backend sim|rig, --rig HOST:PORT: the same engine on the virtual or a real rig (docs/rig-protocol.md)
+  const std::string backend = a.str("--backend", a.has("--rig") ? "rig" : "sim");
+  if (backend != "sim" && backend != "rig") throw InputError("", "", "--backend expects sim or rig, got '" + backend + "'");
+  if (a.has("--rig") && backend != "rig") throw InputError("", "", "--rig HOST:PORT goes with --backend rig");
+  if (backend == "rig") s.setBackend("rig", {{"address", a.str("--rig", "127.0.0.1:7650")}});
   const long seeds = a.integer("--seeds", 1);
   if (seeds < 1 || seeds > 100000) throw InputError("", "", "--seeds expects a count from 1 to 100000");
   if (seeds > 1 || a.str("--task") == "all") return batch(s, a, seeds);
@@ -113,7 +118,7 @@ int run(const cli::Args& a) {
 
 cli::Register reg({"run", "run LCNP on a scene's task in the simulator with the thesis error models",
                    "usage: lcnp run SCENE [--task ID|all] [--seed S] [--seeds N] [--max-steps N] [--log FILE]\n"
-                   "                [--free-space-only] [--params JSON] [--json]\n\n"
+                   "                [--free-space-only] [--params JSON] [--backend sim|rig] [--rig HOST:PORT] [--json]\n\n"
                    "Plans the nominal path, learns context controllers on demand and pushes the object to the\n"
                    "goal under the error models (±10° push direction, 1 cm position ball, ±10° angle unless the\n"
                    "scene says otherwise). --free-space-only runs the free-space controller alone along the\n"
@@ -121,9 +126,12 @@ cli::Register reg({"run", "run LCNP on a scene's task in the simulator with the 
                    "--params sets engine parameters, e.g. '{\"k\": 5, \"push_levels\": 1}'.\n"
                    "Success is judged on the TRUE pose against the task tolerance. --seeds N (or --task all)\n"
                    "runs seeds S … S+N-1 of each task and prints the success rate; controllers learned in one\n"
-                   "run are kept for the next runs of the same object.",
+                   "run are kept for the next runs of the same object.\n"
+                   "--backend rig (or --rig HOST:PORT, default 127.0.0.1:7650) senses through the rig's camera and\n"
+                   "pushes with its Puma (see lcnp-rig and docs/rig-protocol.md); success is then judged on the\n"
+                   "camera's estimate, as the true pose is not known.",
                    {{"--task", 1}, {"--seed", 1}, {"--seeds", 1}, {"--max-steps", 1}, {"--log", 1}, {"--free-space-only", 0},
-                    {"--params", 1}, {"--json", 0}},
+                    {"--params", 1}, {"--backend", 1}, {"--rig", 1}, {"--json", 0}},
                    run});
 
 } // namespace

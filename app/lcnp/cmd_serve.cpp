@@ -17,7 +17,7 @@ using namespace lcnp;
 namespace {
 
 std::atomic<bool> g_stop{false};
-extern "C" void onSignal(int) { g_stop = true; }
+void onServeSignal(int) { g_stop = true; }
 
 int run(const cli::Args& a) {
   web::ServerOptions o;
@@ -62,8 +62,8 @@ int run(const cli::Args& a) {
     std::printf("session %s (%s)\n", nlohmann::json::parse(resp.body)["id"].get<std::string>().c_str(), o.default_scene.c_str());
   }
   // Handlers first: a client that reads the URL may signal us at once.
-  std::signal(SIGINT, onSignal);
-  std::signal(SIGTERM, onSignal);
+  std::signal(SIGINT, onServeSignal);
+  std::signal(SIGTERM, onServeSignal);
   std::printf("LCNP Studio web client: %s\n", url.c_str());
   std::fflush(stdout);
   while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(100));

@@ -152,4 +152,10 @@ n += build("clutter", "Ten obstacles of several shapes with passages 1.5 to 3 in
        ("c-l-small", "Ls", (1.75, 10.2, 0), (15.25, 11.22, 0)),
        ("c-l", "L", (4, 10.125, 0), (4.75, 15.25, 0)),
        ("c-tri", "tri", (12.25, 4, 0), (5.5, 14.5, 45))])
+n += build("detour", "Two walls across the table, each with a 2.4 in gap near the bottom: the short route threads both "
+      "gaps, a completely different, longer one goes over the walls' open top ends.",
+      border() + [("wall-a-low", "poly", rectpoly(6, 0.5, 7, 2.8)), ("wall-a-high", "poly", rectpoly(6, 5.2, 7, 10)),
+                  ("wall-b-low", "poly", rectpoly(11, 0.5, 12, 2.8)), ("wall-b-high", "poly", rectpoly(11, 5.2, 12, 10))],
+      [("sq", "square-2")],
+      [("gap-or-round", "sq", (3, 7, 0), (15, 7, 0))])
 print(n, "tasks")

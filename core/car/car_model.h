@@ -49,7 +49,7 @@ struct CarMotion {
 /// rectangle.
 class CarCollider {
  public:
-  CarCollider(const CarParams& car, std::vector<Polygon> obstacles, const Box2& workspace, double check_step = 0.04);
+  CarCollider(const CarParams& car, std::vector<Polygon> obstacles, const Box2& workspace, double check_step = 0.1);
 
   /// Does the car at q overlap an obstacle or leave the workspace?
   bool collides(const Pose2& q) const;

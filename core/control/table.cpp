@@ -71,7 +71,29 @@ int ForwardTable::nearestLinear(const Pose2& desired, InversionMetric m, const S
     double d = distance(desired, entries_[i].delta, m);
     if (d < bd) { bd = d; best = int(i); }
   }
-  return best;
+  return preferProven(desired, m, f, best, nullptr);
+}
+
+int ForwardTable::preferProven(const Pose2& desired, InversionMetric m, const SelectionFilter& f, int best,
+                               const std::vector<size_t>* candidates) const {
+  if (best < 0 || f.same_motion < 0) return best;
+  const double limit = distance(desired, entries_[best].delta, m) + f.same_motion;
+  auto score = [&](const TableEntry& e) { return (e.successes + 1.0) / (e.uses + 2.0); };
+  // Highest score; among equal scores the nearer, then the lower index (so a table without
+  // statistics keeps its nearest entry, and the scan and the k-d tree agree on exact ties).
+  int pick = best;
+  double ps = score(entries_[best]), pd = distance(desired, entries_[best].delta, m);
+  auto consider = [&](size_t i) {
+    const TableEntry& e = entries_[i];
+    if (int(i) == pick || !f.allowed(e)) return;
+    double d = distance(desired, e.delta, m);
+    if (d > limit) return;
+    double s = score(e);
+    if (s > ps || (s == ps && (d < pd || (d == pd && int(i) < pick)))) { pick = int(i); ps = s; pd = d; }
+  };
+  if (candidates) for (size_t i : *candidates) consider(i);
+  else for (size_t i = 0; i < entries_.size(); ++i) consider(i);
+  return pick;
 }
 
 int ForwardTable::nearest(const Pose2& desired, InversionMetric m, const SelectionFilter& f) {
@@ -89,7 +111,22 @@ int ForwardTable::nearest(const Pose2& desired, InversionMetric m, const Selecti
       if (f.allowed(entries_[idx[n]])) eu = int(idx[n]);
     if (eu >= 0 || k == entries_.size()) break;
   }
-  if (eu < 0 || m == InversionMetric::Euclidean) return eu;
+  if (eu < 0) return eu;
+  // Entries within `limit` in either metric lie within euclidean radius `limit` (split ≥ euclidean).
+  auto within = [&](double limit) {
+    std::vector<std::pair<size_t, double>> hits;
+    kd_->tree->radiusSearch(q.data(), limit * limit * (1 + 1e-12) + 1e-30, hits, nanoflann::SearchParams(32, 0, false));
+    std::vector<size_t> idx;
+    idx.reserve(hits.size());
+    for (auto& h : hits) idx.push_back(h.first);
+    return idx;
+  };
+  auto proven = [&](int b) {
+    if (f.same_motion < 0) return b;
+    std::vector<size_t> c = within(distance(desired, entries_[b].delta, m) + f.same_motion);
+    return preferProven(desired, m, f, b, &c);
+  };
+  if (m == InversionMetric::Euclidean) return proven(eu);
   // Split ≥ euclidean: every entry nearer than s1 in the split metric lies within euclidean radius s1.
   double s1 = distance(desired, entries_[eu].delta, m);
   std::vector<std::pair<size_t, double>> hits;
@@ -101,7 +138,7 @@ int ForwardTable::nearest(const Pose2& desired, InversionMetric m, const Selecti
     double d = distance(desired, entries_[i].delta, m);
     if (d < bd || (d == bd && int(i) < best)) { bd = d; best = int(i); }
   }
-  return best;
+  return proven(best);
 }
 
 Selection ForwardTable::select(const Pose2& desired, InversionMetric m, const SelectionFilter& f, double min_gain) {

@@ -5,6 +5,7 @@
 #include "core/geom/vec2.h"
 
 #include <array>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -27,10 +28,18 @@ struct TableEntry {
 
 /// Which entries selection may use: an entry tried at least `min_uses` times with a success ratio
 /// below `min_success` is skipped (0 disables).
+/// Among allowed entries that give the same differential motion — within `same_motion` (metric
+/// units, normalized metres) of the nearest one's distance — the one with the best record wins
+/// (§3.3.1, last paragraph): highest (successes + 1) / (uses + 2); the nearest keeps ties, so a
+/// table without statistics selects exactly as before. Negative disables.
 struct SelectionFilter {
   int min_uses = 0;
   double min_success = 0.0;
+  double same_motion = 1e-4;
+  /// Entries whose action the world cannot make now (optional; e.g. a pusher start inside a wall).
+  std::function<bool(const TableEntry&)> feasible;
   bool allowed(const TableEntry& e) const {
+    if (feasible && !feasible(e)) return false;
     return min_uses <= 0 || e.uses < min_uses || double(e.successes) >= min_success * e.uses;
   }
 };
@@ -73,6 +82,9 @@ class ForwardTable {
  private:
   struct KdIndex;
   std::array<double, 3> point(const Pose2& d) const { return {d.x, d.y, d_max_ * d.theta}; }
+  // The best-record entry among `candidates` giving the same motion as `best` (see SelectionFilter).
+  int preferProven(const Pose2& desired, InversionMetric m, const SelectionFilter& f, int best,
+                   const std::vector<size_t>* candidates) const;
   double d_max_;
   size_t kd_threshold_;
   std::vector<TableEntry> entries_;

@@ -19,6 +19,7 @@ Engine::Engine(std::shared_ptr<const OccupancyGrid> grid, std::shared_ptr<Contro
                std::shared_ptr<World> world, const Task& task, const EngineParams& params)
     : grid_(std::move(grid)), lib_(std::move(library)), world_(std::move(world)), task_(task), p_(params) {
   marks_.assign(grid_->spec.cellCount(), kMarkNone);
+  if (p_.marks && p_.marks->size() == marks_.size()) marks_ = *p_.marks;
 }
 
 double Engine::normDistance(const Pose2& a, const Pose2& b) const {
@@ -108,8 +109,8 @@ void Engine::buildExpected() {
 bool Engine::plan(const Pose2& from, bool replanning) {
   PlanOptions o;
   o.kind = p_.search;
-  bool anyGray = std::find(marks_.begin(), marks_.end(), uint8_t(kMarkGray)) != marks_.end();
-  o.marks = anyGray ? &marks_ : nullptr;
+  bool anyMark = std::any_of(marks_.begin(), marks_.end(), [](uint8_t m) { return m != kMarkNone; });
+  o.marks = anyMark ? &marks_ : nullptr;
   PlannedPath pp = planPath(*grid_, from, task_.goal, o);
   m_.plan_ms += pp.ms;
   if (!pp.found) {
@@ -223,7 +224,12 @@ bool Engine::setup() {
   ++m_.senses;
   z = averagedSense(z, p_.goal_samples);
   m_.final_sensed = z;
-  if (!plan(z, false)) {
+  bool given = p_.nominal_path && p_.nominal_path->found && p_.nominal_path->waypoints.size() >= 2;
+  if (given) {
+    path_ = *p_.nominal_path;
+    seg_ = 0;
+  }
+  if (!given && !plan(z, false)) {
     LogRecord rec;
     rec.sensed = z;
     rec.true_pose = world_->truePose();
@@ -251,7 +257,9 @@ const LogRecord& Engine::step() {
     LogRecord rec;
     rec.cycle = ++m_.cycles;
     rec.t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
-    rec.sensed = last_.sensed;
+    // Keep the last known pose (the start before any reading) so panels don't jump to the origin.
+    rec.sensed = last_.cycle > 0 || !log_.empty() ? last_.sensed : task_.start;
+    rec.true_pose = world_->truePose();
     rec.target = target();
     if (state_ == EngineState::Idle) state_ = EngineState::Running;
     fail(std::string("world fault: ") + f.what(), rec);
@@ -346,7 +354,14 @@ const LogRecord& Engine::stepCycle() {
     return last_ = rec, last_;
   }
   Pose2 desired = relative(z, rec.target);
-  Selection sel = ctrl.table.select(desired, p_.metric, p_.filter, p_.min_gain);
+  // Only pushes the world can make here: a push whose pusher would start inside a wall, or that the
+  // arm cannot do safely, is passed over for the next best (the world says why it refuses).
+  SelectionFilter filter = p_.filter;
+  const double standoff = lib_->params().actions.standoff;
+  filter.feasible = [&](const TableEntry& e) {
+    return !world_->refuses(toTableFrame(lib_->actions()[e.action], z, standoff));
+  };
+  Selection sel = ctrl.table.select(desired, p_.metric, filter, p_.min_gain);
   rec.entry = sel.entry;
   if (sel.entry < 0) {
     replan("stuck: no action of controller " + std::to_string(ctrl.id) + " (context " + std::to_string(ctx) +

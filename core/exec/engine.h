@@ -34,6 +34,11 @@ struct EngineParams {
   bool gray_on_failure = true;   // cells of a failed segment turn gray for the replan (§4.2.7)
   SelectionFilter filter;        // per-entry success statistics used in selection
   double min_gain = 1e-3;        // an action must remove this fraction of the remaining error
+  // Given plans (the path verifier, §4.2.7). When set, SingleRunSetup takes `nominal_path` instead of
+  // planning (it must be found and start at the task's start), and every plan of the run starts from
+  // `marks` (spec.cellCount() entries of CellMark: gray, passable) before failures add their own.
+  std::shared_ptr<const PlannedPath> nominal_path;
+  std::shared_ptr<const std::vector<uint8_t>> marks;
 };
 
 enum class EngineState { Idle, Running, Succeeded, Failed };

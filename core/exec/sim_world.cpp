@@ -1,4 +1,5 @@
 #include "core/exec/world.h"
+#include "core/geom/polygon.h"
 
 #include <cmath>
 
@@ -17,6 +18,12 @@ Pose2 SimWorld::sense() {
   z.y += cfg_.errors.position * ey;
   z.theta = wrapTwoPi(z.theta + cfg_.errors.theta * u(rng_));
   return z;
+}
+
+std::optional<std::string> SimWorld::refuses(const PushAction& push) const {
+  for (const Polygon& o : cfg_.obstacles)
+    if (pointInPolygon(o, push.start)) return std::string("the pusher would start inside an obstacle");
+  return std::nullopt;
 }
 
 PushResult SimWorld::act(const PushAction& push) {

@@ -40,6 +40,9 @@ class World {
   virtual PushResult act(const PushAction& push) = 0;
   /// Ground truth when the world knows it (a simulation); nullopt on hardware.
   virtual std::optional<Pose2> truePose() const { return std::nullopt; }
+  /// Why this push cannot be made here (the pusher would start inside an obstacle, the arm's motion
+  /// is unsafe), or nothing. The engine chooses among the pushes the world accepts.
+  virtual std::optional<std::string> refuses(const PushAction&) const { return std::nullopt; }
 
   // The hardware side, for panels. All three may be called from any thread while sense()/act() run.
   /// Backend state as JSON (empty object for a simulation). HardwareWorld: see docs/rig-protocol.md.
@@ -56,6 +59,7 @@ struct SimWorldConfig {
   bool control_noise = true;
   bool sensing_noise = true;
   uint64_t seed = 1;
+  std::vector<Polygon> obstacles;  // a push starting inside one is refused (the rod cannot be there)
 };
 
 class SimWorld : public World {
@@ -68,6 +72,7 @@ class SimWorld : public World {
   /// simulates it from the true pose.
   PushResult act(const PushAction& push) override;
   std::optional<Pose2> truePose() const override { return pose_; }
+  std::optional<std::string> refuses(const PushAction& push) const override;
   /// The push actually executed last (after the control error).
   const PushAction& lastExecuted() const { return last_; }
   void setPose(const Pose2& p) { pose_ = p; }

@@ -15,7 +15,7 @@ namespace lcnp {
 
 namespace {
 
-using Rgb = std::array<uint8_t, 3>;
+using Rgb = Rgb3;
 
 // Tableau-like palette: distinct on white, readable in print.
 const Rgb kPalette[] = {{31, 119, 180}, {255, 127, 14}, {44, 160, 44}, {214, 39, 40},
@@ -221,7 +221,16 @@ void render(const Plot& p, Canvas& c) {
     x0 -= m, x1 += m;
   }
   // Plot area.
-  double left = 70, right = W - 20, top = p.title.empty() ? 20 : 44, bottom = H - (p.x_label.empty() ? 40 : 58);
+  std::vector<size_t> named;
+  for (size_t i = 0; i < p.series.size(); ++i)
+    if (!p.series[i].name.empty()) named.push_back(i);
+  double legend_w = 0;
+  for (size_t i : named) legend_w = std::max(legend_w, c.textWidth(p.series[i].name, 11));
+  legend_w += 40;
+  // Maps (equal aspect) keep the legend outside the axes, so it hides no part of the scene.
+  const bool legend_outside = p.equal_aspect && !named.empty();
+  double left = 70, right = W - 20 - (legend_outside ? legend_w + 10 : 0), top = p.title.empty() ? 20 : 44,
+         bottom = H - (p.x_label.empty() ? 40 : 58);
   if (p.equal_aspect) {
     double sx = (right - left) / (x1 - x0), sy = (bottom - top) / (y1 - y0);
     if (sx > sy) {
@@ -286,13 +295,9 @@ void render(const Plot& p, Canvas& c) {
   }
 
   // Legend (top right, inside the axes).
-  std::vector<size_t> named;
-  for (size_t i = 0; i < p.series.size(); ++i)
-    if (!p.series[i].name.empty()) named.push_back(i);
   if (!named.empty()) {
-    double w = 0;
-    for (size_t i : named) w = std::max(w, c.textWidth(p.series[i].name, 11));
-    const double bw = w + 40, bh = 18.0 * double(named.size()) + 8, bx = right - bw - 8, by = top + 8;
+    const double bw = legend_w, bh = 18.0 * double(named.size()) + 8, by = top + 8;
+    const double bx = legend_outside ? right + 10 : right - bw - 8;
     c.rect(bx, by, bw, bh, Rgb{255, 255, 255}, Rgb{190, 190, 190});
     for (size_t k = 0; k < named.size(); ++k) {
       const PlotSeries& s = p.series[named[k]];

@@ -11,13 +11,15 @@
 
 namespace lcnp {
 
+using Rgb3 = std::array<uint8_t, 3>;
+
 enum class SeriesStyle { Line, LineMarkers, Markers, Bars, Polygon };
 
 struct PlotSeries {
   std::string name;  // legend entry; empty = not in the legend
   std::vector<double> x, y;
   SeriesStyle style = SeriesStyle::Line;
-  std::optional<std::array<uint8_t, 3>> rgb;  // default: the palette colour of the series index
+  std::optional<Rgb3> rgb;  // default: the palette colour of the series index
 };
 
 struct Plot {

@@ -67,9 +67,8 @@ struct SearchOut {
   size_t expanded = 0;
 };
 
-bool blockedCell(const OccupancyGrid& g, const std::vector<uint8_t>* marks, bool allow_gray, size_t idx) {
-  if (g.occ[idx]) return true;
-  return !allow_gray && marks && (*marks)[idx] == kMarkGray;
+bool blockedCell(const OccupancyGrid& g, const std::vector<uint8_t>* marks, size_t idx) {
+  return g.occ[idx] && (!marks || (*marks)[idx] != kMarkPassable);
 }
 
 // One 16-bit array over the grid padded with a blocked border in x and y: it holds "blocked",
@@ -85,7 +84,8 @@ struct Padded {
     thread_local std::vector<uint16_t> buf;
     return buf;
   }
-  Padded(const OccupancyGrid& g, const std::vector<uint8_t>* marks, bool allow_gray) : d(scratch()) {
+  // Gray marks never reach here (planPath sends gray-marked grids to the cost search).
+  Padded(const OccupancyGrid& g, const std::vector<uint8_t>* marks) : d(scratch()) {
     const GridSpec& sp = g.spec;
     px = sp.nx + 2, py = sp.ny + 2, nt = sp.nt;
     slice = size_t(px) * py;
@@ -97,7 +97,7 @@ struct Padded {
         const uint8_t* mrow = marks ? marks->data() + (size_t(k) * sp.ny + j) * sp.nx : nullptr;
         uint16_t* out = d.data() + k * slice + size_t(j + 1) * px + 1;
         for (int i = 0; i < sp.nx; ++i)
-          out[i] = (row[i] || (!allow_gray && mrow && mrow[i] == kMarkGray)) ? kBlocked : kFree;
+          out[i] = (row[i] && !(mrow && mrow[i] == kMarkPassable)) ? kBlocked : kFree;
       }
   }
   size_t of(size_t idx, const GridSpec& sp) const {
@@ -126,10 +126,10 @@ struct Padded {
 
 // Breadth-first from the goal: a distance field, then descent from the start that keeps the
 // previous direction whenever an equally short step allows it (long segments, still fewest steps).
-SearchOut bfs(const OccupancyGrid& g, const PlanOptions& opt, bool allow_gray, size_t s, size_t t) {
+SearchOut bfs(const OccupancyGrid& g, const PlanOptions& opt, size_t s, size_t t) {
   const GridSpec& sp = g.spec;
   SearchOut out;
-  Padded P(g, opt.marks, allow_gray);
+  Padded P(g, opt.marks);
   const int ndir = sp.nt > 1 ? 6 : 4;
   const size_t ps = P.of(s, sp), pt = P.of(t, sp);
   thread_local std::vector<uint32_t> queue;
@@ -188,13 +188,26 @@ SearchOut bfs(const OccupancyGrid& g, const PlanOptions& opt, bool allow_gray, s
 
 constexpr double kTurnPenalty = 1e-3;
 
-// Best-first (A*) from the start with unit steps (preferred cells cheaper) and the admissible
-// Manhattan heuristic in cells (θ distance taken the short way round).
-SearchOut best(const OccupancyGrid& g, const PlanOptions& opt, bool allow_gray, size_t s, size_t t) {
+// Best-first (A*) from the start with unit steps (preferred cells cheaper, gray cells dearer by
+// `gray`) and the admissible Manhattan heuristic in cells (θ distance taken the short way round).
+// unit_marks: preferred and passable cells count as ordinary steps (breadth-first's lengths).
+SearchOut best(const OccupancyGrid& g, const PlanOptions& opt, double gray, bool unit_marks, size_t s, size_t t) {
   const GridSpec& sp = g.spec;
   Nbr nb{sp.nx, sp.ny, sp.nt, size_t(sp.nx) * sp.ny};
   SearchOut out;
-  const double minStep = opt.marks ? std::min(1.0, std::max(1e-3, opt.preferred_cost)) : 1.0;
+  const double prefCost = unit_marks ? 1.0 : std::min(1.0, std::max(1e-3, opt.preferred_cost));
+  const double passCost = unit_marks ? 1.0 : std::max(1e-3, opt.passable_cost);
+  const double minStep = opt.marks ? std::min({1.0, prefCost, passCost}) : 1.0;
+  // The cost of stepping into cell n: preferred cells cheaper, passable occupied cells at their own
+  // cost, gray cells dearer.
+  auto stepCost = [&](size_t n) {
+    if (!opt.marks) return 1.0;
+    uint8_t m = (*opt.marks)[n];
+    if (m == kMarkPreferred) return prefCost;
+    if (m == kMarkPassable && g.occ[n]) return passCost;
+    if (m == kMarkGray) return 1.0 + gray;
+    return 1.0;
+  };
   int ti, tj, tk;
   nb.decode(t, ti, tj, tk);
   auto h = [&](int i, int j, int k) {
@@ -202,9 +215,10 @@ SearchOut best(const OccupancyGrid& g, const PlanOptions& opt, bool allow_gray, 
     dk = std::min(dk, sp.nt - dk);
     return minStep * double(std::abs(i - ti) + std::abs(j - tj) + dk);
   };
-  const float inf = std::numeric_limits<float>::infinity();
-  // Per-thread buffers, reused by repeated searches.
-  thread_local std::vector<float> gcost;
+  const double inf = std::numeric_limits<double>::infinity();
+  // Per-thread buffers, reused by repeated searches. Costs in double: gray costs are large and the
+  // turn penalty must still count on top of them.
+  thread_local std::vector<double> gcost;
   thread_local std::vector<uint8_t> state;  // bit 7 closed, low 3 bits: direction we came by
   gcost.assign(sp.cellCount(), inf);
   state.assign(sp.cellCount(), 0);
@@ -231,12 +245,12 @@ SearchOut best(const OccupancyGrid& g, const PlanOptions& opt, bool allow_gray, 
     nb.decode(cur, i, j, k);
     for (int d = 0; d < 6; ++d) {
       size_t n;
-      if (!nb.step(cur, i, j, k, d, n) || (state[n] & 0x80) || blockedCell(g, opt.marks, allow_gray, n)) continue;
-      double c = (opt.marks && (*opt.marks)[n] == kMarkPreferred) ? minStep : 1.0;
+      if (!nb.step(cur, i, j, k, d, n) || (state[n] & 0x80) || blockedCell(g, opt.marks, n)) continue;
+      double c = stepCost(n);
       // A turn costs a little (far less than a step), so among equally short paths the search
       // keeps to straight runs.
       if ((state[cur] & 7) != 7 && (state[cur] & 7) != d) c += kTurnPenalty;
-      float ng = float(gcost[cur] + c);
+      double ng = gcost[cur] + c;
       if (ng >= gcost[n]) continue;
       gcost[n] = ng;
       state[n] = uint8_t(d);
@@ -250,7 +264,6 @@ SearchOut best(const OccupancyGrid& g, const PlanOptions& opt, bool allow_gray, 
   // Walk back from the goal over closed cells whose cost is exactly one step less (every closed cell
   // has its optimal cost), keeping the direction when an equally cheap step allows it, else taking
   // the direction with the longest such run: long segments, same optimal cost.
-  auto stepCost = [&](size_t n) { return (opt.marks && (*opt.marks)[n] == kMarkPreferred) ? minStep : 1.0; };
   auto onPath = [&](size_t from, size_t to) {  // "to" precedes "from" on an optimal path
     return (state[to] & 0x80) && std::abs(double(gcost[to]) + stepCost(from) - double(gcost[from])) < 2e-3;
   };
@@ -321,26 +334,23 @@ PlannedPath planPath(const OccupancyGrid& grid, const Pose2& start, const Pose2&
   r.goal_snapped = *gf != *gc;
   size_t s = sp.index(*sf), t = sp.index(*gf);
 
-  auto search = [&](bool allow_gray) {
-    return opt.kind == SearchKind::BestFirst ? best(grid, opt, allow_gray, s, t) : bfs(grid, opt, allow_gray, s, t);
-  };
-  bool anyGray = opt.marks && std::find(opt.marks->begin(), opt.marks->end(), uint8_t(kMarkGray)) != opt.marks->end();
-  // Gray cells at the start or goal themselves cannot be avoided: they are always allowed there.
+  const bool anyGray =
+      opt.marks && std::find(opt.marks->begin(), opt.marks->end(), uint8_t(kMarkGray)) != opt.marks->end();
   SearchOut so;
-  bool endsGray = anyGray && ((*opt.marks)[s] == kMarkGray || (*opt.marks)[t] == kMarkGray);
-  if (anyGray && !endsGray) {
-    so = search(false);
-    r.expanded += so.expanded;
-    if (!so.found && !so.cancelled) {
-      so = search(true);
-      r.expanded += so.expanded;
-      r.used_gray = so.found;
-    }
+  if (anyGray) {
+    // Gray cells as a cost (§4.2.7 way 1): a cost search whatever the kind, so that when no path
+    // avoids every gray cell the one through the fewest is taken, not one that ignores them all.
+    // The automatic cost exceeds any simple path's total cost (cellCount steps at the dearest step
+    // plus its turn penalty): avoiding gray always wins, fewest gray cells next, length last.
+    const bool unit = opt.kind == SearchKind::BreadthFirst;
+    const double dearest = unit ? 1.0 : std::max({1.0, opt.passable_cost, opt.preferred_cost});
+    const double gray =
+        opt.gray_cost > 0 ? opt.gray_cost : double(sp.cellCount()) * (dearest + kTurnPenalty) + 1.0;
+    so = best(grid, opt, gray, unit, s, t);
   } else {
-    so = search(true);
-    r.expanded = so.expanded;
-    r.used_gray = endsGray && so.found;
+    so = opt.kind == SearchKind::BestFirst ? best(grid, opt, 0.0, false, s, t) : bfs(grid, opt, s, t);
   }
+  r.expanded = so.expanded;
   if (so.cancelled) { r.reason = "cancelled"; return finish(); }
   if (!so.found) {
     r.reason = "no free path from cell " + cellText(*sf) + " to cell " + cellText(*gf) + " at resolution " +
@@ -349,7 +359,12 @@ PlannedPath planPath(const OccupancyGrid& grid, const Pose2& start, const Pose2&
   }
   r.found = true;
   r.cells.reserve(so.path.size());
-  for (size_t idx : so.path) r.cells.push_back(sp.cellOfIndex(idx));
+  for (size_t idx : so.path) {
+    r.cells.push_back(sp.cellOfIndex(idx));
+    if (grid.occ[idx]) ++r.passable_cells;
+    if (anyGray && (*opt.marks)[idx] == kMarkGray) ++r.gray_cells;
+  }
+  r.used_gray = r.gray_cells > 0;
   r.segments = mergeSegments(sp, r.cells);
   r.waypoints.push_back(start);
   for (size_t n = 0; n + 1 < r.segments.size(); ++n) r.waypoints.push_back(sp.cellCentre(r.segments[n].to));

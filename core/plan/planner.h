@@ -17,15 +17,27 @@ const char* searchKindName(SearchKind k);  // "bfs", "best"
 bool parseSearchKind(const std::string& s, SearchKind& out);
 
 /// Cost marks for path improvement (§4.2.7), one byte per cell (GridSpec::index order).
-enum CellMark : uint8_t { kMarkNone = 0, kMarkGray = 1, kMarkPreferred = 2 };
+/// kMarkPassable on an occupied cell lets the search through it (way 2 of §4.2.7: contact with the
+/// wall is welcome there); on a free cell it means nothing.
+enum CellMark : uint8_t { kMarkNone = 0, kMarkGray = 1, kMarkPreferred = 2, kMarkPassable = 3 };
 
 struct PlanOptions {
   SearchKind kind = SearchKind::BreadthFirst;
-  /// Optional marks (spec.cellCount() entries). Gray cells are searched only when no path avoids
-  /// them; preferred cells cost `preferred_cost` per step instead of 1 in best-first search and win
-  /// ties in breadth-first path extraction.
+  /// Optional marks (spec.cellCount() entries). Preferred cells cost `preferred_cost` per step
+  /// instead of 1 in best-first search and win ties in breadth-first path extraction. When any cell
+  /// is gray the search is a cost search (A*, whatever `kind`; with kind = BreadthFirst preferred and
+  /// passable cells then count as ordinary steps) in which stepping into a gray cell costs
+  /// `gray_cost` on top of its step.
   const std::vector<uint8_t>* marks = nullptr;
   double preferred_cost = 0.5;
+  /// Extra cost of a gray cell, in ordinary steps. ≤ 0 (the default) means "dearer than any path
+  /// that avoids gray" (cellCount × the dearest step): the search takes a path with no gray cell
+  /// whenever one exists, else the one through the fewest gray cells, and the shortest among those.
+  /// A finite value (e.g. 200) trades gray cells against detours: one gray cell is worth that many
+  /// extra steps.
+  double gray_cost = 0;
+  /// Step cost of a passable occupied cell in best-first search (breadth-first counts it as 1).
+  double passable_cost = 1.0;
   const std::atomic<bool>* cancel = nullptr;  // polled; a cancelled search returns found = false
 };
 
@@ -41,7 +53,9 @@ struct PlannedPath {
   std::string reason;              // why not found (empty when found)
   Cell start_cell, goal_cell;      // the cells searched from/to (nearest free when snapped)
   bool start_snapped = false, goal_snapped = false;
-  bool used_gray = false;          // no path avoided the gray cells
+  bool used_gray = false;          // the path goes through gray cells (gray_cells > 0)
+  int gray_cells = 0;              // gray cells on the path (ends included)
+  int passable_cells = 0;          // occupied cells on the path, let through by kMarkPassable
   std::vector<Cell> cells;         // start_cell … goal_cell, each a 6-neighbour of the next
   std::vector<PathSegment> segments;
   /// x_0 = the start pose, x_n = the goal pose, in between the cell centres where the direction turns.

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <cstdint>
 #include <limits>
 
@@ -259,27 +260,36 @@ int pivotSupport(const FrictionModel& fm, Vec2 c, Vec2 m, double omega) {
     if (len(m + omega * perpLeft(fm.points[i] - c)) < 1e-7) return static_cast<int>(i);
   return -1;
 }
-// Contact force λ d when the object pivots about support `k`: Σ_{j≠k} f_j + f_k + λ d + f_ext = 0 and
-// the moments about c, solved for (λ, f_k).
-Vec2 pivotForce(const FrictionModel& fm, Vec2 c, Vec2 m, double omega, int k, Vec2 d, const Wrench& ext) {
+// The balance when the object pivots about support `k` with the motion (m, ω) of the contact point:
+// the other supports' friction forces f_j = −a_j v_j / |v_j|, the external wrench, and the unknown
+// contact force λ d plus the pivot's own force f_k, with the moments about c (d passes through c).
+// Returns (λ, f_kx, f_ky), or nothing when another support does not move (its force is undefined).
+std::optional<Eigen::Vector3d> pivotBalance(const FrictionModel& fm, Vec2 c, Vec2 m, double omega, int k, Vec2 d,
+                                            const Wrench& ext) {
   Vec2 f{};
   double mc = ext.moment - cross(c, ext.force);
   for (size_t j = 0; j < fm.points.size(); ++j) {
     if (static_cast<int>(j) == k) continue;
     const Vec2 r = fm.points[j] - c;
     const Vec2 v = m + omega * perpLeft(r);
-    const Vec2 fj = (-fm.a[j] / len(v)) * v;
+    const double speed = len(v);
+    if (speed < 1e-12) return std::nullopt;
+    const Vec2 fj = (-fm.a[j] / speed) * v;
     f += fj;
     mc += cross(r, fj);
   }
   f += ext.force;
-  // Unknowns λ, fkx, fky: λ d + fk = −f ;  rk × fk = −mc  (d passes through c).
+  // Unknowns λ, fkx, fky: λ d + fk = −f ;  rk × fk = −mc.
   const Vec2 rk = fm.points[k] - c;
   Eigen::Matrix3d A;
   A << d.x, 1, 0, d.y, 0, 1, 0, -rk.y, rk.x;
-  const Eigen::Vector3d b(-f.x, -f.y, -mc);
-  const Eigen::Vector3d x = A.colPivHouseholderQr().solve(b);
-  return x(0) * d;
+  return Eigen::Vector3d(A.colPivHouseholderQr().solve(Eigen::Vector3d(-f.x, -f.y, -mc)));
+}
+
+// Contact force λ d when the object pivots about support `k`.
+Vec2 pivotForce(const FrictionModel& fm, Vec2 c, Vec2 m, double omega, int k, Vec2 d, const Wrench& ext) {
+  auto x = pivotBalance(fm, c, m, omega, k, d, ext);
+  return x ? (*x)(0) * d : Vec2{};
 }
 
 // Sliding with the object pivoting about support k (the ICR on it): the rotation about p_k with
@@ -292,24 +302,8 @@ bool pivotSlide(const FrictionModel& fm, Vec2 c, Vec2 n, Vec2 d, const Wrench& e
   const double w = 1.0 / jd;
   const Vec2 v = w * jr;
   if (dot(v, n) <= 0) return false;
-  Vec2 f{};
-  double mc = ext.moment - cross(c, ext.force);
-  for (size_t j = 0; j < fm.points.size(); ++j) {
-    if (static_cast<int>(j) == k) continue;
-    const Vec2 r = fm.points[j] - c;
-    const Vec2 vj = v + w * perpLeft(r);
-    const double len = std::sqrt(norm2(vj));
-    if (len < 1e-12) return false;
-    const Vec2 fj = (-fm.a[j] / len) * vj;
-    f += fj;
-    mc += cross(r, fj);
-  }
-  f += ext.force;
-  const Vec2 rk = fm.points[k] - c;
-  Eigen::Matrix3d A;
-  A << d.x, 1, 0, d.y, 0, 1, 0, -rk.y, rk.x;
-  const Eigen::Vector3d x = A.colPivHouseholderQr().solve(Eigen::Vector3d(-f.x, -f.y, -mc));
-  if (!(x(0) > 0) || std::sqrt(x(1) * x(1) + x(2) * x(2)) > fm.a[k] * (1 + 1e-9)) return false;
+  auto x = pivotBalance(fm, c, v, w, k, d, ext);
+  if (!x || !((*x)(0) > 0) || std::sqrt((*x)(1) * (*x)(1) + (*x)(2) * (*x)(2)) > fm.a[k] * (1 + 1e-9)) return false;
   *vc = v;
   *omega = w;
   return true;

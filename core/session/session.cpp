@@ -2,6 +2,7 @@
 #include "core/session/session_state.h"
 
 #include "core/cspace/cspace.h"
+#include "core/robot/hardware_world.h"
 #include "core/scene/scene_io.h"
 #include "core/util/error.h"
 
@@ -20,13 +21,10 @@ std::mutex& backendMutex() {
 }
 std::map<std::string, WorldFactory>& backendMap() {
   static std::map<std::string, WorldFactory> m = {
-      {"sim", [](const WorldContext& c) -> std::shared_ptr<World> {
-         SimWorldConfig w;
-         w.errors = errorModelOf(c.params);
-         w.control_noise = c.params.flag("control_noise");
-         w.sensing_noise = c.params.flag("sensing_noise");
-         w.seed = c.seed;
-         return std::make_shared<SimWorld>(makePushSimulator(c.env, c.push, c.seed * 7919 + 17), c.start, w);
+      {"sim", makeSimWorld},
+      // the camera and the Puma behind the rig protocol (docs/rig-protocol.md); options {"address": "HOST:PORT", ...}
+      {"rig", [](const WorldContext& c) -> std::shared_ptr<World> {
+         return makeHardwareWorld(c.scene, c.object, c.start, c.options);
        }}};
   return m;
 }
@@ -42,6 +40,27 @@ std::vector<std::string> Session::backends() {
   std::vector<std::string> v;
   for (auto& [k, f] : backendMap()) v.push_back(k);
   return v;
+}
+
+std::shared_ptr<World> makeSimWorld(const WorldContext& c) {
+  SimWorldConfig w;
+  w.errors = errorModelOf(c.params);
+  w.control_noise = c.params.flag("control_noise");
+  w.sensing_noise = c.params.flag("sensing_noise");
+  w.seed = c.seed;
+  for (const Obstacle& o : c.env.obstacles) w.obstacles.push_back(o.polygon);
+  return std::make_shared<SimWorld>(makePushSimulator(c.env, c.push, c.seed * 7919 + 17), c.start, w);
+}
+
+std::shared_ptr<ControllerLibrary> makeControllerLibrary(const PushEnvironment& env, const Object& object,
+                                                         const Params& p, uint64_t seed) {
+  PushParams pp = pushParamsOf(p, &object);
+  pp.step = p.num("table_sim_step");
+  PushEnvironment free = env;  // the free-space controller learns away from every obstacle
+  free.obstacles.clear();
+  free.workspace = {-1e3, -1e3, 1e3, 1e3};
+  return std::make_shared<ControllerLibrary>(object.polygon, controllerParamsOf(p), makePushSimulator(env, pp, seed),
+                                             makePushSimulator(free, pp, seed));
 }
 
 PushEnvironment environmentOf(const Scene& s, const Object& object) {
@@ -267,7 +286,14 @@ void Session::doSetScene(Scene sc) {
   if (sc.tasks.empty()) throw InputError(sc.source_file, "/tasks", "the scene has no task to run");
   State& s = *st_;
   Params p = s.params;
-  p.adoptScene(sc);
+  // The scene's own grid and error models are adopted when a different scene (or different
+  // settings) arrives; an edit of the same scene keeps the parameters the user has set.
+  const std::string adopt_key = sc.source_file + "|" + sc.name + "|" + std::to_string(sc.grid.nx) + "x" +
+                                std::to_string(sc.grid.ny) + "x" + std::to_string(sc.grid.nt) + "|" +
+                                std::to_string(sc.errors.push_direction) + "|" + std::to_string(sc.errors.position) +
+                                "|" + std::to_string(sc.errors.theta);
+  if (adopt_key != s.adopted_key) p.adoptScene(sc);
+  s.adopted_key = adopt_key;
   s.scene = std::make_shared<Scene>(std::move(sc));
   s.scene_view = std::make_shared<const Scene>(*s.scene);
   s.params = p;
@@ -351,13 +377,7 @@ void Session::ensureEngine() {
   const uint64_t seed = uint64_t(s.params.integer("seed"));
   PushEnvironment env = environmentOf(*s.scene, s.object);
   if (!s.library || s.library_key != lk) {
-    PushParams pp = pushParamsOf(s.params, &s.object);
-    pp.step = s.params.num("table_sim_step");
-    PushEnvironment free = env;
-    free.obstacles.clear();
-    free.workspace = {-1e3, -1e3, 1e3, 1e3};
-    s.library = std::make_shared<ControllerLibrary>(s.object.polygon, controllerParamsOf(s.params),
-                                                    makePushSimulator(env, pp, seed), makePushSimulator(free, pp, seed));
+    s.library = makeControllerLibrary(env, s.object, s.params, seed);
     s.library_key = lk;
   }
   WorldFactory f;
@@ -401,7 +421,6 @@ RunMetrics Session::doRun() {
   ensureEngine();
   State& s = *st_;
   Engine& e = *s.engine;
-  pause_ = false;
   while (!e.finished() && !cancel_.load() && !pause_.load()) {
     const LogRecord& r = e.step();
     auto t = s.world->truePose();
@@ -554,7 +573,15 @@ void Session::buildCSpace() {
 }
 PlannedPath Session::plan() { return callSync([&] { return doPlan(); }); }
 LogRecord Session::step() { return callSync([&] { return doStep(); }); }
-RunMetrics Session::run() { return callSync([&] { return doRun(); }); }
+// A pause is cleared when the run is asked for, not when it starts: a pause or e-stop that comes
+// while the run waits in the queue still holds.
+RunMetrics Session::run() {
+  pause_ = false;
+  return callSync([&] { return doRun(); });
+}
+ImproveReport Session::improve(const ImproveOptions& opt, const ImproveProgress& progress) {
+  return callSync([&] { return doImprove(opt, progress); });
+}
 
 void Session::reset() {
   callSync([&] {
@@ -649,11 +676,13 @@ void Session::postStep() { post({{"cmd", "step"}}); }
 void Session::postRun() { post({{"cmd", "run"}}); }
 
 void Session::post(const nlohmann::json& cmd) {
+  if (cmd.is_object() && cmd.value("cmd", nlohmann::json()) == "run") pause_ = false;
   enqueue(guarded([this, cmd] { doExecute(cmd); },
                   [this](const std::string& why) { publish(why == "cancelled" ? "idle" : "error", why); }));
 }
 
 nlohmann::json Session::execute(const nlohmann::json& cmd) {
+  if (cmd.is_object() && cmd.value("cmd", nlohmann::json()) == "run") pause_ = false;
   return callSync([&] { return doExecute(cmd); });
 }
 
@@ -741,6 +770,19 @@ nlohmann::json Session::doExecute(const nlohmann::json& c) {
     return {{"ok", true}, {"record", toJson(r)}};
   }
   if (cmd == "run") return {{"ok", true}, {"metrics", toJson(doRun())}};
+  if (cmd == "improve") {  // {"cmd": "improve", "rounds": 5, "seeds": 8, "holdout": 0, "mode": "avoid"}
+    ImproveOptions o;
+    for (auto [k, v] : {std::pair<const char*, int*>{"rounds", &o.rounds}, {"seeds", &o.seeds}, {"holdout", &o.holdout_seeds}})
+      if (c.contains(k)) {
+        if (!c[k].is_number_integer()) throw InputError("", std::string("/") + k, "expected a whole number");
+        *v = c[k].get<int>();
+      }
+    if (c.contains("mode") && !parseImproveMode(c.value("mode", std::string()), o.mode))
+      throw InputError("", "/mode", "mode must be avoid, wall or both");
+    nlohmann::json r = toJson(doImprove(o, {}));
+    r["ok"] = true;
+    return r;
+  }
   if (cmd == "reset") { reset(); return {{"ok", true}}; }
   if (cmd == "clear_controllers") { clearControllers(); return {{"ok", true}}; }
   if (cmd == "pause") { pause(); return {{"ok", true}}; }

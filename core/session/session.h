@@ -6,6 +6,7 @@
 #include "core/control/library.h"
 #include "core/cspace/cspace.h"
 #include "core/exec/engine.h"
+#include "core/exec/improve.h"
 #include "core/session/camera_view.h"
 #include "core/session/params.h"
 #include "core/session/snapshot.h"
@@ -42,6 +43,12 @@ using WorldFactory = std::function<std::shared_ptr<World>(const WorldContext& ct
 
 /// The environment the pushed object lives among (the scene's obstacles, the workspace).
 PushEnvironment environmentOf(const Scene& s, const Object& object);
+/// The "sim" backend: SimWorld with the parameters' error models.
+std::shared_ptr<World> makeSimWorld(const WorldContext& c);
+/// The controller library for an object: tables learned by simulation among the obstacles (context
+/// controllers) and in open space (the free-space controller).
+std::shared_ptr<ControllerLibrary> makeControllerLibrary(const PushEnvironment& env, const Object& object,
+                                                         const Params& p, uint64_t seed);
 
 class Session {
  public:
@@ -82,6 +89,11 @@ class Session {
   LogRecord step();
   /// Runs to completion (or until pause()/cancel()). Returns the run's metrics.
   RunMetrics run();
+  /// Path improvement (§4.2.7, core/exec/improve.h) on the selected task: verify the plan in
+  /// simulation over seeds, mark the trouble segments, replan, repeat. Uses a fresh controller
+  /// library; leaves the session's path, run and controllers as they were. `progress` is called on
+  /// the worker thread after each round. cancel() stops it.
+  ImproveReport improve(const ImproveOptions& opt, const ImproveProgress& progress = {});
   /// Drops the run (keeps the C-space, path and controllers); the next step starts again from the start.
   void reset();
   /// Forgets the learned controllers (they are kept across runs otherwise, Fig. 4-32).
@@ -108,7 +120,7 @@ class Session {
   /// Executes one JSON command, e.g. {"cmd": "set_param", "name": "k", "value": 5}; returns a result
   /// object. Commands: load, select_task, set_start, set_goal, add_obstacle, move_obstacle,
   /// remove_obstacle, set_param, set_params, set_backend, build_cspace, plan, step, run, reset,
-  /// clear_controllers, pause, cancel, estop, backend_status, snapshot, params. Bad commands throw InputError.
+  /// clear_controllers, pause, cancel, estop, backend_status, snapshot, params, improve. Bad commands throw InputError.
   nlohmann::json execute(const nlohmann::json& cmd);
 
   // ---- asynchronous API (returns at once; follow progress in snapshots) ----
@@ -143,6 +155,7 @@ class Session {
   PlannedPath doPlan();
   LogRecord doStep();
   RunMetrics doRun();
+  ImproveReport doImprove(const ImproveOptions& opt, const ImproveProgress& progress);  // session_improve.cpp
   void ensureEngine();
   void invalidate(bool cspace, bool controllers);
   void publish(const std::string& status, const std::string& message = "");
@@ -150,6 +163,9 @@ class Session {
   nlohmann::json doExecute(const nlohmann::json& cmd);
 
   std::unique_ptr<State> st_;  // touched only on the worker thread
+  struct CameraCache;                     // the recognizer built for the scene (session_camera.cpp)
+  mutable std::mutex camera_mu_;
+  mutable std::shared_ptr<CameraCache> camera_cache_;
   mutable std::mutex live_mu_;            // guards live_world_ and live_log_
   std::shared_ptr<World> live_world_;
   std::vector<LogRecord> live_log_;

@@ -19,20 +19,14 @@ nlohmann::json matJson(const cv::Matx33d& m) {
   return j;
 }
 
+} // namespace
+
 // Models and the static-edge mask depend only on the scene; built once per scene and kept.
-struct RecognizerCache {
+struct Session::CameraCache {
   std::shared_ptr<const Scene> scene;
-  Calibration calib;
   std::unique_ptr<HoughRecognizer> recognizer;
   PoseHints hints;
 };
-
-std::mutex& cacheMutex() {
-  static std::mutex m;
-  return m;
-}
-
-} // namespace
 
 CameraView Session::camera(bool detect) const {
   CameraView v;
@@ -80,16 +74,16 @@ CameraView Session::camera(bool detect) const {
   v.calibration = cal;
 
   if (detect && frame && frame->width > 0) {
-    std::lock_guard<std::mutex> l(cacheMutex());
-    static RecognizerCache cache;
-    if (cache.scene != snap->scene || !cache.recognizer) {
-      cache = RecognizerCache{};
+    std::lock_guard<std::mutex> l(camera_mu_);
+    if (!camera_cache_ || camera_cache_->scene != snap->scene) {
+      camera_cache_ = std::make_shared<CameraCache>();
+      CameraCache& cache = *camera_cache_;
       cache.scene = snap->scene;
-      cache.calib = calib;
       cache.recognizer = std::make_unique<HoughRecognizer>();
       for (const Model& m : modelsFromScene(scene, calib)) cache.recognizer->addModel(m);
       cache.recognizer->setStaticMask(obstacleEdgeMask(scene, calib));
     }
+    CameraCache& cache = *camera_cache_;
     cv::Mat img(frame->height, frame->width, CV_8U, const_cast<uint8_t*>(frame->pixels.data()));
     auto t0 = std::chrono::steady_clock::now();
     try {

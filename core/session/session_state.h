@@ -14,6 +14,7 @@ struct Session::State {
   Task task;
   Object object;
   Params params;
+  std::string adopted_key;  // the scene whose grid and error models the parameters took last
   std::string backend = "sim";
   nlohmann::json backend_options = nlohmann::json::object();  // e.g. {"address": "127.0.0.1:7650"} for the rig
 

@@ -237,7 +237,11 @@ TEST(Engine, LimitCycleIsDetectedAndTheFailedCellsTurnGray) {
   Engine e(r.grid, r.lib, r.world, r.task, p);
   const RunMetrics& m = e.run();
   EXPECT_FALSE(m.success);
-  EXPECT_NE(m.failure.find("limit cycle"), std::string::npos) << m.failure;
+  // The limit cycle is what made the engine replan; after the replans the run ends (stuck or in
+  // another cycle, depending on where the gray cells send the path).
+  bool cycle_seen = false;
+  for (const LogRecord& rec : e.log()) cycle_seen = cycle_seen || rec.note.find("limit cycle") != std::string::npos;
+  EXPECT_TRUE(cycle_seen) << m.failure;
   EXPECT_EQ(m.replans, 2);
   EXPECT_LT(m.steps, 3 * (p.limit_cycle_window + 3));
   EXPECT_GT(std::count(e.marks().begin(), e.marks().end(), uint8_t(kMarkGray)), 0);

@@ -1,4 +1,5 @@
 #include "core/session/session.h"
+#include "core/geom/polygon.h"
 #include "core/util/error.h"
 
 #include <gtest/gtest.h>
@@ -178,7 +179,7 @@ TEST(Session, JsonCommands) {
   s.waitIdle();
   EXPECT_EQ(s.snapshot()->status, "error");
   EXPECT_NE(s.snapshot()->message.find("nope"), std::string::npos);
-  EXPECT_EQ(Session::backends(), (std::vector<std::string>{"sim"}));
+  EXPECT_EQ(Session::backends(), (std::vector<std::string>{"rig", "sim"}));
   EXPECT_THROW(s.setBackend("puma"), InputError);
 }
 
@@ -197,4 +198,45 @@ TEST(Session, SameSeedSameRunInFreshSessions) {
   std::string a = once(), b = once();
   EXPECT_FALSE(a.empty());
   EXPECT_EQ(a, b);
+}
+
+TEST(Session, EditingTheSceneKeepsUserParametersLoadingAnotherAdoptsItsOwn) {
+  Session s;
+  s.loadScene("gap");
+  const int scene_nx = s.params().integer("grid_nx");
+  s.setParam("grid_nx", scene_nx == 64 ? 96 : 64);
+  const int user_nx = s.params().integer("grid_nx");
+  Scene edited = *s.snapshot()->scene;
+  ASSERT_FALSE(edited.obstacles.empty());
+  edited.obstacles.pop_back();
+  s.setScene(edited);  // an edit of the same scene, as the studio's editor sends it
+  EXPECT_EQ(s.params().integer("grid_nx"), user_nx);
+  s.loadScene("open-table");
+  Scene other = *s.snapshot()->scene;
+  EXPECT_EQ(s.params().integer("grid_nx"), other.grid.nx);
+}
+
+TEST(Session, RunsNeverCommandAPushStartingInsideAnObstacle) {
+  Session s;
+  s.loadScene("wall-slide");
+  quick(s);
+  s.setParam("max_steps", 300);
+  s.run();
+  auto snap = s.snapshot();
+  int pushes = 0;
+  for (const LogRecord& r : s.runLog()) {
+    if (!r.push) continue;
+    ++pushes;
+    for (const Obstacle& o : snap->scene->obstacles)
+      EXPECT_FALSE(pointInPolygon(o.polygon, r.push->start)) << "cycle " << r.cycle << " starts inside " << o.id;
+  }
+  EXPECT_GT(pushes, 0);
+}
+
+TEST(SimWorld, RefusesAPushWhoseStartLiesInsideAnObstacle) {
+  SimWorldConfig c;
+  c.obstacles.push_back(Polygon{{{0.1, 0.1}, {0.2, 0.1}, {0.2, 0.2}, {0.1, 0.2}}, {}});
+  SimWorld w([](const Pose2& p, const PushAction&) { PushResult r; r.before = r.after = p; return r; }, {0.3, 0.3, 0}, c);
+  EXPECT_TRUE(w.refuses({{0.15, 0.15}, {0.01, 0}}).has_value());
+  EXPECT_FALSE(w.refuses({{0.25, 0.15}, {0.01, 0}}).has_value());
 }

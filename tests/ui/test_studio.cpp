@@ -18,108 +18,11 @@
 #include <memory>
 #include <string>
 
-using namespace lcnp;
-namespace fs = std::filesystem;
+#include "tests/ui/ui_util.h"
+
+using namespace uitest;
 
 namespace {
-
-const std::string kStudio = LCNP_STUDIO;
-const std::string kScene = std::string(LCNP_TEST_ASSETS) + "/environments/peg-in-hole.json";
-
-fs::path outDir() {
-  fs::path d = fs::path(LCNP_BINARY_DIR) / "tests" / "ui-shots";
-  fs::create_directories(d);
-  return d;
-}
-
-bool haveXvfb() { return std::system("command -v xvfb-run > /dev/null 2>&1") == 0; }
-
-struct RunResult {
-  int code = -1;
-  std::string out;  // stdout and stderr
-};
-
-RunResult run(const std::string& args, bool xvfb = true, const std::string& env = "") {
-  std::string cmd = env + (xvfb ? " xvfb-run -a -s \"-screen 0 1280x800x24\" " : " ") + kStudio + " " + args + " 2>&1";
-  RunResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) r.out.append(buf, n);
-  int st = pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
-
-std::string writeScript(const std::string& name, const nlohmann::json& j) {
-  fs::path p = outDir() / name;
-  std::ofstream(p) << j.dump(1);
-  return p.string();
-}
-
-struct Image {
-  int w = 0, h = 0;
-  std::shared_ptr<unsigned char> px;
-  std::array<int, 3> at(double x, double y) const {
-    int i = int(std::floor(x)), j = int(std::floor(y));
-    if (i < 0 || j < 0 || i >= w || j >= h) return {-1, -1, -1};
-    const unsigned char* p = px.get() + (size_t(j) * w + i) * 3;
-    return {p[0], p[1], p[2]};
-  }
-};
-
-Image loadPng(const std::string& file) {
-  Image im;
-  int n = 0;
-  unsigned char* d = stbi_load(file.c_str(), &im.w, &im.h, &n, 3);
-  if (d) im.px.reset(d, [](unsigned char* q) { stbi_image_free(q); });
-  return im;
-}
-
-nlohmann::json loadJson(const std::string& file) {
-  std::ifstream in(file);
-  return nlohmann::json::parse(in, nullptr, false);
-}
-
-bool near(std::array<int, 3> p, Rgba c, int tol) {
-  const int r = int(c.r * 255 + 0.5f), g = int(c.g * 255 + 0.5f), b = int(c.b * 255 + 0.5f);
-  return std::abs(p[0] - r) <= tol && std::abs(p[1] - g) <= tol && std::abs(p[2] - b) <= tol;
-}
-
-// world → pixel of a 2-D view from the screenshot's geometry sidecar
-struct ViewMap {
-  double ox, oy, sx, sy, scale, cx, cy;
-  explicit ViewMap(const nlohmann::json& v)
-      : ox(v["origin"][0]), oy(v["origin"][1]), sx(v["size"][0]), sy(v["size"][1]), scale(v["scale"]),
-        cx(v["centre"][0]), cy(v["centre"][1]) {}
-  double px(double x) const { return ox + sx / 2 + (x - cx) * scale; }
-  double py(double y) const { return oy + sy / 2 - (y - cy) * scale; }
-};
-
-double boundaryDistance(const Polygon& p, Vec2 q) {
-  double d = 1e9;
-  auto loop = [&](const Loop& l) {
-    for (size_t i = 0; i < l.size(); ++i) d = std::min(d, pointSegmentDistance(q, l[i], l[(i + 1) % l.size()]));
-  };
-  loop(p.outer);
-  for (const Loop& h : p.holes) loop(h);
-  return d;
-}
-
-// fraction of interior sample points (clear of the outline) showing the colour
-double interiorMatch(const Image& im, const ViewMap& m, const Polygon& poly, Rgba c, int tol, int* samples) {
-  Box2 b = bounds(poly);
-  int n = 0, ok = 0;
-  const double step = 3.0 / m.scale, margin = 4.0 / m.scale;
-  for (double x = b.xmin; x <= b.xmax; x += step)
-    for (double y = b.ymin; y <= b.ymax; y += step) {
-      if (!pointInPolygon(poly, {x, y}) || boundaryDistance(poly, {x, y}) < margin) continue;
-      ++n;
-      ok += near(im.at(m.px(x), m.py(y)), c, tol);
-    }
-  if (samples) *samples = n;
-  return n ? double(ok) / n : 0.0;
-}
 
 // One scripted run makes the screenshots that several tests look at.
 class StudioShots : public ::testing::Test {
@@ -344,6 +247,8 @@ TEST(StudioCli, NoDisplaySaysWhyAndFails) {
 
 TEST(StudioCli, InteractiveStartWithoutDisplayServesTheWebClient) {
   // No window can open: the studio hands over to `lcnp serve` and prints its URL; timeout stops it.
+  if (!fs::exists(fs::path(kStudio).parent_path().parent_path() / "app" / "lcnp"))
+    GTEST_SKIP() << "the lcnp executable is not built in this tree";
   RunResult r = run(kScene + " --port 0", false, "env -u DISPLAY -u WAYLAND_DISPLAY timeout -s TERM 6");
   EXPECT_NE(r.out.find("serving the web client instead"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("LCNP Studio web client: http://127.0.0.1:"), std::string::npos) << r.out;
@@ -450,7 +355,8 @@ TEST(StudioPerformance, FramesPerSecondWithFacetsShown) {
       if (std::fgets(buf, sizeof buf, la)) std::printf("[ fps ] load average: %s", buf);
       std::fclose(la);
     }
-    EXPECT_GT(fps, 1.0);
+    // ≥ 60 on a quiet machine (see docs/studio.md); the floor only catches a broken renderer on a loaded one
+    EXPECT_GT(fps, 5.0);
   }
 }
 

@@ -30,16 +30,23 @@ TEST(ApiFuzz, RandomRequestsAlwaysGetAnAnswer) {
       R"({"cmd": "plan"})", R"({"cmd": "step"})", R"({"cmd": "set_param", "name": "k", "value": 3})",
       R"({"cmd": "set_start", "x": 0.1, "y": 0.1, "theta_deg": 0})", R"({"n": 2})",
       R"({"cmd": "move_obstacle", "id": "x", "dx": 0.01})", R"({"scene_id": "gap"})", "{\"scene\": " + scene + "}",
-      R"({"cmd": "load", "path": "gap"})", "[]", "null", "", "{\"a\":"};
+      R"({"cmd": "load", "path": "gap"})", "{\"cmd\": \"load\", \"scene\": " + scene + "}",
+      R"({"name": "sim", "options": {"address": "127.0.0.1:7650"}})", R"({"name": "rig", "options": {"address": 5}})",
+      R"({"cmd": "estop"})", R"({"cmd": "backend_status"})", R"({"cmd": "set_backend", "name": "sim"})",
+      "[]", "null", "", "{\"a\":"};
   const std::vector<std::string> methods = {"GET", "POST", "DELETE", "PUT", "HEAD", "PATCH", ""};
   const std::vector<std::string> paths = {
       "/api/health", "/api/scenes", "/api/sessions", "/api/sessions/" + id, "/api/sessions/" + id + "/command",
       "/api/sessions/" + id + "/step", "/api/sessions/" + id + "/plan", "/api/sessions/" + id + "/state",
       "/api/sessions/" + id + "/slice", "/api/sessions/" + id + "/log", "/api/sessions/" + id + "/context",
       "/api/sessions/" + id + "/scene", "/api/sessions/" + id + "/reset", "/api/sessions/zzz/state", "/api/",
-      "/api", "/../x", "/", "/index.html", "/api//sessions//", "/api/sessions/" + id + "/ws"};
+      "/api", "/../x", "/", "/index.html", "/api//sessions//", "/api/sessions/" + id + "/ws",
+      "/api/sessions/" + id + "/facets", "/api/sessions/" + id + "/backend", "/api/sessions/" + id + "/estop",
+      "/api/sessions/" + id + "/camera", "/api/sessions/" + id + "/camera.png", "/api/sessions/" + id + "/next_segment"};
   const std::vector<std::string> queries = {"", "theta_deg=45", "theta_deg=nan", "theta_deg=1e400", "format=json",
-                                            "format=png&theta_deg=-720", "scene=1", "token", "%zz=%", "a=b&&&c"};
+                                            "format=png&theta_deg=-720", "scene=1", "token", "%zz=%", "a=b&&&c",
+                                            "cell=1,2,3", "cell=-5,0,99999999999", "cell=,,", "detect=0", "detect=x",
+                                            "x=0.1&y=0.1&theta_deg=10", "x=nan&y=1"};
   std::mt19937 rng(12345);
   auto pick = [&](const auto& v) -> const auto& { return v[std::uniform_int_distribution<size_t>(0, v.size() - 1)(rng)]; };
   for (int iter = 0; iter < 1500; ++iter) {

@@ -45,3 +45,16 @@ export function openStream(id, onState, onReply, onClose) {
   ws.onclose = () => onClose && onClose();
   return ws;
 }
+
+/** fetch → Blob (images), with the token header; throws like call() on an error status. */
+export async function fetchBlob(path) {
+  const r = await fetch(path, { headers: authHeaders(), cache: 'no-store' });
+  if (!r.ok) {
+    let msg = r.statusText || 'HTTP ' + r.status;
+    try { msg = (await r.json()).error || msg; } catch (e) { /* not JSON */ }
+    const err = new Error(msg);
+    err.status = r.status;
+    throw err;
+  }
+  return r.blob();
+}

@@ -48,6 +48,50 @@ export function pickObstacle(scene, p) {
   return null;
 }
 
+/**
+ * What a drag at table point p picks up: the task's start (its object before a run, its start
+ * ghost during one), its goal ghost, or an obstacle; topmost first. Returns {kind: 'start'|'goal'|
+ * 'obstacle', id, pose} or null.
+ */
+export function pickEditable(scene, state, p) {
+  const shapes = scene.drawing.shapes;
+  const object = state && state.task ? state.task.object : null;
+  const running = !!(state && state.run);
+  for (let i = shapes.length - 1; i >= 0; --i) {
+    const sh = shapes[i];
+    if (!inside(sh.outer, p)) continue;
+    if (sh.role === 'goal-ghost' && sh.id === object) return { kind: 'goal', id: sh.id, pose: sh.pose };
+    if (sh.role === 'start-ghost' && sh.id === object) return { kind: 'start', id: sh.id, pose: sh.pose };
+    if (sh.role === 'object' && sh.id === object && !running) return { kind: 'start', id: sh.id, pose: sh.pose };
+    if (sh.role === 'obstacle') return { kind: 'obstacle', id: sh.id };
+  }
+  return null;
+}
+
+/** The drag's shape: the one `drag` picked up (same kind and id). */
+function dragged(drag, sh, running) {
+  if (!drag) return false;
+  if (drag.kind === 'obstacle') return sh.role === 'obstacle' && sh.id === drag.id;
+  if (drag.kind === 'goal') return sh.role === 'goal-ghost' && sh.id === drag.id;
+  return sh.id === drag.id && (sh.role === 'start-ghost' || (sh.role === 'object' && !running));
+}
+
+/**
+ * The pose to draw for a run: the true (else sensed) pose; after a cycle that sensed nothing (a
+ * world fault ends the run with context −1 and an empty pose) the last pose of the trail instead.
+ */
+export function livePose(run) {
+  const t = run.trail || [];
+  if (run.context < 0 && t.length) {
+    const [x, y, theta_deg] = t[t.length - 1];
+    return { x, y, theta_deg };
+  }
+  return run.true || run.sensed;
+}
+
+/** The colour of the REPLAY mark (frame and banner) on the table canvas. */
+export const REPLAY_COLOUR = '#ff5500';
+
 /** The object polygon (object frame) placed at pose {x, y, theta_deg}. */
 export function placed(loop, pose) {
   const t = pose.theta_deg * Math.PI / 180, c = Math.cos(t), s = Math.sin(t);
@@ -75,7 +119,7 @@ function rect(ctx, v, r, colour, width) {
  * Draws everything: scene = GET /scene, state = GET /state (or a WebSocket state), context = GET
  * /context (or null).
  */
-export function drawTable(canvas, scene, state, context, drag) {
+export function drawTable(canvas, scene, state, context, drag, replay) {
   const ctx = canvas.getContext('2d');
   const pal = scene.palette;
   const d = scene.drawing;
@@ -86,12 +130,12 @@ export function drawTable(canvas, scene, state, context, drag) {
   for (const g of d.grid) line(ctx, v, g.a, g.b, pal['inch-grid'], 0.5);
 
   const run = state && state.run;
-  const live = run && (run.true || run.sensed);
+  const live = run && livePose(run);
   for (const sh of d.shapes) {
     // During a run the task's object is drawn at its live pose below.
     if (live && sh.role === 'object' && state.task && sh.id === state.task.object) continue;
-    if (drag && sh.role === 'obstacle' && sh.id === drag.id) {
-      // An obstacle being dragged: drawn at its offset, outlined in the selection colour.
+    if (dragged(drag, sh, !!run)) {
+      // A shape being dragged: drawn at its offset, outlined in the selection colour.
       const mv = (loop) => loop.map(([x, y]) => [x + drag.dx, y + drag.dy]);
       fillPolygon(ctx, v, mv(sh.outer), (sh.holes || []).map(mv), sh.colour, pal['selected-object']);
       continue;
@@ -105,8 +149,25 @@ export function drawTable(canvas, scene, state, context, drag) {
       ctx.fillStyle = pal.waypoint;
       ctx.fillRect(px - 3, py - 3, 6, 6);
     }
-  if (!run) return;
+  if (run) drawRun(ctx, v, pal, state, run, live, context);
+  if (replay) drawReplayMark(ctx, canvas, replay);
+}
 
+// The REPLAY mark: a frame round the canvas and a banner naming the record shown.
+function drawReplayMark(ctx, canvas, replay) {
+  ctx.strokeStyle = REPLAY_COLOUR;
+  ctx.lineWidth = 6;
+  ctx.strokeRect(3, 3, canvas.width - 6, canvas.height - 6);
+  const text = `REPLAY ${replay.index + 1}/${replay.count}` + (replay.source ? ` — ${replay.source}` : '');
+  ctx.font = 'bold 15px system-ui, sans-serif';
+  const w = ctx.measureText(text).width + 16;
+  ctx.fillStyle = REPLAY_COLOUR;
+  ctx.fillRect(8, 8, w, 24);
+  ctx.fillStyle = '#ffffff';
+  ctx.fillText(text, 16, 25);
+}
+
+function drawRun(ctx, v, pal, state, run, live, context) {
   const trail = run.trail || [];
   for (let i = 1; i < trail.length; ++i) line(ctx, v, trail[i - 1], trail[i], pal.trail, 1.5);
   if (run.target) {
@@ -117,7 +178,7 @@ export function drawTable(canvas, scene, state, context, drag) {
     ctx.moveTo(tx - 6, ty); ctx.lineTo(tx + 6, ty); ctx.moveTo(tx, ty - 6); ctx.lineTo(tx, ty + 6);
     ctx.stroke();
   }
-  if (state.object && run.sensed) {
+  if (state.object && run.sensed && run.context >= 0) {
     ctx.setLineDash([4, 3]);
     fillPolygon(ctx, v, placed(state.object.outer, run.sensed), [], 'rgba(0,0,0,0)', pal['sensed-pose']);
     ctx.setLineDash([]);
@@ -131,7 +192,7 @@ export function drawTable(canvas, scene, state, context, drag) {
     line(ctx, v, [sx, sy], [sx + dx, sy + dy], pal.push, 2.5);
   }
   // The context highlight on top: the current cell and its x/y neighbours (free green, occupied red).
-  if (context) {
+  if (context && context.current) {
     for (const n of context.neighbours.slice(0, 4))
       rect(ctx, v, n.rect, n.occupied ? pal['neighbour-occupied'] : pal['neighbour-free'], 2);
     rect(ctx, v, context.current.rect, pal['current-cell'], 3);

@@ -1,0 +1,121 @@
+// lcnp improve: path improvement around trouble spots (§4.2.7): verify the nominal path in
+// simulation over seeds, mark the tight segments for the planner, replan, repeat.
+#include "app/lcnp/cli.h"
+#include "app/lcnp/cli_session.h"
+#include "core/session/session.h"
+#include "core/util/error.h"
+
+#include <cstdio>
+#include <string>
+
+using namespace lcnp;
+using nlohmann::json;
+
+namespace {
+
+std::string listText(const std::vector<int>& v) {
+  if (v.empty()) return "none";
+  std::string s;
+  for (int x : v) s += (s.empty() ? "" : " ") + std::to_string(x);
+  return s;
+}
+
+int improve(const cli::Args& a) {
+  ImproveOptions o;
+  const long rounds = a.integer("--rounds", o.rounds), seeds = a.integer("--seeds", o.seeds);
+  if (rounds < 0 || rounds > 100) throw InputError("", "", "--rounds expects a count from 0 to 100");
+  if (seeds < 1 || seeds > 10000) throw InputError("", "", "--seeds expects a count from 1 to 10000");
+  const long holdout = a.integer("--holdout", 0);
+  if (holdout < 0 || holdout > 10000) throw InputError("", "", "--holdout expects a count from 0 to 10000");
+  o.rounds = int(rounds);
+  o.seeds = int(seeds);
+  o.holdout_seeds = int(holdout);
+  if (auto m = a.opt("--mode"); m && !parseImproveMode(*m, o.mode))
+    throw InputError("", "", "--mode expects avoid, wall or both (got '" + *m + "')");
+  Session s;
+  s.loadScene(cli::sceneArgument(a));
+  if (auto t = a.opt("--task")) s.selectTask(*t);
+  if (auto p = a.opt("--params")) {
+    json j;
+    try {
+      j = json::parse(*p);
+    } catch (const json::exception& e) {
+      throw InputError("", "", std::string("--params expects a JSON object: ") + e.what());
+    }
+    try {
+      s.setParams(j);
+    } catch (const InputError& e) {
+      throw InputError("", "", "--params: at " + e.json_path + ": " + e.reason);
+    }
+  }
+  if (a.has("--seed")) cli::setParamFromFlag(s, "--seed", "seed", a.integer("--seed", 1));
+  if (auto g = a.opt("--grid")) {
+    auto n = cli::parseGridFlag(*g);
+    s.setParams({{"grid_nx", n[0]}, {"grid_ny", n[1]}, {"grid_nt", n[2]}});
+  }
+  o.first_seed = uint64_t(s.params().integer("seed"));
+  const bool quiet = a.json();
+  ImproveReport r = s.improve(o, [&](const ImproveRound& x) {
+    std::fprintf(stderr, "round %d verified: %zu trouble segments, success %.0f %%, %.1f pushes\n", x.round,
+                 x.trouble_segments.size(), 100 * x.success_rate, x.mean_pushes);
+  });
+  auto snap = s.snapshot();
+  json out = toJson(r);
+  out["scene"] = snap->scene ? snap->scene->name : "";
+  out["task"] = snap->task_id;
+  out["mode"] = improveModeName(o.mode);
+  out["seeds"] = o.seeds;
+  if (quiet) {
+    cli::printJson(out);
+    return 0;
+  }
+  std::printf("%s / %s, mode %s, %d seeds per round\n", out["scene"].get<std::string>().c_str(),
+              snap->task_id.c_str(), improveModeName(o.mode), o.seeds);
+  std::printf("%-5s %-8s %-9s %-7s %-8s %-6s %-6s %s\n", "round", "success", "pushes", "length", "segments", "gray",
+              "pass", "trouble segments");
+  for (const ImproveRound& x : r.rounds)
+    std::printf("%-5d %6.0f %% %9.1f %7.3f %8zu %6d %6d %s\n", x.round, 100 * x.success_rate, x.mean_pushes,
+                x.path_length, x.segments.size(), x.gray_cells, x.passable_cells, listText(x.trouble_segments).c_str());
+  std::printf("stopped: %s%s; final path from round %d\n", r.stop_reason.c_str(), r.converged ? " (converged)" : "",
+              r.final_round);
+  for (size_t i = 0; i < r.final_path.waypoints.size(); ++i) {
+    const Pose2& w = r.final_path.waypoints[i];
+    std::printf("  x%-3zu %.4f %.4f %7.1f deg\n", i, w.x, w.y, radToDeg(w.theta));
+  }
+  if (r.holdout.seeds > 0)
+    std::printf("held out (%d fresh seeds): first path %.0f %% success, %.1f pushes; final path %.0f %% success, %.1f pushes\n",
+                r.holdout.seeds, 100 * r.holdout.first.success_rate, r.holdout.first.mean_pushes,
+                100 * r.holdout.final.success_rate, r.holdout.final.mean_pushes);
+  return 0;  // trouble that stays is a result, not bad input
+}
+
+cli::Register reg({"improve", "improve a task's nominal path around trouble spots by verification in simulation",
+                   "usage: lcnp improve SCENE [--task ID] [--rounds N] [--seeds N] [--mode avoid|wall|both]\n"
+                   "                    [--holdout N] [--seed S] [--grid NXxNYxNT] [--params JSON] [--json]\n\n"
+                   "Round 0 plans the task and verifies the path: the local controllers run along it in the\n"
+                   "simulator under the error models for N seeds (default 8, seeds S … S+N−1), keeping per\n"
+                   "segment the deviation from the path and the pushes it took. Tight segments (a seed failed\n"
+                   "there, it took twice the pushes of a typical segment of its length, or the object wandered\n"
+                   "by half the clearance) are fed back to the planner and the task is planned again (§4.2.7):\n"
+                   "  avoid  the free cells of the trouble segments turn gray (used only when nothing else works)\n"
+                   "  wall   C-obstacle cells near them become passable (sliding along the wall is welcome)\n"
+                   "  both   both at once\n"
+                   "Default avoid (it gave the held-out gains on the library tasks, see docs/path-improvement.md).\n"
+                   "Up to --rounds (default 5) replans; stops early when no segment is tight or the path stops\n"
+                   "changing. Prints per round the success rate, mean pushes, path length and trouble\n"
+                   "segments, then the final path: the best verified round, where a later round must beat the\n"
+                   "best so far on the same seeds (more successes, or fewer pushes by more than one standard\n"
+                   "error of the paired differences). --holdout N verifies the first and the final path again on\n"
+                   "N fresh seeds (an unbiased before/after). Progress goes to stderr.\n",
+                   {{"--task", 1},
+                    {"--rounds", 1},
+                    {"--seeds", 1},
+                    {"--holdout", 1},
+                    {"--mode", 1},
+                    {"--seed", 1},
+                    {"--grid", 1},
+                    {"--params", 1},
+                    {"--json", 0}},
+                   improve});
+
+} // namespace

@@ -1,0 +1,134 @@
+// lcnp-rig: the virtual rig. A rig protocol server (docs/rig-protocol.md) with a simulated Puma at
+// 35 Hz, its pusher tip driving the rig's own pushing simulator, and camera frames rendered from
+// below the table; faults can be injected for tests.
+#include "core/robot/virtual_rig.h"
+#include "core/scene/scene_io.h"
+#include "core/util/error.h"
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <iostream>
+#include <string>
+#include <thread>
+
+using namespace lcnp;
+
+namespace {
+
+const char* kUsage =
+    "usage: lcnp-rig [--port P] [--bind ADDR] [--scene SCENE] [--task ID] [--seed S] [--time-scale X]\n"
+    "                [--quantize M] [--fault KIND=N]...\n"
+    "\n"
+    "A virtual Puma rig speaking the rig protocol (line-delimited JSON over TCP, docs/rig-protocol.md):\n"
+    "joint trajectories are played at 35 Hz, the pusher tip pushes the task's object in the rig's own\n"
+    "simulator, and camera frames are rendered from below the table. Prints\n"
+    "'lcnp-rig listening on HOST:PORT' when ready; runs until SIGINT or SIGTERM.\n"
+    "\n"
+    "  --port P          TCP port (default 7650; 0 = pick a free one)\n"
+    "  --bind ADDR       IPv4 address to listen on (default 127.0.0.1)\n"
+    "  --scene SCENE     scene file or library name (default open-table)\n"
+    "  --task ID         the task whose object and start pose the rig simulates (default: the first)\n"
+    "  --seed S          seed of the camera noise and the simulator's support draws (default 1)\n"
+    "  --time-scale X    simulated time runs X times faster than wall time (default 1; for tests)\n"
+    "  --quantize M      camera pixels averaged over M-metre squares of the table (§5.4: 0.005)\n"
+    "  --fault KIND=N    inject a fault (repeatable):\n"
+    "                      drop-link-after-pushes=N  cut the link in the middle of push N+1\n"
+    "                      delay-ms=N                every line leaves N ms late (N > 1000: the link times out)\n"
+    "                      stale-frames-after=N      from frame N+1 on the camera repeats frame N\n"
+    "                      reject-command=N          reject the N-th trajectory or joint command\n"
+    "\n"
+    "Exit code 2 on bad input.";
+
+std::atomic<bool> g_stop{false};
+extern "C" void onSignal(int) { g_stop = true; }
+
+long toLong(const std::string& flag, const std::string& v, long lo, long hi) {
+  char* end = nullptr;
+  errno = 0;
+  long x = std::strtol(v.c_str(), &end, 10);
+  if (v.empty() || *end || errno || x < lo || x > hi)
+    throw InputError("", "", flag + " expects an integer from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got '" + v + "'");
+  return x;
+}
+
+double toDouble(const std::string& flag, const std::string& v) {
+  char* end = nullptr;
+  double x = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end || !std::isfinite(x)) throw InputError("", "", flag + " expects a number, got '" + v + "'");
+  return x;
+}
+
+int run(int argc, char** argv) {
+  std::string scene = "open-table", task, bind = "127.0.0.1";
+  int port = kRigDefaultPort;
+  long seed = 1;
+  double scale = 1.0, quantize = 0.0;
+  RigFaults faults;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw InputError("", "", a + " expects a value");
+      return argv[++i];
+    };
+    if (a == "--port") port = int(toLong(a, value(), 0, 65535));
+    else if (a == "--bind") bind = value();
+    else if (a == "--scene") scene = value();
+    else if (a == "--task") task = value();
+    else if (a == "--seed") seed = toLong(a, value(), 0, 2000000000);
+    else if (a == "--time-scale") scale = toDouble(a, value());
+    else if (a == "--fault") parseRigFault(value(), faults);
+    else if (a == "--quantize") quantize = toDouble(a, value());
+    else throw InputError("", "", "unknown option '" + a + "' (see lcnp-rig --help)");
+  }
+  if (!(scale > 0 && scale <= 10000)) throw InputError("", "", "--time-scale expects a number in (0, 10000]");
+  if (!(quantize >= 0 && quantize <= 0.05)) throw InputError("", "", "--quantize expects metres in [0, 0.05]");
+  Scene s = loadScene(resolveScenePath(scene));
+  VirtualRigConfig c = virtualRigConfig(s, task);
+  c.bind = bind;
+  c.port = port;
+  c.seed = uint64_t(seed);
+  c.time_scale = scale;
+  c.faults = faults;
+  c.camera.quantize_m = quantize;
+  std::unique_ptr<VirtualRig> rig;
+  try {
+    rig = std::make_unique<VirtualRig>(c);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError("", "", e.what());  // cannot bind: the address or port is wrong or taken
+  }
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  rig->start();
+  std::printf("lcnp-rig listening on %s\n", rig->address().c_str());
+  std::fflush(stdout);
+  while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  rig->stop();
+  return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i)
+    if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
+      std::cout << kUsage << "\n";
+      return 0;
+    }
+  try {
+    return run(argc, argv);
+  } catch (const InputError& e) {
+    std::cerr << "lcnp-rig: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "lcnp-rig: error: " << e.what() << "\n";
+    return 1;
+  }
+}

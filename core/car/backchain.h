@@ -1,0 +1,65 @@
+#pragma once
+// The backchaining planner of §3.3.2 with the k–δ forward maps of §4.3.1 inside it. A table entry
+// u_k → Δx says that the state x_i = x ⊖ Δx reaches x when u_k is applied (if nothing is hit on the
+// way). Starting from the goal set, the search repeatedly adds the cells from which some sequence
+// reaches an already-reached cell, until it reaches the start's cell; cells are 0.3 m × 0.3 m × 6° by
+// default. Each reached cell keeps the exact pose the chain was built from, so consecutive pieces of
+// the path join exactly; only the first piece starts at a pose of the start cell rather than at the
+// start itself (start_gap), which the local controllers absorb when they track the path.
+#include "core/car/car_scene.h"
+#include "core/car/sequences.h"
+
+#include <atomic>
+#include <string>
+#include <vector>
+
+namespace lcnp {
+
+struct BackchainOptions {
+  double cell_xy = 0.3;
+  double cell_theta = degToRad(6.0);
+  int rmax = 2;                 // reversals allowed along the whole path (R_max)
+  double reversal_cost = -1;    // metres added per reversal; < 0 = the car's length
+  double backward_factor = 1.2; // cost multiplier of metres driven backwards
+  double heuristic_weight = 1.6;  // weighted best-first: f = g + w·h (w = 1 is A*)
+  size_t max_expansions = 400000;
+  /// Add the table's free-space cost-to-go (obstacles left out) to the heuristic. It is built once per
+  /// table and cell size and then kept for later plans (heuristic_ms says what the first plan paid).
+  bool free_space_heuristic = true;
+  /// Keep one search state per reversal count (cell × direction × reversals): then a path within R_max
+  /// is found whenever the cells allow one. Off, a state is (cell × direction) and keeps its cheapest
+  /// way in: several times fewer states, but a cell reached cheaply with many reversals can hide a
+  /// dearer way with fewer.
+  bool exact_reversals = true;
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+struct CarPlan {
+  bool found = false;
+  std::string reason;
+  std::vector<int> seqs;      // table sequences in driving order
+  std::vector<Pose2> knots;   // knots[0] = first pose, knots[i + 1] = pose after seqs[i]; back() = goal
+  double length = 0;          // metres driven by the reference point
+  int reversals = 0;          // sign changes of v along the whole path
+  double start_gap = 0;       // distance from the start to knots[0], metres
+  double start_gap_theta = 0; // |θ difference| of the same, radians
+  size_t expanded = 0;        // states taken off the fringe
+  size_t generated = 0;       // predecessor states tried
+  size_t rejected = 0;        // expanded states whose motion turned out to collide (checked lazily)
+  double ms = 0;              // wall time of the search (including heuristic_ms)
+  double heuristic_ms = 0;    // time spent building the free-space cost (0 when it was kept from before)
+};
+
+/// Plans from `start` to the goal set by backchaining from `goal` with the table's sequences,
+/// each motion checked with the collider (collision = no such access).
+CarPlan backchainPlan(const CarCollider& col, const SequenceTable& table, const Pose2& start, const Pose2& goal,
+                      const BackchainOptions& opt = {});
+
+/// Every pose of a plan after each single action (knots[0] first), for drawing and tracking.
+std::vector<Pose2> planPoses(const SequenceTable& table, const CarPlan& plan);
+/// The plan's actions in driving order (indices into table.actions).
+std::vector<int> planActions(const SequenceTable& table, const CarPlan& plan);
+/// Sign changes of v along a list of action indices.
+int countReversals(const SequenceTable& table, const std::vector<int>& actions);
+
+} // namespace lcnp

@@ -1,0 +1,484 @@
+#include "core/experiment/batch.h"
+
+#include "core/experiment/plot.h"
+#include "core/scene/scene_io.h"
+#include "core/util/error.h"
+#include "core/util/files.h"
+
+#include <fnmatch.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+namespace lcnp {
+
+namespace {
+
+bool globMatch(const std::string& glob, const std::string& s) { return fnmatch(glob.c_str(), s.c_str(), 0) == 0; }
+
+double nowSeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+bool startsWith(const std::string& s, const char* p) { return s.rfind(p, 0) == 0; }
+
+} // namespace
+
+std::vector<BatchCombo> enumerateCombos(const BatchSpec& spec) {
+  if (spec.seeds < 1 || spec.seeds > 100000) throw InputError("", "", "seeds must be from 1 to 100000");
+  if (spec.methods.empty()) throw InputError("", "", "no method to run");
+  for (const std::string& m : spec.methods)
+    if (m != kMethodLcnp && m != kMethodFreeSpace)
+      throw InputError("", "", "unknown method '" + m + "' (methods: lcnp, free_space)");
+  {
+    Params p;  // the parameters are checked once here, not in every thread
+    try {
+      p.fromJson(spec.params);
+    } catch (const InputError& e) {
+      throw InputError("", "", "parameters: at " + e.json_path + ": " + e.reason);
+    }
+  }
+  std::vector<std::string> scenes = spec.scenes.empty() ? listEnvironments() : spec.scenes;
+  struct Found {
+    std::string scene;
+    const Task* task;
+    std::string object, shape;
+  };
+  std::vector<Scene> loaded;
+  loaded.reserve(scenes.size());
+  std::vector<std::string> all_tasks, all_shapes;
+  std::vector<std::pair<std::string, Task>> tasks;  // (scene, task) that match both globs
+  std::vector<std::pair<std::string, std::string>> objects;  // object, shape of each
+  bool task_glob_matched = false;
+  for (const std::string& name : scenes) {
+    Scene sc = loadScene(resolveScenePath(name));
+    for (const Task& t : sc.tasks) {
+      const Object* o = sc.findObject(t.object);
+      const std::string shape = o ? o->shape : "";
+      const std::string key = name + "/" + t.id;
+      all_tasks.push_back(key);
+      all_shapes.push_back(shape);
+      if (!globMatch(spec.tasks, key) && !globMatch(spec.tasks, t.id)) continue;
+      task_glob_matched = true;
+      if (!globMatch(spec.shapes, shape)) continue;
+      tasks.push_back({name, t});
+      objects.push_back({t.object, shape});
+    }
+  }
+  auto list = [](std::vector<std::string> v) {
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+    std::string s;
+    for (const std::string& x : v) s += (s.empty() ? "" : ", ") + (x.empty() ? std::string("(none)") : x);
+    return s;
+  };
+  if (!task_glob_matched)
+    throw InputError("", "", "no task matches the tasks glob '" + spec.tasks + "' (tasks: " + list(all_tasks) + ")");
+  if (tasks.empty())
+    throw InputError("", "", "no selected task has a shape matching '" + spec.shapes + "' (shapes: " + list(all_shapes) + ")");
+  std::vector<BatchCombo> out;
+  for (size_t i = 0; i < tasks.size(); ++i)
+    for (const std::string& m : spec.methods)
+      for (int seed = 1; seed <= spec.seeds; ++seed) {
+        BatchCombo c;
+        c.index = int(out.size());
+        c.scene = tasks[i].first;
+        c.task = tasks[i].second.id;
+        c.object = objects[i].first;
+        c.shape = objects[i].second;
+        c.method = m;
+        c.seed = seed;
+        out.push_back(c);
+      }
+  return out;
+}
+
+std::vector<std::vector<BatchCombo>> batchUnits(const std::vector<BatchCombo>& combos) {
+  std::map<std::tuple<std::string, std::string, std::string>, size_t> where;
+  std::vector<std::vector<BatchCombo>> units;
+  for (const BatchCombo& c : combos) {
+    auto key = std::make_tuple(c.scene, c.task, c.method);
+    auto it = where.find(key);
+    if (it == where.end()) {
+      it = where.emplace(key, units.size()).first;
+      units.emplace_back();
+    }
+    units[it->second].push_back(c);
+  }
+  for (auto& u : units) std::sort(u.begin(), u.end(), [](const BatchCombo& a, const BatchCombo& b) { return a.seed < b.seed; });
+  return units;
+}
+
+BatchRow rowOf(const BatchCombo& c, const RunMetrics& m) {
+  BatchRow r;
+  r.combo = c;
+  r.success = m.success;
+  r.pushes = m.steps;
+  r.pusher_distance = m.pusher_distance;
+  r.contexts = int(m.contexts_seen.size());
+  r.controllers_built = m.controllers_built;
+  r.replans = m.replans;
+  for (const SegmentMetrics& s : m.segments) {
+    if (startsWith(s.failure, "stuck")) ++r.stuck;
+    if (startsWith(s.failure, "limit cycle")) ++r.limit_cycles;
+  }
+  r.position_error = m.final_position_error;
+  r.theta_error = m.final_theta_error;
+  r.wall_ms = m.wall_ms;
+  r.failure = m.failure;
+  return r;
+}
+
+BatchRow runCombo(Session& s, const BatchCombo& c) {
+  s.selectTask(c.task);
+  s.setParams({{"free_space_only", c.method == kMethodFreeSpace}, {"seed", c.seed}});
+  s.reset();
+  return rowOf(c, s.run());
+}
+
+std::vector<BatchRow> runUnits(const std::vector<std::vector<BatchCombo>>& units, const BatchSpec& spec,
+                               const BatchRunOptions& opt) {
+  int jobs = opt.jobs > 0 ? opt.jobs : int(std::max(1u, std::thread::hardware_concurrency()));
+  jobs = std::max(1, std::min<int>(jobs, int(units.size())));
+  std::atomic<size_t> next{0};
+  std::mutex mu;
+  std::vector<BatchRow> rows;
+  std::exception_ptr error;
+  auto stopped = [&] { return (opt.stop && opt.stop->load()) || error; };
+  auto work = [&] {
+    // One Session per scene on this thread: the scene and C-space are loaded once.
+    std::map<std::string, std::unique_ptr<Session>> sessions;
+    try {
+      for (size_t u = next++; u < units.size(); u = next++) {
+        if (stopped()) break;
+        const std::vector<BatchCombo>& unit = units[u];
+        if (unit.empty()) continue;
+        auto& sp = sessions[unit.front().scene];
+        if (!sp) {
+          sp = std::make_unique<Session>();
+          sp->loadScene(unit.front().scene);
+          sp->setParams(spec.params);
+        }
+        sp->selectTask(unit.front().task);
+        sp->clearControllers();  // every unit learns from scratch: rows do not depend on the schedule
+        for (const BatchCombo& c : unit) {
+          if (stopped()) break;
+          BatchRow r = runCombo(*sp, c);
+          std::lock_guard<std::mutex> l(mu);
+          rows.push_back(r);
+          if (opt.on_row) opt.on_row(r);
+        }
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> l(mu);
+      if (!error) error = std::current_exception();
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int i = 0; i < jobs; ++i) threads.emplace_back(work);
+  for (auto& t : threads) t.join();
+  if (error) std::rethrow_exception(error);
+  std::sort(rows.begin(), rows.end(), [](const BatchRow& a, const BatchRow& b) { return a.combo.index < b.combo.index; });
+  return rows;
+}
+
+// ---------------------------------------------------------------------------------------------
+// CSV
+
+namespace {
+
+const char* const kColumns[] = {"index", "scene", "task", "object", "shape", "method", "seed", "success", "pushes",
+                                "pusher_distance_m", "contexts", "controllers_built", "replans", "stuck",
+                                "limit_cycles", "position_error_m", "theta_error_deg", "wall_ms", "failure"};
+constexpr size_t kNumColumns = sizeof(kColumns) / sizeof(kColumns[0]);
+
+std::string quoted(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '"') o += '"';
+    o += (c == '\n' || c == '\r') ? ' ' : c;
+  }
+  return o + "\"";
+}
+
+std::vector<std::string> splitCsv(const std::string& line) {
+  std::vector<std::string> f(1);
+  bool q = false;
+  for (size_t i = 0; i < line.size(); ++i) {
+    char c = line[i];
+    if (q) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') f.back() += '"', ++i;
+      else if (c == '"') q = false;
+      else f.back() += c;
+    } else if (c == '"') {
+      q = true;
+    } else if (c == ',') {
+      f.emplace_back();
+    } else if (c != '\r') {
+      f.back() += c;
+    }
+  }
+  if (q) throw InputError("", "", "unterminated quote in CSV line");
+  return f;
+}
+
+std::string num(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.9g", v);
+  return b;
+}
+
+double toNum(const std::string& s, const char* col) {
+  try {
+    size_t n = 0;
+    double v = std::stod(s, &n);
+    if (n != s.size()) throw std::invalid_argument(s);
+    return v;
+  } catch (const std::exception&) {
+    throw InputError("", std::string("/") + col, "not a number: '" + s + "'");
+  }
+}
+
+} // namespace
+
+std::string csvHeader() {
+  std::string h;
+  for (size_t i = 0; i < kNumColumns; ++i) h += (i ? "," : "") + std::string(kColumns[i]);
+  return h;
+}
+
+std::string csvLine(const BatchRow& r) {
+  const BatchCombo& c = r.combo;
+  std::vector<std::string> f = {std::to_string(c.index), quoted(c.scene), quoted(c.task), quoted(c.object),
+                                quoted(c.shape), c.method, std::to_string(c.seed), r.success ? "1" : "0",
+                                std::to_string(r.pushes), num(r.pusher_distance), std::to_string(r.contexts),
+                                std::to_string(r.controllers_built), std::to_string(r.replans), std::to_string(r.stuck),
+                                std::to_string(r.limit_cycles), num(r.position_error), num(radToDeg(r.theta_error)),
+                                num(r.wall_ms), quoted(r.failure)};
+  std::string s;
+  for (size_t i = 0; i < f.size(); ++i) s += (i ? "," : "") + f[i];
+  return s;
+}
+
+BatchRow parseCsvLine(const std::string& line) {
+  std::vector<std::string> f = splitCsv(line);
+  if (f.size() != kNumColumns)
+    throw InputError("", "", "expected " + std::to_string(kNumColumns) + " CSV fields, got " + std::to_string(f.size()));
+  auto I = [&](size_t i) { return int(toNum(f[i], kColumns[i])); };
+  auto D = [&](size_t i) { return toNum(f[i], kColumns[i]); };
+  BatchRow r;
+  r.combo.index = I(0);
+  r.combo.scene = f[1];
+  r.combo.task = f[2];
+  r.combo.object = f[3];
+  r.combo.shape = f[4];
+  r.combo.method = f[5];
+  r.combo.seed = I(6);
+  r.success = I(7) != 0;
+  r.pushes = I(8);
+  r.pusher_distance = D(9);
+  r.contexts = I(10);
+  r.controllers_built = I(11);
+  r.replans = I(12);
+  r.stuck = I(13);
+  r.limit_cycles = I(14);
+  r.position_error = D(15);
+  r.theta_error = degToRad(D(16));
+  r.wall_ms = D(17);
+  r.failure = f[18];
+  return r;
+}
+
+std::vector<BatchRow> readResultsCsv(const std::string& path) {
+  std::istringstream in(readFile(path));
+  std::string line;
+  if (!std::getline(in, line) || line != csvHeader()) throw InputError(path, "line 1", "not a results.csv header");
+  std::vector<BatchRow> rows;
+  int n = 1;
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.empty()) continue;
+    try {
+      rows.push_back(parseCsvLine(line));
+    } catch (const InputError& e) {
+      throw InputError(path, "line " + std::to_string(n), e.reason);
+    }
+  }
+  return rows;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Summary
+
+Stat statOf(std::vector<double> v) {
+  Stat s;
+  if (v.empty()) return s;
+  double sum = 0;
+  for (double x : v) sum += x;
+  s.mean = sum / double(v.size());
+  std::sort(v.begin(), v.end());
+  size_t n = v.size();
+  s.median = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  return s;
+}
+
+namespace {
+
+nlohmann::json statJson(const std::vector<double>& v) {
+  Stat s = statOf(v);
+  return {{"mean", s.mean}, {"median", s.median}};
+}
+
+std::string taskKey(const BatchCombo& c) { return c.scene + "/" + c.task; }
+
+nlohmann::json figures(const std::vector<const BatchRow*>& rows) {
+  std::vector<double> pushes, dist, ctx, built, replans, wall;
+  std::map<std::string, std::pair<int, int>> per_task;  // successes, runs
+  int ok = 0, stuck = 0, cycles = 0;
+  for (const BatchRow* r : rows) {
+    ok += r->success;
+    stuck += r->stuck;
+    cycles += r->limit_cycles;
+    pushes.push_back(r->pushes);
+    dist.push_back(r->pusher_distance);
+    ctx.push_back(r->contexts);
+    built.push_back(r->controllers_built);
+    replans.push_back(r->replans);
+    wall.push_back(r->wall_ms);
+    auto& t = per_task[taskKey(r->combo)];
+    t.first += r->success;
+    t.second += 1;
+  }
+  std::vector<double> task_rates;
+  for (const auto& [k, t] : per_task) task_rates.push_back(double(t.first) / t.second);
+  const double n = double(rows.size());
+  return {{"runs", rows.size()},
+          {"successes", ok},
+          {"success_rate", {{"mean", n ? ok / n : 0.0}, {"median", statOf(task_rates).median}}},
+          {"pushes", statJson(pushes)},
+          {"pusher_distance_m", statJson(dist)},
+          {"contexts", statJson(ctx)},
+          {"controllers_built", statJson(built)},
+          {"replans", statJson(replans)},
+          {"wall_ms", statJson(wall)},
+          {"stuck", stuck},
+          {"limit_cycles", cycles}};
+}
+
+nlohmann::json byMethod(const std::vector<const BatchRow*>& rows) {
+  std::map<std::string, std::vector<const BatchRow*>> m;
+  for (const BatchRow* r : rows) m[r->combo.method].push_back(r);
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [k, v] : m) j[k] = figures(v);
+  return j;
+}
+
+} // namespace
+
+nlohmann::json summarizeRows(const std::vector<BatchRow>& rows) {
+  std::vector<const BatchRow*> all;
+  std::map<std::string, std::vector<const BatchRow*>> tasks, scenes;
+  for (const BatchRow& r : rows) {
+    all.push_back(&r);
+    tasks[taskKey(r.combo)].push_back(&r);
+    scenes[r.combo.scene].push_back(&r);
+  }
+  nlohmann::json t = nlohmann::json::object(), s = nlohmann::json::object();
+  for (const auto& [k, v] : tasks) t[k] = byMethod(v);
+  for (const auto& [k, v] : scenes) s[k] = byMethod(v);
+  return {{"runs", rows.size()}, {"methods", byMethod(all)}, {"scenes", s}, {"tasks", t}};
+}
+
+std::vector<std::string> writeBatchReport(const std::string& dir, std::vector<BatchRow> rows, const nlohmann::json& extra) {
+  std::filesystem::create_directories(dir);
+  std::sort(rows.begin(), rows.end(), [](const BatchRow& a, const BatchRow& b) { return a.combo.index < b.combo.index; });
+  std::string csv = csvHeader() + "\n";
+  for (const BatchRow& r : rows) csv += csvLine(r) + "\n";
+  std::vector<std::string> files = {dir + "/results.csv", dir + "/summary.json"};
+  writeFileAtomic(files[0], csv);
+  nlohmann::json summary = summarizeRows(rows);
+  for (auto it = extra.begin(); it != extra.end(); ++it) summary[it.key()] = it.value();
+  writeFileAtomic(files[1], summary.dump(2) + "\n");
+
+  // Plots per scene, one bar per method.
+  std::vector<std::string> scenes, methods;
+  for (const BatchRow& r : rows) {
+    if (std::find(scenes.begin(), scenes.end(), r.combo.scene) == scenes.end()) scenes.push_back(r.combo.scene);
+    if (std::find(methods.begin(), methods.end(), r.combo.method) == methods.end()) methods.push_back(r.combo.method);
+  }
+  struct Chart {
+    const char* file;
+    const char* title;
+    const char* ylabel;
+    std::function<double(const nlohmann::json&)> value;
+  };
+  const Chart charts[] = {
+      {"success", "Success rate per scene", "success rate",
+       [](const nlohmann::json& f) { return f["success_rate"]["mean"].get<double>(); }},
+      {"pushes", "Mean pushes per scene", "pushes", [](const nlohmann::json& f) { return f["pushes"]["mean"].get<double>(); }},
+      {"distance", "Mean pusher distance per scene", "pusher distance (m)",
+       [](const nlohmann::json& f) { return f["pusher_distance_m"]["mean"].get<double>(); }},
+  };
+  for (const Chart& ch : charts) {
+    Plot p;
+    p.title = ch.title;
+    p.y_label = ch.ylabel;
+    p.x_label = "scene";
+    p.categories = scenes;
+    if (std::string(ch.file) == "success") p.y_range = std::array<double, 2>{0, 1.1};
+    for (const std::string& m : methods) {
+      PlotSeries s;
+      s.name = m;
+      s.style = SeriesStyle::Bars;
+      for (size_t i = 0; i < scenes.size(); ++i) {
+        const nlohmann::json& sc = summary["scenes"][scenes[i]];
+        if (!sc.contains(m)) continue;
+        s.x.push_back(double(i));
+        s.y.push_back(ch.value(sc[m]));
+      }
+      p.series.push_back(s);
+    }
+    for (const std::string& f : writePlot(p, dir + "/" + ch.file)) files.push_back(f);
+  }
+  return files;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Progress
+
+ProgressBar::ProgressBar(int total, std::FILE* out, bool tty) : total_(total), out_(out), tty_(tty), t0_(nowSeconds()) {}
+
+void ProgressBar::update(int done) {
+  if (!out_ || total_ <= 0) return;
+  const double el = nowSeconds() - t0_;
+  const double rate = el > 0 ? done / el : 0;
+  const double eta = rate > 0 ? (total_ - done) / rate : 0;
+  const int pct = int(100.0 * done / total_);
+  if (tty_) {
+    const int width = 30, fill = int(double(width) * done / total_);
+    std::fprintf(out_, "\r[%s%s] %d/%d  %.1f runs/s  ETA %.0f s ", std::string(size_t(fill), '#').c_str(),
+                 std::string(size_t(width - fill), '.').c_str(), done, total_, rate, eta);
+    std::fflush(out_);
+  } else if (pct / 5 != last_pct_ / 5 || done == total_) {
+    if (pct == last_pct_) return;
+    std::fprintf(out_, "progress %d/%d (%d %%), %.1f runs/s, ETA %.0f s\n", done, total_, pct, rate, eta);
+    std::fflush(out_);
+  }
+  last_pct_ = pct;
+}
+
+void ProgressBar::finish() {
+  if (out_ && tty_) std::fprintf(out_, "\n");
+}
+
+} // namespace lcnp

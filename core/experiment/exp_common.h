@@ -1,0 +1,36 @@
+#pragma once
+// Helpers shared by the experiments (not part of the public API): plot series for scenes, traces
+// and outlines, and the experiment functions the registry lists.
+#include "core/experiment/experiment.h"
+#include "core/experiment/plot.h"
+#include "core/scene/scene.h"
+
+#include <string>
+#include <vector>
+
+namespace lcnp::exp {
+
+/// The obstacles (filled, gray) and the workspace border of a scene, in `unit` (1 = metres, 100 = cm).
+std::vector<PlotSeries> sceneSeries(const Scene& s, double unit = 1.0);
+/// The object's outline at a pose.
+PlotSeries outlineAt(const Polygon& objectLocal, const Pose2& pose, const std::string& name, Rgb3 rgb, double unit = 1.0);
+/// The x–y trace of a trail.
+PlotSeries trailSeries(const std::vector<Pose2>& trail, const std::string& name, double unit = 1.0);
+/// out_dir + "/" + base when out_dir is set, creating the folder; "" otherwise.
+std::string outBase(const ExperimentOptions& o, const std::string& base);
+/// Writes the plot when out_dir is set and appends the files to `files`.
+void savePlot(const ExperimentOptions& o, const Plot& p, const std::string& base, std::vector<std::string>& files);
+void say(const ExperimentOptions& o, const std::string& line);
+int seedsOr(const ExperimentOptions& o, int def, int quick_def);
+
+/// The wall-sequence scene continued to `walls` walls, one task past each (experiment 4).
+Scene wallSequenceScene(int walls);
+
+ExperimentResult freeSpaceController(const ExperimentOptions& o);  // 1. §4.2.2, Fig. 4-14
+ExperimentResult samplingParameters(const ExperimentOptions& o);   // 2. Figs. 4-12, 4-13
+ExperimentResult lcnpVsFreeSpace(const ExperimentOptions& o);      // 3. §4.2.5
+ExperimentResult newContexts(const ExperimentOptions& o);          // 4. §4.2.6, Fig. 4-32
+ExperimentResult pathImprovement(const ExperimentOptions& o);      // 5. §4.2.7, Figs. 4-35, 4-36
+ExperimentResult pegInHole(const ExperimentOptions& o);            // 6. §5.4, Figs. 5-10, 5-11
+
+} // namespace lcnp::exp

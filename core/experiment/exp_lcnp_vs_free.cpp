@@ -1,0 +1,68 @@
+// Experiment 3 (§4.2.5): LCNP against the free-space controller alone on the library's tasks with
+// obstacles: success, pushes, and how often a segment ended stuck or in a limit cycle.
+#include "core/experiment/batch.h"
+#include "core/experiment/exp_common.h"
+#include "core/scene/scene_io.h"
+
+#include <cstdio>
+
+namespace lcnp::exp {
+
+ExperimentResult lcnpVsFreeSpace(const ExperimentOptions& o) {
+  ExperimentResult r;
+  BatchSpec spec;
+  spec.seeds = seedsOr(o, 10, 1);
+  for (const std::string& e : listEnvironments())
+    if (e != "open-table") spec.scenes.push_back(e);  // the scenes with obstacles
+  if (o.quick) spec.scenes = {"wall-sequence", "gap"};
+  BatchRunOptions ro;
+  ro.jobs = o.jobs;
+  int done = 0;
+  ro.on_row = [&](const BatchRow&) {
+    if (++done % 20 == 0) say(o, std::to_string(done) + " runs done");
+  };
+  std::vector<BatchRow> rows = runUnits(batchUnits(enumerateCombos(spec)), spec, ro);
+  nlohmann::json sum = summarizeRows(rows);
+  if (!o.out_dir.empty()) {
+    for (const std::string& f : writeBatchReport(o.out_dir, rows)) r.files.push_back(f);
+  }
+  // Failure modes per method.
+  Plot modes;
+  modes.title = "Segment failures on the obstacle tasks (sec. 4.2.5)";
+  modes.y_label = "segments per run";
+  modes.categories = {"stuck", "limit cycle", "replans"};
+  nlohmann::json methods = nlohmann::json::object();
+  for (const char* m : {kMethodLcnp, kMethodFreeSpace}) {
+    const nlohmann::json& f = sum["methods"][m];
+    const double runs = std::max(1, f["runs"].get<int>());
+    PlotSeries s;
+    s.name = m;
+    s.style = SeriesStyle::Bars;
+    s.x = {0, 1, 2};
+    s.y = {f["stuck"].get<int>() / runs, f["limit_cycles"].get<int>() / runs, f["replans"]["mean"].get<double>()};
+    modes.series.push_back(s);
+    methods[m] = {{"runs", f["runs"]},
+                  {"successes", f["successes"]},
+                  {"success_rate", f["success_rate"]["mean"]},
+                  {"mean_pushes", f["pushes"]["mean"]},
+                  {"median_pushes", f["pushes"]["median"]},
+                  {"mean_pusher_distance_m", f["pusher_distance_m"]["mean"]},
+                  {"stuck", f["stuck"]},
+                  {"limit_cycles", f["limit_cycles"]},
+                  {"mean_replans", f["replans"]["mean"]}};
+  }
+  savePlot(o, modes, "failure_modes", r.files);
+  r.figures = {{"methods", methods}, {"scenes", spec.scenes}, {"seeds", spec.seeds}, {"summary", sum["scenes"]}};
+  const nlohmann::json &a = methods[kMethodLcnp], &b = methods[kMethodFreeSpace];
+  char h[300];
+  std::snprintf(h, sizeof h,
+                "LCNP %d/%d (%.1f pushes, %d stuck, %d limit cycles) vs free-space %d/%d (%.1f pushes, %d stuck, %d "
+                "limit cycles)",
+                a["successes"].get<int>(), a["runs"].get<int>(), a["mean_pushes"].get<double>(), a["stuck"].get<int>(),
+                a["limit_cycles"].get<int>(), b["successes"].get<int>(), b["runs"].get<int>(),
+                b["mean_pushes"].get<double>(), b["stuck"].get<int>(), b["limit_cycles"].get<int>());
+  r.headline = h;
+  return r;
+}
+
+} // namespace lcnp::exp

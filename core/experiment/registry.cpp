@@ -1,0 +1,55 @@
+// The experiment list: one entry per thesis experiment, in the order.
+#include "core/experiment/exp_common.h"
+
+#include "core/util/files.h"
+
+#include <filesystem>
+
+namespace lcnp {
+
+const std::vector<Experiment>& experiments() {
+  static const std::vector<Experiment> list = {
+      {"free-space", "Free-space controller", "§4.2.2, Fig. 4-14",
+       "the free-space controller moves the L-shape from (40, 40, 0.8) and (40, 40, 1.57) to (0, 0, 0) "
+       "(cm, rad) along smooth trails",
+       exp::freeSpaceController},
+      {"sampling", "Sampling parameters k and l", "§4.2.2, Figs. 4-12, 4-13",
+       "mean pushes and pusher distance drop as k and l grow; the metrics chose k = 4, l = 5, a table of 120 "
+       "actions for the L-shape",
+       exp::samplingParameters},
+      {"lcnp-vs-free-space", "LCNP vs the free-space controller", "§4.2.5",
+       "the free-space controller alone gets stuck and limit-cycles near obstacles; LCNP solves the tasks",
+       exp::lcnpVsFreeSpace},
+      {"new-contexts", "New contexts vs wall number", "§4.2.6, Fig. 4-32",
+       "after about three walls no new contexts are met (controllers f0-f37, then none new)", exp::newContexts},
+      {"improve", "Path improvement around trouble spots", "§4.2.7, Figs. 4-35, 4-36",
+       "verifying the path and replanning around its trouble segments changes the path near the gap; it does "
+       "not always converge in tight places",
+       exp::pathImprovement},
+      {"peg-in-hole", "Planar peg-in-hole by pushing", "§5.4, Figs. 5-10, 5-11",
+       "the peg is pushed into the hole; the segments near the entry are the hardest", exp::pegInHole},
+  };
+  return list;
+}
+
+const Experiment* findExperiment(const std::string& name) {
+  for (const Experiment& e : experiments())
+    if (e.name == name) return &e;
+  return nullptr;
+}
+
+ExperimentResult runExperiment(const Experiment& e, const ExperimentOptions& opt) {
+  ExperimentResult r = e.run(opt);
+  r.name = e.name;
+  if (!opt.out_dir.empty()) {
+    std::filesystem::create_directories(opt.out_dir);
+    const std::string path = opt.out_dir + "/result.json";
+    r.files.push_back(path);
+    nlohmann::json j = {{"name", e.name},       {"title", e.title},   {"thesis", e.thesis}, {"claim", e.claim},
+                        {"headline", r.headline}, {"figures", r.figures}, {"files", r.files}, {"quick", opt.quick}};
+    writeFileAtomic(path, j.dump(2) + "\n");
+  }
+  return r;
+}
+
+} // namespace lcnp

@@ -1,0 +1,404 @@
+#include "core/robot/hardware_world.h"
+
+#include "core/robot/virtual_rig.h"
+#include "core/util/error.h"
+#include "core/vision/library.h"
+#include "core/vision/tracker.h"
+
+#include <opencv2/imgcodecs.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <thread>
+
+namespace lcnp {
+
+using Clock = std::chrono::steady_clock;
+using nlohmann::json;
+
+namespace {
+json vec3(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+double wallMsSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+} // namespace
+
+HardwareWorld::HardwareWorld(const Scene& scene, const std::string& object_id, const Pose2& start_hint,
+                             HardwareWorldConfig cfg)
+    : scene_(scene), cfg_(std::move(cfg)), start_hint_(start_hint) {
+  object_ = scene_.findObject(object_id);
+  if (!object_) throw InputError(scene_.source_file, "/objects", "no object '" + object_id + "' in the scene");
+  auto [host, port] = parseHostPort(cfg_.address, "rig address");
+  host_ = host;
+  port_ = port;
+  if (auto e = rigGeometryProblem(cfg_.geometry)) throw InputError("", "", "rig geometry: " + *e);
+  cfg_.geometry.workspace = scene_.workspace;
+  calib_ = sceneCalibration(scene_);
+  rec_ = std::make_unique<HoughRecognizer>(cfg_.hough);
+  for (const Model& m : modelsFromScene(scene_, calib_))
+    if (m.name == object_->id) rec_->addModel(m);
+  if (rec_->models().empty()) throw InputError(scene_.source_file, "/objects", "no camera model for object '" + object_id + "'");
+  rec_->setStaticMask(obstacleEdgeMask(scene_, calib_));
+  client_ = std::make_unique<RigClient>(host_, port_);
+  if (!client_->connect(cfg_.connect_timeout_ms)) client_->send(RigEStopRelease{});  // a new World is a new run
+}
+
+HardwareWorld::~HardwareWorld() = default;
+
+void HardwareWorld::fault(const std::string& what) {
+  {
+    std::lock_guard<std::mutex> g(mu_);
+    last_error_ = what;
+    faults_.push_back(what);
+    if (faults_.size() > 32) faults_.erase(faults_.begin());
+  }
+  throw WorldFault(what);
+}
+
+void HardwareWorld::ensureLink() {
+  if (estop_) fault("e-stop engaged: the arm is stopped until a new run");
+  if (client_->up()) return;
+  const std::string why = client_->downReason();
+  if (auto e = client_->connect(cfg_.connect_timeout_ms)) fault("rig link down (" + why + "); reconnecting failed: " + *e);
+  std::lock_guard<std::mutex> g(mu_);
+  faults_.push_back("reconnected to " + client_->address() + " after: " + why);
+}
+
+std::vector<TableObject> HardwareWorld::tableObjects(const Pose2& pose) const {
+  std::vector<TableObject> v;
+  v.push_back({object_->id, transformed(object_->polygon, pose), object_->height});
+  for (const Obstacle& o : scene_.obstacles) v.push_back({o.id, o.polygon, cfg_.obstacle_height});
+  return v;
+}
+
+PushPlan HardwareWorld::checkPush(const PushAction& push) const {
+  std::optional<Pose2> est;
+  {
+    std::lock_guard<std::mutex> g(mu_);
+    est = last_pose_;
+  }
+  auto st = client_->lastStatus();
+  PushPlan p;
+  if (!st) {
+    p.reason = "no joint reading from the rig yet";
+    return p;
+  }
+  if (st->moving) {
+    p.reason = "the arm is still moving";
+    return p;
+  }
+  if (!est) {
+    p.reason = "the object has not been seen yet";
+    return p;
+  }
+  return planPush(cfg_.model, cfg_.geometry, st->joints, push.start, push.delta, tableObjects(*est), cfg_.plan);
+}
+
+std::optional<std::string> HardwareWorld::refuses(const PushAction& push) const {
+  auto st = client_->lastStatus();
+  bool seen;
+  {
+    std::lock_guard<std::mutex> g(mu_);
+    seen = last_pose_.has_value();
+  }
+  if (!st || st->moving || !seen) return std::nullopt;
+  PushPlan p = checkPush(push);
+  if (p.ok) return std::nullopt;
+  return p.reason;
+}
+
+Pose2 HardwareWorld::sense() {
+  ensureLink();
+  {
+    std::lock_guard<std::mutex> g(mu_);
+    if (pending_reading_) {
+      Pose2 p = *pending_reading_;
+      pending_reading_.reset();
+      return p;
+    }
+  }
+  return readPose();
+}
+
+Pose2 HardwareWorld::readPose() {
+  const RigHello rig = client_->rigHello();
+  const double ts = rig.time_scale > 0 ? rig.time_scale : 1.0;
+  cv::Mat img;
+  for (int attempt = 1;; ++attempt) {
+    const int64_t id = next_id_++;
+    const auto asked = Clock::now();
+    if (!client_->send(RigFrameRequest{id, cfg_.frame_encoding})) fault("rig link lost: " + client_->downReason());
+    RigMessage m;
+    auto w = client_->waitFor(
+        [id](const RigMessage& x) {
+          auto f = std::get_if<RigFrame>(&x);
+          return f && f->id == id;
+        },
+        cfg_.reply_timeout_ms, &m);
+    if (w == RigClient::Wait::LinkDown) fault("rig link lost while waiting for a camera frame: " + client_->downReason());
+    if (w == RigClient::Wait::Interrupted) fault("e-stop engaged");
+    if (w == RigClient::Wait::Timeout) fault("no camera frame within " + std::to_string(cfg_.reply_timeout_ms) + " ms");
+    const RigFrame& f = std::get<RigFrame>(m);
+    // its age when it arrived, at most: capture to send on the rig's clock, plus the round trip
+    const double age_ms = (f.t - f.stamp_s) / ts * 1000.0 + wallMsSince(asked);
+    std::string stale;
+    char buf[200];
+    if (f.stamp_s < motion_end_t_ - 1e-9) {
+      std::snprintf(buf, sizeof buf, "frame %lld was taken at %.3f s, before the last motion ended at %.3f s",
+                    (long long)f.index, f.stamp_s, motion_end_t_);
+      stale = buf;
+    } else if (age_ms > cfg_.max_frame_age_ms) {
+      std::snprintf(buf, sizeof buf, "frame %lld is %.0f ms old (limit %.0f ms)", (long long)f.index, age_ms, cfg_.max_frame_age_ms);
+      stale = buf;
+    } else if (f.index == last_index_) {
+      std::snprintf(buf, sizeof buf, "frame %lld came again (the camera is not updating)", (long long)f.index);
+      stale = buf;
+    }
+    {
+      std::lock_guard<std::mutex> g(mu_);
+      ++frames_;
+      last_stamp_ = f.stamp_s;
+      last_frame_age_ms_ = age_ms;
+      last_frame_wall_ = Clock::now();
+      stale_ = !stale.empty();
+    }
+    if (!stale.empty()) {
+      if (attempt >= cfg_.frame_attempts)
+        fault("stale camera frame: " + stale + "; no push is sent (" + std::to_string(attempt) + " frames in a row)");
+      std::this_thread::sleep_for(std::chrono::milliseconds(30));
+      continue;
+    }
+    last_index_ = f.index;
+    std::vector<uint8_t> bytes;
+    try {
+      bytes = base64Decode(f.data);
+    } catch (const InputError& e) {
+      fault(std::string("bad camera frame: ") + e.what());
+    }
+    if (f.encoding == "png") {
+      img = cv::imdecode(bytes, cv::IMREAD_GRAYSCALE);
+      if (img.empty()) fault("bad camera frame: the PNG does not decode");
+    } else {
+      if (bytes.size() != size_t(f.width) * size_t(f.height)) fault("bad camera frame: raw size does not match width x height");
+      img = cv::Mat(f.height, f.width, CV_8U, bytes.data()).clone();
+    }
+    if (img.cols != calib_.width || img.rows != calib_.height)
+      fault("camera frame is " + std::to_string(img.cols) + " x " + std::to_string(img.rows) + " but the calibration is for " +
+            std::to_string(calib_.width) + " x " + std::to_string(calib_.height));
+    auto gi = std::make_shared<GrayImage>();
+    gi->width = img.cols;
+    gi->height = img.rows;
+    gi->pixels.assign(img.data, img.data + img.total());
+    gi->stamp_s = f.stamp_s;
+    std::lock_guard<std::mutex> g(mu_);
+    last_frame_ = gi;
+    break;
+  }
+
+  // the recognizer, biased by the last pose (§5.3.2.4); a full search when the hint finds nothing
+  const Model& model = rec_->models().front();
+  std::optional<Pose2> last;
+  {
+    std::lock_guard<std::mutex> g(mu_);
+    last = last_pose_;
+  }
+  PoseHints hints;
+  if (last) hints[model.name] = tableToImagePose(calib_, *last);
+  auto find = [&](const PoseHints& h) -> std::optional<Detection> {
+    for (Detection& d : rec_->locate(img, h))
+      if (d.model == model.name) return d;
+    return std::nullopt;
+  };
+  std::optional<Detection> d = find(hints);
+  if (!d && !hints.empty()) d = find({});
+  if (!d) fault("the camera does not see object '" + object_->id + "'");
+  ImagePose ip = d->pose;
+  if (model.symmetry_order != 1) ip = nearestEquivalent(model, ip, tableToImagePose(calib_, last ? *last : start_hint_).theta);
+  Pose2 p = imageToTablePose(calib_, ip);
+  p.theta = wrapTwoPi(p.theta);
+  std::lock_guard<std::mutex> g(mu_);
+  last_pose_ = p;
+  return p;
+}
+
+PushResult HardwareWorld::act(const PushAction& push) {
+  ensureLink();
+  std::optional<Pose2> est;
+  {
+    std::lock_guard<std::mutex> g(mu_);
+    est = last_pose_;
+  }
+  if (!est) est = sense();
+  // safety first: everything is checked before anything moves
+  PushPlan plan = checkPush(push);
+  if (!plan.ok) fault("push refused: " + plan.reason);
+  {
+    std::lock_guard<std::mutex> g(mu_);
+    current_plan_ = plan;
+    pending_reading_.reset();
+  }
+  const RigHello rig = client_->rigHello();
+  const double ts = rig.time_scale > 0 ? rig.time_scale : 1.0;
+  const int64_t id = next_id_++;
+  if (!client_->send(RigTrajectory{id, plan.trajectory})) fault("rig link lost: " + client_->downReason());
+  auto clearPlan = [&] {
+    std::lock_guard<std::mutex> g(mu_);
+    current_plan_.reset();
+  };
+  RigMessage m;
+  auto w = client_->waitFor(
+      [id](const RigMessage& x) {
+        if (auto a = std::get_if<RigAck>(&x)) return a->id == id;
+        if (auto r = std::get_if<RigReject>(&x)) return r->id == id;
+        return false;
+      },
+      cfg_.reply_timeout_ms, &m);
+  if (w != RigClient::Wait::Got) clearPlan();
+  if (w == RigClient::Wait::LinkDown) fault("rig link lost before the push was accepted: " + client_->downReason());
+  if (w == RigClient::Wait::Interrupted) fault("e-stop engaged before the push started");
+  if (w == RigClient::Wait::Timeout) {
+    client_->send(RigEStop{});
+    fault("the rig did not accept the push within " + std::to_string(cfg_.reply_timeout_ms) + " ms; the arm was stopped");
+  }
+  if (auto r = std::get_if<RigReject>(&m)) {
+    clearPlan();
+    fault("the rig rejected the push: " + r->reason);
+  }
+  const double duration = std::get<RigAck>(m).duration;
+  const int wait_ms = int((duration / ts + cfg_.motion_margin_s) * 1000.0);
+  w = client_->waitFor(
+      [id](const RigMessage& x) {
+        if (auto d = std::get_if<RigDone>(&x)) return d->id == id;
+        return std::holds_alternative<RigFault>(x);
+      },
+      wait_ms, &m);
+  clearPlan();
+  if (w == RigClient::Wait::LinkDown) fault("rig link lost mid-push: " + client_->downReason());
+  if (w == RigClient::Wait::Interrupted) fault("e-stop engaged: the push was stopped");
+  if (w == RigClient::Wait::Timeout) {
+    client_->send(RigEStop{});
+    fault("the push did not finish within " + std::to_string(wait_ms) + " ms; the arm was stopped");
+  }
+  if (auto f = std::get_if<RigFault>(&m)) fault("rig fault during the push: " + f->fault + ": " + f->detail);
+  const RigDone done = std::get<RigDone>(m);
+  if (done.aborted) {
+    std::string why;
+    for (const RigFault& f : client_->takeFaults()) why += (why.empty() ? "" : "; ") + f.fault + ": " + f.detail;
+    fault("the rig aborted the push" + (why.empty() ? std::string() : " (" + why + ")"));
+  }
+  motion_end_t_ = done.t;
+  ++pushes_;
+  // the joints the next plan starts from: wait for the status sent with the completion
+  for (int i = 0; i < 200; ++i) {
+    auto st = client_->lastStatus();
+    if (st && st->t >= done.t - 1e-9 && !st->moving) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  const Pose2 after = readPose();
+  {
+    std::lock_guard<std::mutex> g(mu_);
+    pending_reading_ = after;
+  }
+  PushResult r;
+  r.before = *est;
+  r.after = after;
+  const bool moved = norm(Vec2{after.x - est->x, after.y - est->y}) > 0.001 || std::abs(wrapPi(after.theta - est->theta)) > degToRad(1.0);
+  r.contact = moved;  // the camera cannot see contact; a visible motion is the evidence
+  r.mode = moved ? ContactMode::Stick : ContactMode::None;
+  r.pusher_travel = moved ? norm(push.delta) : 0.0;
+  return r;
+}
+
+void HardwareWorld::emergencyStop() {
+  estop_ = true;
+  client_->send(RigEStop{});
+  client_->interrupt();
+  std::lock_guard<std::mutex> g(mu_);
+  last_error_ = "e-stop engaged";
+  faults_.push_back("e-stop engaged");
+}
+
+std::shared_ptr<const GrayImage> HardwareWorld::lastFrame() const {
+  std::lock_guard<std::mutex> g(mu_);
+  return last_frame_;
+}
+
+json HardwareWorld::status() const {
+  auto st = client_->lastStatus();
+  const Joints q = st ? st->joints : virtualRigHome();
+  std::lock_guard<std::mutex> g(mu_);
+  json j;
+  j["kind"] = "rig";
+  j["address"] = client_->address();
+  j["link"] = client_->linkState();
+  j["heartbeat_age_ms"] = std::min(client_->heartbeatAgeMs(), 1e9);
+  j["estop"] = estop_.load() || (st && st->estop);
+  json faults = json::array();
+  for (const auto& f : faults_) faults.push_back(f);
+  if (st)
+    for (const auto& f : st->faults) faults.push_back("rig: " + f);
+  j["faults"] = faults;
+  std::string err = last_error_;
+  if (err.empty() && client_->linkState() == "down") err = client_->downReason();
+  j["last_error"] = err;
+
+  json arm;
+  json qs = json::array();
+  for (int i = 0; i < 6; ++i) qs.push_back(q[i]);
+  arm["joints"] = qs;
+  json frames = json::array();
+  for (const auto& F : linkFrames(cfg_.model, q)) frames.push_back(vec3(F.translation()));
+  arm["frames"] = frames;
+  const Eigen::Isometry3d F6 = linkFrames(cfg_.model, q)[6];
+  arm["tool"] = vec3(F6.translation() + cfg_.geometry.pusher_length * F6.linear().col(2));
+  json wps = json::array();
+  if (current_plan_)
+    for (const PushWaypoint& w : current_plan_->waypoints) wps.push_back(vec3(w.tip));
+  arm["waypoints"] = wps;
+  arm["trajectory_progress"] = st && st->active_id >= 0 ? st->progress : 0.0;
+  arm["queue"] = st ? st->queue : 0;
+  arm["moving"] = st ? st->moving : false;
+  j["arm"] = arm;
+
+  const double age = frames_ ? last_frame_age_ms_ + wallMsSince(last_frame_wall_) : 0.0;
+  j["camera"] = {{"frames", frames_},
+                 {"last_stamp_s", last_stamp_ < 0 ? 0.0 : last_stamp_},
+                 {"age_ms", age},
+                 {"stale", stale_}};
+  j["pushes"] = pushes_.load();
+  j["table"] = {{"origin", vec3(cfg_.geometry.table_origin)},
+                {"yaw", cfg_.geometry.table_yaw},
+                {"workspace", {cfg_.geometry.workspace.xmin, cfg_.geometry.workspace.ymin, cfg_.geometry.workspace.xmax,
+                               cfg_.geometry.workspace.ymax}}};
+  return j;
+}
+
+std::shared_ptr<World> makeHardwareWorld(const Scene& scene, const Object& object, const Pose2& start,
+                                         const json& options) {
+  if (!options.is_object()) throw InputError("", "/options", "rig options must be an object");
+  HardwareWorldConfig c;
+  c.address = "127.0.0.1:" + std::to_string(kRigDefaultPort);
+  for (auto& [k, v] : options.items()) {
+    const std::string path = "/options/" + k;
+    auto count = [&](int lo, int hi) {
+      if (!v.is_number_integer() || v.get<long>() < lo || v.get<long>() > hi)
+        throw InputError("", path, "expects an integer from " + std::to_string(lo) + " to " + std::to_string(hi));
+      return int(v.get<long>());
+    };
+    if (k == "address") {
+      if (!v.is_string()) throw InputError("", path, "expects \"HOST:PORT\"");
+      c.address = v.get<std::string>();
+      parseHostPort(c.address, "rig address");
+    } else if (k == "connect_timeout_ms") c.connect_timeout_ms = count(1, 600000);
+    else if (k == "reply_timeout_ms") c.reply_timeout_ms = count(1, 600000);
+    else if (k == "max_frame_age_ms") c.max_frame_age_ms = count(1, 600000);
+    else if (k == "frame_attempts") c.frame_attempts = count(1, 100);
+    else if (k == "frame_encoding") {
+      if (!v.is_string() || (v != "png" && v != "gray8")) throw InputError("", path, "expects \"png\" or \"gray8\"");
+      c.frame_encoding = v.get<std::string>();
+    } else
+      throw InputError("", path, "unknown rig option (address, connect_timeout_ms, reply_timeout_ms, max_frame_age_ms, "
+                                 "frame_attempts, frame_encoding)");
+  }
+  return std::make_shared<HardwareWorld>(scene, object.id, start, c);
+}
+
+} // namespace lcnp

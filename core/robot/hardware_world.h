@@ -1,0 +1,96 @@
+#pragma once
+// HardwareWorld: the World of a camera and a Puma behind the rig protocol (thesis §5.3). sense() =
+// a camera frame from the rig → the Hough recognizer (models from the scene, biased by the last
+// pose, static edges masked) → the calibration → the table pose. act() = the push → the four Puma
+// waypoints → IK → a joint trajectory, checked for safety before anything moves, sent over the
+// protocol, then waited for (bounded). Lost link, stale frame, e-stop and refused pushes throw
+// WorldFault; the next call after a lost link reconnects. The planner stays on this side: the rig
+// only reports what it sees and does what it is told (§5.3.3).
+#include "core/arm/push_motion.h"
+#include "core/exec/world.h"
+#include "core/robot/rig_client.h"
+#include "core/vision/recognizer.h"
+
+#include <atomic>
+#include <memory>
+#include <mutex>
+
+namespace lcnp {
+
+struct HardwareWorldConfig {
+  std::string address = "127.0.0.1:7650";
+  int connect_timeout_ms = 2000;
+  int reply_timeout_ms = 3000;       // ack, reject, frame
+  double motion_margin_s = 3.0;      // wall seconds allowed beyond a trajectory's (scaled) duration
+  double max_frame_age_ms = 500;     // wall; an older frame is stale
+  int frame_attempts = 3;            // stale frames tolerated in a row before the run stops
+  std::string frame_encoding = "gray8";  // raw bytes: no PNG coding on either side (15 ms a frame)
+  PumaModel model = puma560();
+  RigGeometry geometry;
+  PushPlanOptions plan;
+  HoughParams hough;
+  double obstacle_height = 0.0254;   // the static obstacles' height for the approach, m
+};
+
+class HardwareWorld : public World {
+ public:
+  /// `start_hint` only picks the θ branch of a symmetric object at the first reading. Tries to
+  /// connect at once; a failure is reported by the first sense()/act() as a WorldFault.
+  /// Throws InputError for a bad address or an object that is not in the scene.
+  HardwareWorld(const Scene& scene, const std::string& object_id, const Pose2& start_hint, HardwareWorldConfig cfg);
+  ~HardwareWorld() override;
+
+  std::string kind() const override { return "rig"; }
+  Pose2 sense() override;
+  PushResult act(const PushAction& push) override;
+  /// The push's motion is unsafe or out of reach (planPush's refusal: a descent over an object,
+  /// workspace, joint or velocity limits). Transient states (arm moving, nothing seen yet) refuse nothing.
+  std::optional<std::string> refuses(const PushAction& push) const override;
+  nlohmann::json status() const override;
+  void emergencyStop() override;
+  std::shared_ptr<const GrayImage> lastFrame() const override;
+
+  /// Checks a push without moving: the plan from the rig's current joints, or the refusal.
+  PushPlan checkPush(const PushAction& push) const;
+  int pushes() const { return pushes_; }
+
+ private:
+  void ensureLink();
+  Pose2 readPose();
+  std::vector<TableObject> tableObjects(const Pose2& object_pose) const;
+  [[noreturn]] void fault(const std::string& what);
+
+  Scene scene_;
+  const Object* object_ = nullptr;
+  HardwareWorldConfig cfg_;
+  std::string host_;
+  int port_ = 0;
+  Calibration calib_;
+  std::unique_ptr<HoughRecognizer> rec_;
+  std::unique_ptr<RigClient> client_;
+
+  mutable std::mutex mu_;  // what status() reads
+  std::optional<Pose2> last_pose_;
+  Pose2 start_hint_;
+  std::optional<Pose2> pending_reading_;  // the frame read right after a push, for the next sense()
+  std::shared_ptr<const GrayImage> last_frame_;
+  int64_t frames_ = 0, last_index_ = -1;
+  double last_stamp_ = -1, last_frame_age_ms_ = 0;
+  std::chrono::steady_clock::time_point last_frame_wall_{};
+  bool stale_ = false;
+  double motion_end_t_ = -1e300;  // rig time the last motion ended
+  std::vector<std::string> faults_;
+  std::string last_error_;
+  std::optional<PushPlan> current_plan_;
+  std::atomic<bool> estop_{false};
+  std::atomic<int> pushes_{0};
+  int64_t next_id_ = 1;
+};
+
+/// The Session's "rig" backend: a HardwareWorld from backend options {"address": "HOST:PORT"
+/// (default 127.0.0.1:7650), "connect_timeout_ms", "reply_timeout_ms", "max_frame_age_ms",
+/// "frame_attempts", "frame_encoding": "png"|"gray8"}. Throws InputError for a bad option.
+std::shared_ptr<World> makeHardwareWorld(const Scene& scene, const Object& object, const Pose2& start,
+                                         const nlohmann::json& options);
+
+} // namespace lcnp

@@ -1,0 +1,149 @@
+#pragma once
+// The virtual rig (lcnp-rig): a rig protocol server standing in for the Puma bridge of §5.3. A
+// simulated Puma plays the received joint trajectories through core/arm's 35 Hz controller; while
+// the pusher tip is below the pushed object's top, its xy motion each tick is a push of the rig's
+// own pushing simulator; camera frames are rendered from below the table by the synthetic camera,
+// stamped with the rig's clock. Simulated time may run faster than wall time (time_scale). Faults
+// can be injected: a dropped link, delayed lines, stale frames, a rejected command.
+#include "core/arm/controller.h"
+#include "core/arm/push_motion.h"
+#include "core/push/push.h"
+#include "core/robot/rig_link.h"
+#include "core/scene/scene.h"
+#include "core/vision/synthetic.h"
+
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace lcnp {
+
+struct RigFaults {
+  int drop_link_after_pushes = -1;  // >= 0: the link is cut in the middle of push N+1
+  int delay_ms = 0;                 // every line the rig sends leaves this much later
+  int stale_frames_after = -1;      // >= 0: from frame N+1 on, the camera repeats frame N (old stamp)
+  int reject_command = -1;          // >= 1: the N-th trajectory or joint command is rejected
+};
+/// Parses one --fault spec ("drop-link-after-pushes=N", "delay-ms=N", "stale-frames-after=N",
+/// "reject-command=N") into `f`. Throws InputError naming the spec.
+void parseRigFault(const std::string& spec, RigFaults& f);
+
+/// The default start joints: the toolbox's nominal pose with q3 within its travel (tip above the table).
+Joints virtualRigHome();
+
+struct VirtualRigConfig {
+  std::string bind = "127.0.0.1";
+  int port = kRigDefaultPort;       // 0 = an ephemeral port
+  Scene scene;
+  std::string object;               // the pushed object's id
+  Pose2 start;                      // where it lies at first
+  uint64_t seed = 1;
+  double time_scale = 1.0;          // simulated seconds per wall second
+  RigFaults faults;
+  PumaModel model = puma560();
+  RigGeometry geometry;
+  Joints home = virtualRigHome();   // the arm's joints at start
+  JointRates rate_limits = pumaDefaultRates();
+  PushParams push;                  // the rig's simulator settings for the object
+  SyntheticCamera camera;           // default: the scene's calibration
+  bool camera_set = false;
+  RigLinkOptions link;
+};
+
+/// Makes a config from a scene and one of its tasks ("" = the first): object, start pose, push settings, camera.
+/// Throws InputError when the task is unknown.
+VirtualRigConfig virtualRigConfig(const Scene& scene, const std::string& task_id);
+
+class VirtualRig {
+ public:
+  /// Binds the listening socket (throws std::runtime_error when it cannot, InputError on a bad config).
+  explicit VirtualRig(VirtualRigConfig c);
+  ~VirtualRig();
+  VirtualRig(const VirtualRig&) = delete;
+  VirtualRig& operator=(const VirtualRig&) = delete;
+
+  /// Starts the simulation and accepting clients.
+  void start();
+  /// Stops everything (the client's link closes).
+  void stop();
+  int port() const;
+  std::string address() const;
+
+  // What a test may check.
+  Pose2 objectPose() const;
+  void setObjectPose(const Pose2& p);
+  Joints joints() const;
+  Eigen::Vector3d tipInTable() const;
+  bool moving() const;
+  bool estopped() const;
+  bool clientConnected() const;
+  int64_t connections() const { return connections_; }
+  int64_t trajectoriesAccepted() const { return trajectories_; }
+  int64_t pushes() const { return pushes_; }
+  int64_t framesServed() const { return frames_; }
+  /// Trajectories accepted when the first stale frame went out (-1: none went out yet).
+  int64_t trajectoriesAtFirstStaleFrame() const { return trajectories_at_stale_; }
+  std::vector<std::string> faults() const;
+  double rigTime() const;
+  /// Cuts the current client's link now (as a pulled cable).
+  void dropLink(const std::string& why = "link dropped");
+
+ private:
+  struct Pending {
+    int64_t id;
+    size_t seg_begin, seg_end;
+    double duration;
+    double started = -1;
+  };
+  void acceptLoop();
+  void simLoop();
+  void tickOnce(double t);
+  void handle(const RigMessage& m);
+  void onClientClosed(const std::string& why);
+  void acceptMotion(int64_t id, const JointTrajectory& tr);
+  void sendFrame(const RigFrameRequest& r);
+  RigStatus statusLocked() const;
+  void addFaultLocked(const std::string& f, const std::string& detail, bool notify = true);
+  void abortLocked(const std::string& why, bool notify = true);
+  void sendToClient(const RigMessage& m);
+
+  VirtualRigConfig c_;
+  std::unique_ptr<TcpListener> listener_;
+  TrajectoryController ctl_;
+  PushEnvironment env_;
+  std::mt19937_64 rng_;
+  double object_height_ = 0.0254;
+
+  mutable std::mutex mu_;        // the simulation state below
+  Pose2 pose_;
+  Joints q_;
+  bool low_ = false;             // tip below the object's top
+  Vec2 low_prev_, low_origin_;
+  bool low_counted_ = false;
+  bool estop_ = false;
+  std::vector<std::string> faults_;
+  std::deque<Pending> pending_;
+  size_t segs_enqueued_ = 0;
+  int64_t commands_ = 0;         // trajectories and joint commands received
+  bool drop_now_ = false;
+  struct StaleFrame {
+    bool have = false;
+    std::vector<uint8_t> png, raw;
+    int w = 0, h = 0;
+    int64_t index = 0;
+    double stamp = 0;
+  } stale_;
+
+  mutable std::mutex client_mu_;  // guards client_ (the link itself is thread-safe)
+  std::shared_ptr<RigLink> client_;
+  std::atomic<bool> running_{false};
+  std::atomic<int64_t> trajectories_at_stale_{-1};
+  std::atomic<int64_t> ticks_{0}, connections_{0}, trajectories_{0}, pushes_{0}, frames_{0};
+  std::thread accept_th_, sim_th_;
+};
+
+} // namespace lcnp

@@ -1,0 +1,491 @@
+// The browser client in headless Chromium (Debian's /usr/bin/chromium driven by playwright-core):
+// starts `lcnp serve --port 0`, loads the page, plans, steps, and checks from the page state and
+// from the pixels that the path, the pose and the context highlight are drawn and change; drags an
+// obstacle and the goal and checks the server's scene; replays the server's log and a dropped .jsonl
+// with the scrubber; opens the camera panel; draws the arm from a rig-style status; chooses the
+// backend; presses E-STOP during a run. Screenshots go to OUT_DIR.
+//
+// With LCNP_RIG_EXECUTABLE (lcnp-rig, the virtual rig) the arm panel and the E-STOP are also checked
+// against a real rig session: the backend chosen in the page, a run, the arm drawn from its status.
+//
+// usage: node run.mjs LCNP_EXECUTABLE OUT_DIR [STATIC_DIR [LCNP_RIG_EXECUTABLE]]
+import { spawn } from 'node:child_process';
+import { mkdirSync, writeFileSync } from 'node:fs';
+import path from 'node:path';
+import { chromium } from 'playwright-core';
+
+const [lcnpExe, outDir, staticDir, rigExe] = process.argv.slice(2);
+if (!lcnpExe || !outDir) {
+  console.error('usage: node run.mjs LCNP_EXECUTABLE OUT_DIR [STATIC_DIR]');
+  process.exit(2);
+}
+mkdirSync(outDir, { recursive: true });
+const CHROMIUM = process.env.LCNP_CHROMIUM || '/usr/bin/chromium';
+const QUICK = { grid_nx: 64, grid_ny: 64, grid_nt: 36, push_levels: 1, k: 2, l: 3 };
+
+let failures = 0;
+function check(cond, what, detail = '') {
+  if (cond) console.log('  ok   ' + what);
+  else { failures++; console.log('  FAIL ' + what + (detail ? ': ' + detail : '')); }
+}
+const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+async function until(fn, what, timeoutMs = 10000) {
+  const t0 = Date.now();
+  let last;
+  while (Date.now() - t0 < timeoutMs) {
+    try { last = await fn(); if (last) return last; } catch (e) { last = e; }
+    await sleep(50);
+  }
+  throw new Error('timed out waiting for ' + what + (last instanceof Error ? ': ' + last.message : ''));
+}
+
+// ---- the virtual rig ---------------------------------------------------------------------------
+function startRig() {
+  const proc = spawn(rigExe, ['--port', '0', '--scene', 'peg-in-hole', '--time-scale', '4'], { stdio: ['ignore', 'pipe', 'pipe'] });
+  proc.stderr.on('data', (d) => process.stderr.write('[rig] ' + d));
+  return new Promise((resolve, reject) => {
+    let out = '';
+    const timer = setTimeout(() => reject(new Error('lcnp-rig printed no address: ' + out)), 15000);
+    proc.stdout.on('data', (d) => {
+      out += d;
+      const m = out.match(/lcnp-rig listening on (\S+)/);
+      if (m) { clearTimeout(timer); resolve({ proc, address: m[1] }); }
+    });
+    proc.on('exit', (code) => reject(new Error('lcnp-rig exited with ' + code + ': ' + out)));
+  });
+}
+
+// ---- the server --------------------------------------------------------------------------------
+function startServer() {
+  const args = ['serve', '--port', '0'];
+  if (staticDir) args.push('--static', staticDir);
+  const proc = spawn(lcnpExe, args, { stdio: ['ignore', 'pipe', 'pipe'] });
+  proc.stderr.on('data', (d) => process.stderr.write('[serve] ' + d));
+  return new Promise((resolve, reject) => {
+    let out = '';
+    const timer = setTimeout(() => reject(new Error('lcnp serve printed no URL: ' + out)), 15000);
+    proc.stdout.on('data', (d) => {
+      out += d;
+      const m = out.match(/LCNP Studio web client: (http:\/\/\S+)/);
+      if (m) { clearTimeout(timer); resolve({ proc, url: m[1].replace(/\/$/, '') }); }
+    });
+    proc.on('exit', (code) => reject(new Error('lcnp serve exited with ' + code + ': ' + out)));
+  });
+}
+
+let base = '';
+async function api(method, p, body) {
+  const r = await fetch(base + p, { method, headers: body ? { 'Content-Type': 'application/json' } : {}, body: body ? JSON.stringify(body) : undefined });
+  const text = await r.text();
+  let j = null;
+  try { j = JSON.parse(text); } catch (e) { j = text; }
+  if (!r.ok) throw new Error(`${method} ${p} → ${r.status} ${text}`);
+  return j;
+}
+
+// ---- pixels --------------------------------------------------------------------------------------
+function hexRgb(hex) {
+  const h = hex.replace('#', '');
+  return [parseInt(h.slice(0, 2), 16), parseInt(h.slice(2, 4), 16), parseInt(h.slice(4, 6), 16)];
+}
+
+// Decodes a screenshot (PNG) in the page and counts pixels near each colour; also returns the
+// centroid of each colour's pixels and the image's luminance histogram summary.
+async function analyse(page, png, colours, tol = 24) {
+  return page.evaluate(async ({ b64, colours, tol }) => {
+    const img = new Image();
+    img.src = 'data:image/png;base64,' + b64;
+    await img.decode();
+    const c = new OffscreenCanvas(img.width, img.height);
+    const g = c.getContext('2d');
+    g.drawImage(img, 0, 0);
+    const d = g.getImageData(0, 0, img.width, img.height).data;
+    const res = {};
+    for (const [name, rgb] of Object.entries(colours)) res[name] = { n: 0, cx: 0, cy: 0 };
+    let dark = 0, bright = 0;
+    const lum = [];
+    for (let i = 0, p = 0; i < d.length; i += 4, ++p) {
+      const y = 0.299 * d[i] + 0.587 * d[i + 1] + 0.114 * d[i + 2];
+      if (y < 70) dark++;
+      if (y > 150) bright++;
+      if (p % 7 === 0) lum.push(y);
+      for (const [name, rgb] of Object.entries(colours)) {
+        if (Math.abs(d[i] - rgb[0]) <= tol && Math.abs(d[i + 1] - rgb[1]) <= tol && Math.abs(d[i + 2] - rgb[2]) <= tol) {
+          const r = res[name];
+          r.n++; r.cx += p % img.width; r.cy += Math.floor(p / img.width);
+        }
+      }
+    }
+    for (const r of Object.values(res)) if (r.n) { r.cx /= r.n; r.cy /= r.n; }
+    lum.sort((a, b) => a - b);
+    return { colours: res, total: d.length / 4, dark, bright, median: lum[lum.length >> 1], width: img.width, height: img.height };
+  }, { b64: png.toString('base64'), colours, tol });
+}
+
+// Pixels that differ (any channel by more than 8) between two screenshots of the same size.
+async function differing(page, a, b) {
+  return page.evaluate(async ({ a, b }) => {
+    const load = async (s) => { const i = new Image(); i.src = 'data:image/png;base64,' + s; await i.decode(); return i; };
+    const [ia, ib] = [await load(a), await load(b)];
+    const px = (img) => { const c = new OffscreenCanvas(img.width, img.height); const g = c.getContext('2d'); g.drawImage(img, 0, 0); return g.getImageData(0, 0, img.width, img.height).data; };
+    const [da, db] = [px(ia), px(ib)];
+    if (da.length !== db.length) return -1;
+    let n = 0;
+    for (let i = 0; i < da.length; i += 4)
+      if (Math.abs(da[i] - db[i]) > 8 || Math.abs(da[i + 1] - db[i + 1]) > 8 || Math.abs(da[i + 2] - db[i + 2]) > 8) n++;
+    return n;
+  }, { a: a.toString('base64'), b: b.toString('base64') });
+}
+
+async function shot(locator, name) {
+  const buf = await locator.screenshot();
+  writeFileSync(path.join(outDir, `web-browser-${name}.png`), buf);
+  return buf;
+}
+
+// A rig-style backend status (docs/rig-protocol.md), for the arm panel without hardware.
+function fakeRigStatus() {
+  const frames = [[0, 0, 0], [0, 0, 0.66], [0.1, 0.15, 0.66], [0.4, 0.15, 0.62], [0.45, 0.1, 0.35], [0.5, 0.1, 0.25], [0.52, 0.1, 0.2]];
+  return {
+    kind: 'rig', address: '10.0.0.7:7650', link: 'up', heartbeat_age_ms: 14, estop: false, faults: ['joint 5 near limit'],
+    last_error: '', pushes: 3,
+    arm: { joints: [0.1, -0.4, 0.9, 0, 0.3, 0], frames, tool: [0.53, 0.1, 0.15],
+           waypoints: [[0.5, 0.1, 0.2], [0.5, 0.1, 0.12], [0.56, 0.1, 0.12], [0.56, 0.1, 0.2]],
+           trajectory_progress: 0.4, queue: 1, moving: true },
+    camera: { frames: 120, last_stamp_s: 3.2, age_ms: 30, stale: false },
+  };
+}
+
+async function main() {
+  const { proc, url } = await startServer();
+  base = url;
+  console.log('server at ' + url);
+  const browser = await chromium.launch({ executablePath: CHROMIUM, headless: true, args: ['--no-sandbox'] });
+  try {
+    const { id } = await api('POST', '/api/sessions', { scene_id: 'peg-in-hole', params: QUICK });
+    const page = await browser.newPage({ viewport: { width: 1300, height: 1100 } });
+    const errors = [];
+    page.on('pageerror', (e) => errors.push(e.message));
+    page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+    await page.goto(`${url}/?session=${id}`);
+    await until(() => page.evaluate(() => window.lcnp && window.lcnp.scene && window.lcnp.state), 'the scene and state');
+    const pal = await page.evaluate(() => window.lcnp.scene.palette);
+    const colours = {
+      path: hexRgb(pal.path), current: hexRgb(pal['current-cell']), pose: hexRgb(pal['true-pose']),
+      replay: hexRgb('#ff5500'), obstacle: hexRgb(pal.obstacle),
+    };
+    const table = page.locator('#table');
+    const s0 = await shot(table, '0-loaded');
+    const a0 = await analyse(page, s0, colours);
+    check(a0.colours.path.n < 5, 'no path drawn before planning', JSON.stringify(a0.colours.path));
+    check(a0.colours.obstacle.n > 200, 'obstacles drawn', JSON.stringify(a0.colours.obstacle));
+    check((await page.textContent('#backend-active')).includes('backend: sim'), 'the active backend is shown (sim)');
+
+    // ---- plan -----------------------------------------------------------------------------------
+    await page.click('#plan');
+    await until(() => page.evaluate(() => window.lcnp.state.path && window.lcnp.state.path.found && window.lcnp.scene.path.length > 0), 'a path');
+    await sleep(150);
+    const s1 = await shot(table, '1-planned');
+    const a1 = await analyse(page, s1, colours);
+    check(a1.colours.path.n > 30, 'the nominal path appears in the canvas pixels', JSON.stringify(a1.colours.path));
+
+    // ---- step -----------------------------------------------------------------------------------
+    const poses = [], cells = [], shots = [], highlights = [];
+    for (let k = 1; k <= 4; ++k) {
+      await page.click('#step');
+      await until(() => page.evaluate((k) => {
+        const s = window.lcnp.state, c = window.lcnp.context;
+        return s.run && s.run.trail.length === k + 1 && c && c.current.cell.join() === s.run.cell.join();
+      }, k), 'step ' + k);
+      await sleep(120);
+      const st = await page.evaluate(() => ({ run: window.lcnp.state.run, status: document.getElementById('status').textContent }));
+      poses.push(st.run.true || st.run.sensed);
+      cells.push(st.run.cell.join(','));
+      check(st.status.includes(`cell [${st.run.cell.join(', ')}]`), `step ${k}: the status text shows the cell`);
+      const s = await shot(table, `2-step${k}`);
+      shots.push(s);
+      const a = await analyse(page, s, colours);
+      highlights.push(a.colours.current);
+      check(a.colours.current.n > 20, `step ${k}: the context highlight colour appears`, JSON.stringify(a.colours.current));
+      check(a.colours.pose.n > 20, `step ${k}: the live pose is drawn`, JSON.stringify(a.colours.pose));
+    }
+    const moved = Math.hypot(poses[3].x - poses[0].x, poses[3].y - poses[0].y) + Math.abs(poses[3].theta_deg - poses[0].theta_deg) * 1e-3;
+    check(moved > 1e-4, 'the pose changed over the steps', JSON.stringify([poses[0], poses[3]]));
+    for (let k = 1; k < shots.length; ++k) {
+      const n = await differing(page, shots[k - 1], shots[k]);
+      check(n > 20, `pixels differ between step ${k} and step ${k + 1}`, String(n));
+    }
+    const cellChanged = new Set(cells).size > 1;
+    check(cellChanged, 'the cell (context) changed over the steps', cells.join(' | '));
+    const h0 = highlights[0], h3 = highlights[3];
+    check(Math.hypot(h0.cx - h3.cx, h0.cy - h3.cy) > 1 || !cellChanged, 'the highlight moved in the pixels', JSON.stringify([h0, h3]));
+
+    // ---- replay from the server's log -----------------------------------------------------------
+    const log = await (await fetch(`${url}/api/sessions/${id}/log`)).text();
+    const records = log.trim().split('\n').map((l) => JSON.parse(l));
+    check(records.length === 4, 'the server log has the four steps', String(records.length));
+    await page.click('#replay-server');
+    await until(() => page.evaluate(() => window.lcnp.replay && window.lcnp.replay.count === 4), 'the replay');
+    check(await page.isVisible('#replay-mark'), 'the REPLAY mark is shown');
+    await page.focus('#scrub');
+    await page.keyboard.press('End');
+    await until(() => page.evaluate(() => window.lcnp.replay.index === 3), 'scrub to the last record');
+    await sleep(150);
+    const r3 = await shot(table, '3-replay-last');
+    await page.keyboard.press('Home');
+    await page.keyboard.press('ArrowRight');
+    await until(() => page.evaluate(() => window.lcnp.replay.index === 1), 'scrub to record 2');
+    await sleep(150);
+    const info = await page.textContent('#replay-info');
+    const rec = records[1], rp = rec.true || rec.sensed;
+    check(info.includes(`x=${rp.x.toFixed(4)}`) && info.includes(`cell [${rec.cell.join(', ')}]`),
+          'the scrubbed record\'s pose and cell are shown', info);
+    const r1 = await shot(table, '3-replay-record2');
+    const ar = await analyse(page, r1, colours);
+    check(ar.colours.replay.n > 500, 'the REPLAY mark is drawn on the canvas', JSON.stringify(ar.colours.replay));
+    check(ar.colours.current.n > 20, 'the recorded context highlight is drawn', JSON.stringify(ar.colours.current));
+    check(await differing(page, r1, r3) > 20, 'scrubbing changes the picture');
+    await page.click('#live');
+    await until(async () => !(await page.isVisible('#replay-mark')), 'back to live');
+    await sleep(100);
+    const al = await analyse(page, await shot(table, '3-back-to-live'), colours);
+    check(al.colours.replay.n < 20, 'back to live: no REPLAY mark', JSON.stringify(al.colours.replay));
+
+    // ---- replay from a dropped / chosen .jsonl file ---------------------------------------------
+    const file = path.join(outDir, 'web-browser-run.jsonl');
+    writeFileSync(file, records.slice(0, 3).map((r) => JSON.stringify(r)).join('\n') + '\n');
+    await page.evaluate((text) => {
+      const dt = new DataTransfer();
+      dt.items.add(new File([text], 'dropped-run.jsonl', { type: 'application/x-ndjson' }));
+      document.getElementById('table').dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+    }, records.slice(0, 3).map((r) => JSON.stringify(r)).join('\n'));
+    await until(() => page.evaluate(() => window.lcnp.replay && window.lcnp.replay.source === 'dropped-run.jsonl'), 'the dropped file replay');
+    check(await page.evaluate(() => window.lcnp.replay.count) === 3, 'a dropped .jsonl replays (3 records)');
+    await page.setInputFiles('#replay-file', file);
+    await until(() => page.evaluate(() => window.lcnp.replay && window.lcnp.replay.source === 'web-browser-run.jsonl'), 'the chosen file replay');
+    await page.focus('#scrub');
+    await page.keyboard.press('End');
+    await until(() => page.evaluate(() => window.lcnp.replay.index === 2), 'scrub the file replay');
+    await sleep(100);
+    await shot(page.locator('main'), '4-file-replay');
+    await page.evaluate(() => {
+      const dt = new DataTransfer();
+      dt.items.add(new File(['{"not": "a record"}\n'], 'bad.jsonl'));
+      document.getElementById('table').dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+    });
+    await until(async () => (await page.textContent('#status')).includes('bad.jsonl: line 1'), 'the bad file error');
+    check(true, 'a malformed .jsonl is reported with its line');
+    await page.click('#live');
+
+    // ---- scene editing by dragging -------------------------------------------------------------
+    await api('POST', `/api/sessions/${id}/reset`);
+    await until(() => page.evaluate(() => !window.lcnp.state.run), 'the reset').catch(async (e) => {
+      const server = await api('GET', `/api/sessions/${id}/state`);
+      const pageState = await page.evaluate(() => ({ v: window.lcnp.state.version, status: window.lcnp.state.status, run: !!window.lcnp.state.run }));
+      throw new Error(e.message + ` (server: v${server.version} ${server.status} run=${!!server.run}; page: ${JSON.stringify(pageState)})`);
+    });
+    const before = (await api('GET', `/api/sessions/${id}/scene`)).scene;
+    const target = await page.evaluate(() => {
+      // a point of an obstacle that a click there picks (nothing editable drawn above it)
+      const sc = window.lcnp.scene;
+      for (const sh of sc.drawing.shapes.filter((s) => s.role === 'obstacle')) {
+        for (const t of sh.triangles || []) {
+          const p = [(t[0][0] + t[1][0] + t[2][0]) / 3, (t[0][1] + t[1][1] + t[2][1]) / 3];
+          const hit = window.lcnp.pick(p[0], p[1]);
+          if (hit && hit.kind === 'obstacle' && hit.id === sh.id) return { id: sh.id, p, px: window.lcnp.toCanvas(p[0], p[1]) };
+        }
+      }
+      return null;
+    });
+    check(!!target, 'an obstacle to drag');
+    const box = await table.boundingBox();
+    const scale = await page.evaluate(() => window.lcnp.toCanvas(1, 0)[0] - window.lcnp.toCanvas(0, 0)[0]);
+    await page.mouse.move(box.x + target.px[0], box.y + target.px[1]);
+    await page.mouse.down();
+    for (let i = 1; i <= 6; ++i) await page.mouse.move(box.x + target.px[0] + 5 * i, box.y + target.px[1] - 2 * i);
+    await shot(table, '5-dragging');
+    await page.mouse.up();
+    const expectDx = 30 / scale, expectDy = 12 / scale;
+    const after = await until(async () => {
+      const sc = (await api('GET', `/api/sessions/${id}/scene`)).scene;
+      return JSON.stringify(sc.obstacles) !== JSON.stringify(before.obstacles) ? sc : null;
+    }, 'the moved obstacle on the server');
+    const firstPoint = (sc) => {
+      const o = sc.obstacles.find((q) => q.id === target.id);
+      const poly = o.polygon || o.wall || o;
+      const flat = JSON.stringify(poly).match(/-?\d+(\.\d+)?(e-?\d+)?/g).map(Number);
+      return [flat[0], flat[1]];
+    };
+    const [bx, by] = firstPoint(before), [ax, ay] = firstPoint(after);
+    check(Math.abs(ax - bx - expectDx) < 0.004 && Math.abs(ay - by - expectDy) < 0.004,
+          `dragging obstacle '${target.id}' moved it on the server by the drag`, `${(ax - bx).toFixed(4)},${(ay - by).toFixed(4)} vs ${expectDx.toFixed(4)},${expectDy.toFixed(4)}`);
+    // the goal ghost: set_goal with the dragged position
+    await until(() => page.evaluate(() => window.lcnp.scene.drawing.shapes.some((s) => s.role === 'goal-ghost')), 'the goal ghost');
+    const goal0 = (await api('GET', `/api/sessions/${id}/state`)).task.goal;
+    const gp = await page.evaluate(() => {
+      const sh = window.lcnp.scene.drawing.shapes.find((s) => s.role === 'goal-ghost');
+      const t = sh.triangles[0];
+      const p = [(t[0][0] + t[1][0] + t[2][0]) / 3, (t[0][1] + t[1][1] + t[2][1]) / 3];
+      return window.lcnp.toCanvas(p[0], p[1]);
+    });
+    await page.mouse.move(box.x + gp[0], box.y + gp[1]);
+    await page.mouse.down();
+    for (let i = 1; i <= 4; ++i) await page.mouse.move(box.x + gp[0] - 4 * i, box.y + gp[1]);
+    await page.mouse.up();
+    const goal1 = await until(async () => {
+      const g = (await api('GET', `/api/sessions/${id}/state`)).task.goal;
+      return g.x !== goal0.x ? g : null;
+    }, 'the moved goal');
+    check(Math.abs(goal1.x - goal0.x + 16 / scale) < 0.003 && Math.abs(goal1.y - goal0.y) < 0.003 && goal1.theta_deg === goal0.theta_deg,
+          'dragging the goal ghost sets the goal', JSON.stringify([goal0, goal1]));
+    await sleep(150);
+    await shot(table, '5-edited');
+
+    // ---- the camera panel -----------------------------------------------------------------------
+    await page.click('#camera-panel summary');
+    await until(() => page.evaluate(() => Number(document.getElementById('camera-panel').dataset.frames || 0) >= 1), 'a camera frame');
+    await sleep(100);
+    const cam = await page.evaluate(() => window.lcnp.camera);
+    const camShot = await shot(page.locator('#camera'), '6-camera');
+    const ac = await analyse(page, camShot, { outline: hexRgb('#00c853'), ambiguous: hexRgb('#ffab00'), calib: hexRgb('#2962ff') }, 40);
+    check(ac.median > 150, 'the camera frame is bright (the table from below)', String(ac.median));
+    check(ac.dark > ac.total * 0.002 && ac.dark < ac.total * 0.4, 'with dark objects on it', `${ac.dark}/${ac.total}`);
+    check(cam.detections.length >= 1, 'the recognizer found the object', JSON.stringify(cam.detections.map((d) => d.model)));
+    check(ac.colours.outline.n + ac.colours.ambiguous.n > 30, 'the detection outlines are drawn', JSON.stringify(ac.colours));
+    check(ac.colours.calib.n > 4, 'the calibration points are drawn', JSON.stringify(ac.colours.calib));
+    const d0 = cam.detections[0];
+    const cbox = await page.locator('#camera').boundingBox();
+    const [cw, ch] = await page.evaluate(() => [document.getElementById('camera').width, document.getElementById('camera').height]);
+    await page.mouse.click(cbox.x + (d0.x_px + 0.5) * cbox.width / cw, cbox.y + (d0.y_px + 0.5) * cbox.height / ch);
+    const clickText = await page.textContent('.camera-click');
+    const m = clickText.match(/x=(-?[\d.]+) m, y=(-?[\d.]+) m/);
+    check(m && Math.abs(Number(m[1]) - d0.x_m) < 0.01 && Math.abs(Number(m[2]) - d0.y_m) < 0.01,
+          'a click on the detection shows its table coordinates', clickText + ` vs (${d0.x_m}, ${d0.y_m})`);
+
+    // ---- the backend selector ---------------------------------------------------------------------
+    const backends = await page.evaluate(() => [...document.getElementById('backend-name').options].map((o) => o.value));
+    check(backends.includes('sim'), 'the backend selector lists the server\'s backends', backends.join(','));
+    if (backends.includes('rig')) {
+      await page.selectOption('#backend-name', 'rig');
+      await page.fill('#backend-address', '127.0.0.1:9');
+      await page.click('#backend-apply');
+      await until(async () => (await page.textContent('#backend-active')).includes('backend: rig'), 'the rig backend shown');
+      check((await api('GET', `/api/sessions/${id}/state`)).backend === 'rig', 'choosing rig reaches the server');
+    }
+    await page.selectOption('#backend-name', 'sim');
+    await page.fill('#backend-address', '');
+    await page.click('#backend-apply');
+    await until(async () => (await page.textContent('#backend-active')).includes('backend: sim'), 'sim shown');
+    check((await page.textContent('#arm-info')).includes('simulation: no arm'), 'with sim the arm panel says "simulation: no arm"');
+
+    // ---- E-STOP during a run --------------------------------------------------------------------
+    // the library scene again (without the edits above), a slow simulation so the run lasts
+    await api('POST', `/api/sessions/${id}/command`, { cmd: 'load', path: 'peg-in-hole' });
+    await api('POST', `/api/sessions/${id}/command`, { cmd: 'set_params', values: { ...QUICK, sim_step: 0.00005 } });
+    await page.click('#plan');
+    await until(() => page.evaluate(() => window.lcnp.state.path && window.lcnp.state.path.found), 'the replanned path', 20000);
+    let stoppedMidRun = false;
+    for (let attempt = 0; attempt < 6 && !stoppedMidRun; ++attempt) {
+      await api('POST', `/api/sessions/${id}/reset`);
+      await page.click('#run');
+      const st = await until(async () => {
+        const s = (await api('GET', `/api/sessions/${id}/state`)).status;
+        return ['running', 'succeeded', 'failed'].includes(s) ? s : null;
+      }, 'the run', 10000);
+      if (st !== 'running') continue;
+      await page.click('#estop');
+      const end = await until(async () => {
+        const s = (await api('GET', `/api/sessions/${id}/state`)).status;
+        return s !== 'running' ? s : null;
+      }, 'the stop', 5000);
+      // a run that ended by itself just then (succeeded or failed) proves nothing: try again
+      stoppedMidRun = end === 'paused';
+      if (!stoppedMidRun) {
+        const last = (await (await fetch(`${url}/api/sessions/${id}/log`)).text()).trim().split('\n').pop();
+        console.log(`  note: the run ended by itself (${end}) as E-STOP was pressed; again. last record: ${last}`);
+      }
+    }
+    check(stoppedMidRun, 'E-STOP pressed while the run was going');
+    check(Number(await page.evaluate(() => document.getElementById('estop').dataset.sent || 0)) >= 1, 'the E-STOP request was answered');
+    await shot(page, '7-page');
+    check(errors.length === 0, 'no errors in the page console', errors.join(' | '));
+
+    // ---- the arm panel with a rig-style status (the WebSocket's state messages rewritten) ----------
+    const page2 = await browser.newPage({ viewport: { width: 1300, height: 1100 } });
+    const errors2 = [];
+    page2.on('pageerror', (e) => errors2.push(e.message));
+    await page2.routeWebSocket(/\/ws/, (wsRoute) => {
+      const server = wsRoute.connectToServer();
+      server.onMessage((msg) => {
+        try {
+          const j = JSON.parse(msg);
+          if (j.type === 'state') { j.state.backend = 'rig'; j.state.backend_status = fakeRigStatus(); }
+          wsRoute.send(JSON.stringify(j));
+        } catch (e) { wsRoute.send(msg); }
+      });
+      wsRoute.onMessage((msg) => server.send(msg));
+    });
+    await page2.goto(`${url}/?session=${id}`);
+    await until(async () => (await page2.textContent('#arm-link')).includes('link: up'), 'the rig status in the arm panel');
+    await sleep(100);
+    const armShot = await shot(page2.locator('#arm'), '8-arm');
+    const aa = await analyse(page2, armShot, { link: hexRgb('#37474f'), tool: hexRgb('#e53935'), waypoint: hexRgb('#1e88e5') });
+    check(aa.colours.link.n > 100, 'the arm links are drawn', JSON.stringify(aa.colours.link));
+    check(aa.colours.tool.n > 20 && aa.colours.waypoint.n > 40, 'the tool and the waypoints are drawn', JSON.stringify(aa.colours));
+    check(aa.colours.link.cx < aa.width / 2 + 40 && aa.colours.link.n > 0, 'both views (side and top)');
+    const armInfo = await page2.textContent('#arm-info');
+    check(armInfo.includes('faults: joint 5 near limit') && armInfo.includes('10.0.0.7:7650'), 'faults and address shown', armInfo);
+    check(Math.abs(await page2.evaluate(() => document.getElementById('arm-progress').value) - 0.4) < 1e-6, 'the trajectory progress shown');
+    check((await page2.textContent('#backend-active')).includes('backend: rig @ 10.0.0.7:7650 — link up'), 'the active backend (rig) shown');
+    await shot(page2, '8-page-rig');
+    check(errors2.length === 0, 'no errors in the rig page', errors2.join(' | '));
+    await page2.close();
+
+    // ---- a real rig session (the virtual rig), when given ----------------------------------------
+    if (rigExe) {
+      const rig = await startRig();
+      try {
+        const { id: rid } = await api('POST', '/api/sessions', { scene_id: 'peg-in-hole', params: QUICK });
+        await page.goto(`${url}/?session=${rid}`);
+        await until(() => page.evaluate((rid) => window.lcnp.sessionId === rid && window.lcnp.state && window.lcnp.state.task_id, rid), 'the rig session', 10000);
+        await page.selectOption('#backend-name', 'rig');
+        await page.fill('#backend-address', rig.address);
+        await page.click('#backend-apply');
+        await until(async () => (await page.textContent('#backend-active')).includes('backend: rig'), 'rig chosen');
+        await page.click('#plan');
+        await until(() => page.evaluate(() => window.lcnp.state.path && window.lcnp.state.path.found), 'the rig session path', 20000);
+        await page.click('#run');
+        await until(async () => (await page.textContent('#arm-link')).includes('link: up'), 'the rig link up in the arm panel', 20000);
+        await until(() => page.evaluate(() => {
+          const bs = window.lcnp.state.backend_status;
+          return bs && bs.arm && bs.arm.waypoints && bs.arm.waypoints.length > 0;
+        }), 'a push with waypoints', 20000);
+        await sleep(200);
+        const rigArm = await shot(page.locator('#arm'), '9-rig-arm');
+        const ra = await analyse(page, rigArm, { link: hexRgb('#37474f'), tool: hexRgb('#e53935') });
+        check(ra.colours.link.n > 100 && ra.colours.tool.n > 10, 'the virtual rig\'s arm is drawn from its live status', JSON.stringify(ra.colours));
+        check((await page.textContent('#backend-active')).includes(`backend: rig @ ${rig.address} — link up`), 'the rig backend and link shown');
+        await page.click('#estop');
+        const stopped = await until(async () => {
+          const b = await api('GET', `/api/sessions/${rid}/backend`);
+          const st = (await api('GET', `/api/sessions/${rid}/state`)).status;
+          return b.status.estop && st !== 'running' ? { b, st } : null;
+        }, 'the rig e-stop', 10000);
+        check(stopped.b.status.estop === true, 'E-STOP reaches the rig (status estop)', JSON.stringify(stopped.b.status.faults));
+        check(['paused', 'failed'].includes(stopped.st), 'the rig run stopped', stopped.st);
+        await until(async () => (await page.textContent('#backend-active')).includes('E-STOP'), 'E-STOP in the badge', 5000);
+        await shot(page, '9-rig-page');
+        check(errors.length === 0, 'no errors in the page console (rig)', errors.join(' | '));
+      } finally {
+        rig.proc.kill('SIGTERM');
+      }
+    }
+  } finally {
+    await browser.close();
+    proc.kill('SIGTERM');
+  }
+  console.log(failures ? `${failures} check(s) failed` : 'all browser checks passed');
+  process.exit(failures ? 1 : 0);
+}
+
+main().catch((e) => { console.error('browser test error: ' + (e.stack || e)); process.exit(1); });

@@ -1,0 +1,252 @@
+// The car domain (§4.3): exact arcs, collision stop, k–δ tables, backchaining, tracking, scene files.
+#include "core/car/car_run.h"
+#include "core/util/error.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+using namespace lcnp;
+
+namespace {
+
+// fine explicit integration of ẋ = v cos θ, ẏ = v sin θ, θ̇ = v tan φ / L (RK4)
+Pose2 rk4(Pose2 q, const CarAction& a, double L, double t, int n) {
+  auto f = [&](const Pose2& s) { return Pose2{a.v * std::cos(s.theta), a.v * std::sin(s.theta), a.v * std::tan(a.phi) / L}; };
+  const double h = t / n;
+  for (int i = 0; i < n; ++i) {
+    Pose2 k1 = f(q);
+    Pose2 k2 = f({q.x + 0.5 * h * k1.x, q.y + 0.5 * h * k1.y, q.theta + 0.5 * h * k1.theta});
+    Pose2 k3 = f({q.x + 0.5 * h * k2.x, q.y + 0.5 * h * k2.y, q.theta + 0.5 * h * k2.theta});
+    Pose2 k4 = f({q.x + h * k3.x, q.y + h * k3.y, q.theta + h * k3.theta});
+    q.x += h / 6 * (k1.x + 2 * k2.x + 2 * k3.x + k4.x);
+    q.y += h / 6 * (k1.y + 2 * k2.y + 2 * k3.y + k4.y);
+    q.theta += h / 6 * (k1.theta + 2 * k2.theta + 2 * k3.theta + k4.theta);
+  }
+  return q;
+}
+
+CarScene libraryScene(const std::string& name) {
+  return loadCarScene(std::string(LCNP_TEST_ASSETS) + "/car/" + name + ".json");
+}
+
+std::string writeTemp(const std::string& name, const std::string& text) {
+  auto p = std::filesystem::temp_directory_path() / ("lcnp-car-test-" + name);
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+const char* kGoodScene = R"({"format": "lcnp-car-scene/1", "name": "t", "workspace": [0, 0, 20, 10],
+  "car": {"length": 4, "width": 1.8, "wheelbase": 2.5, "phi_max_deg": 35},
+  "obstacles": [{"id": "box", "polygon": {"outer": [[9, 4], [11, 4], [11, 6], [9, 6]], "holes": []}}],
+  "start": {"x": 2, "y": 5, "theta_deg": 0}, "goal": {"x": 16, "y": 5, "theta_deg": 0}})";
+
+} // namespace
+
+TEST(CarModel, ArcIntegrationMatchesFineNumericIntegration) {
+  CarParams car;
+  const Pose2 q0{1.0, -2.0, 0.7};
+  for (const CarAction& a : carActions(car)) {
+    for (double t : {0.1, 1.0, 7.5}) {
+      Pose2 exact = integrateArc(q0, a, car.wheelbase, t);
+      Pose2 num = rk4(q0, a, car.wheelbase, t, 4000);
+      EXPECT_NEAR(exact.x, num.x, 1e-9);
+      EXPECT_NEAR(exact.y, num.y, 1e-9);
+      EXPECT_NEAR(exact.theta, num.theta, 1e-9);
+    }
+  }
+  // a full circle of the smallest radius comes back to the start
+  CarAction left{car.v_max, car.phi_max};
+  Pose2 back = integrateArc(q0, left, car.wheelbase, kTwoPi * car.minTurnRadius() / car.v_max);
+  EXPECT_NEAR(back.x, q0.x, 1e-9);
+  EXPECT_NEAR(back.y, q0.y, 1e-9);
+}
+
+TEST(CarModel, CollisionStopsTheCarAtTheObstacle) {
+  CarParams car;
+  Polygon wall{{{10, -5}, {11, -5}, {11, 5}, {10, 5}}, {}};
+  CarCollider col(car, {wall}, Box2{-20, -20, 40, 20});
+  CarMotion m = col.move({0, 0, 0}, {car.v_max, 0}, 20.0);  // would end at x = 20, through the wall
+  EXPECT_TRUE(m.collided);
+  const double front = m.end.x + car.length - car.rear_overhang;
+  EXPECT_LE(front, 10.0 + 1e-9);               // never inside the wall
+  EXPECT_GT(front, 10.0 - col.checkStep());    // stopped where it hit, not before
+  EXPECT_LT(m.time, 20.0);
+  // no further motion once in contact: the stopped pose collides a hair further on
+  CarMotion again = col.move(m.end, {car.v_max, 0}, 5.0);
+  EXPECT_LT(again.end.x - m.end.x, col.checkStep());
+  // a free motion is not stopped
+  CarMotion back = col.move(m.end, {-car.v_max, 0}, 2.0);
+  EXPECT_FALSE(back.collided);
+  EXPECT_NEAR(back.end.x, m.end.x - 2.0, 1e-12);
+}
+
+TEST(CarSequences, TableInversionReturnsASequenceThatReachesTheAskedMotion) {
+  CarParams car;
+  SequenceSpec spec;
+  spec.rmax = 2;
+  spec.kmax = 3;
+  SequenceTable t = chooseSequenceTable(car, spec);
+  ASSERT_GT(t.seqs.size(), 6u);
+  EXPECT_LE(t.seqs.size(), t.raw_count);  // merging keeps the table below r^k growth
+  for (size_t s = 0; s < t.seqs.size(); s += 3) {
+    const Pose2 asked = t.seqs[s].delta;
+    int got = t.invert(asked);
+    ASSERT_GE(got, 0);
+    // integrating the returned sequence from an arbitrary pose gives the asked motion in the car frame
+    const Pose2 q{3.0, -1.0, 2.0};
+    std::vector<Pose2> ps = sequencePoses(t, t.seqs[size_t(got)], q);
+    Pose2 d = relative(q, ps.back());
+    EXPECT_NEAR(d.x, asked.x, 1e-9);
+    EXPECT_NEAR(d.y, asked.y, 1e-9);
+    EXPECT_NEAR(wrapPi(d.theta - asked.theta), 0, 1e-9);
+    EXPECT_LE(t.seqs[size_t(got)].reversals, spec.rmax);
+  }
+  // a motion between entries gets the entry nearest it
+  const Pose2 between{0.3, 0.05, 0.02};
+  int got = t.invert(between);
+  std::vector<int> rank = t.ranked(between);
+  EXPECT_EQ(got, rank.front());
+}
+
+TEST(CarSequences, MoreReversalsAllowedReachMoreNeighbouringCells) {
+  CarParams car;
+  SequenceSpec none, two;
+  none.rmax = 0;
+  two.rmax = 2;
+  SequenceTable a = chooseSequenceTable(car, none), b = chooseSequenceTable(car, two);
+  EXPECT_GT(b.coverage, a.coverage);
+  for (const ActionSequence& s : a.seqs) EXPECT_EQ(s.reversals, 0);
+}
+
+TEST(CarBackchain, SolvesEachSceneWithinRmaxReversals) {
+  for (const std::string& name : listCarScenes()) {
+    SCOPED_TRACE(name);
+    CarScene sc = libraryScene(name);
+    CarOptions opt;
+    opt.holonomic = false;
+    opt.track = false;
+    CarRunResult r = runCarScene(sc, opt);
+    ASSERT_TRUE(r.plan.found) << r.plan.reason;
+    EXPECT_LE(r.reversals, opt.rmax);
+    // the knots chain exactly: every piece of the path is a table sequence driven from the previous knot
+    CarCollider col(sc.car, sc.obstaclePolygons(), sc.workspace);
+    for (const Pose2& p : r.path) EXPECT_FALSE(col.collides(p));
+    EXPECT_NEAR(r.plan.knots.back().x, sc.goal.x, 1e-6);
+    EXPECT_LE(r.plan.start_gap, std::sqrt(2.0) * opt.cell_xy + 1e-9);  // within the start cell
+  }
+}
+
+TEST(CarBackchain, ZeroReversalsCannotTurnAroundInTheDeadEnd) {
+  CarScene sc = libraryScene("dead-end-turn");
+  CarOptions opt;
+  opt.holonomic = false;
+  opt.track = false;
+  opt.rmax = 0;
+  CarRunResult r = runCarScene(sc, opt);
+  EXPECT_FALSE(r.plan.found);
+}
+
+TEST(CarControl, PlainControllerOnTheHolonomicPathThrashes) {
+  CarScene sc = libraryScene("parallel-park");
+  CarOptions opt;
+  opt.track = false;
+  CarRunResult r = runCarScene(sc, opt);
+  ASSERT_TRUE(r.holonomic.found);
+  // Fig. 4-38: inverted one action at a time, the map cannot move the car sideways into the spot
+  EXPECT_FALSE(r.plain.success);
+  // ... it goes back and forth: far more reversals than the backchained path needs
+  EXPECT_GT(r.plain.reversals, r.plain.steps / 4);
+  EXPECT_GT(r.plain.reversals, 10 * std::max(1, r.reversals));
+  std::printf("plain controller: %d actions, %d reversals, %s\n", r.plain.steps, r.plain.reversals, r.plain.reason.c_str());
+  ASSERT_TRUE(r.plan.found);
+  EXPECT_LE(r.reversals, opt.rmax);
+}
+
+TEST(CarControl, TrackingUnderNoiseReachesTheGoalOnEveryScene) {
+  // the path is planned once per scene, then tracked under five noise seeds
+  int total = 0, reached = 0;
+  for (const std::string& name : listCarScenes()) {
+    SCOPED_TRACE(name);
+    CarScene sc = libraryScene(name);
+    CarOptions opt;
+    opt.holonomic = false;
+    opt.track = false;
+    CarRunResult r = runCarScene(sc, opt);
+    ASSERT_TRUE(r.plan.found);
+    SequenceSpec spec;
+    spec.rmax = opt.rmax;
+    spec.kmax = opt.kmax;
+    SequenceTable table = chooseSequenceTable(sc.car, spec);
+    CarCollider col(sc.car, sc.obstaclePolygons(), sc.workspace);
+    int ok = 0;
+    for (uint64_t seed = 1; seed <= 5; ++seed) {
+      TrackOptions to;
+      to.seed = seed;
+      TrackResult t = trackPlan(col, table, r.plan.knots, r.path, sc.start, sc.goal, sc.tolerance, to);
+      if (t.success) {
+        ++ok;
+        EXPECT_TRUE(sc.tolerance.contains(sc.goal, t.poses.back()));
+        EXPECT_FALSE(t.collided);
+        EXPECT_GT(t.track_error, 0.0);  // the noise did move it off the nominal path
+        EXPECT_LT(t.track_error, 1.0);
+      }
+    }
+    std::printf("%-14s reached the goal set on %d of 5 noise seeds\n", name.c_str(), ok);
+    EXPECT_GE(ok, 3);
+    total += 5;
+    reached += ok;
+  }
+  EXPECT_GE(reached, total * 8 / 10);
+}
+
+TEST(CarControl, WithoutNoiseTheTrackedRunFollowsThePlan) {
+  CarScene sc = libraryScene("corner");
+  CarOptions opt;
+  opt.holonomic = false;
+  opt.noise = ControlNoise{0, 0, 0};
+  CarRunResult r = runCarScene(sc, opt);
+  ASSERT_TRUE(r.success) << r.reason;
+  EXPECT_LT(r.track_error, 3 * r.plan.start_gap + 0.05);  // only the start gap separates it from the path
+  EXPECT_EQ(r.track.reversals, r.reversals);
+}
+
+TEST(CarScene, BadSceneFilesGiveInputError) {
+  EXPECT_NO_THROW(loadCarScene(writeTemp("good.json", kGoodScene)));
+  auto expectError = [](const std::string& text, const std::string& pointer) {
+    try {
+      loadCarScene(writeTemp("bad.json", text));
+      ADD_FAILURE() << "no error for " << pointer;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.json_path, pointer) << e.what();
+    }
+  };
+  std::string s = kGoodScene;
+  auto with = [&](const std::string& from, const std::string& to) {
+    std::string t = s;
+    t.replace(t.find(from), from.size(), to);
+    return t;
+  };
+  expectError(with("\"phi_max_deg\": 35", "\"phi_max_deg\": -3"), "/car/phi_max_deg");
+  expectError(with("\"wheelbase\": 2.5", "\"wheelbase\": 5"), "/car/wheelbase");
+  expectError(with("\"x\": 16", "\"x\": 10"), "/goal");           // the car overlaps the box
+  expectError(with("\"x\": 2,", "\"x\": 0.1,"), "/start");        // leaves the workspace
+  expectError(with("\"format\": \"lcnp-car-scene/1\"", "\"format\": \"lcnp-scene/1\""), "/format");
+  expectError(with("[[9, 4], [11, 4], [11, 6], [9, 6]]", "[[9, 4], [11, 6], [11, 4], [9, 6]]"), "/obstacles/0/polygon/outer");
+  expectError(with("\"name\": \"t\"", "\"name\": \"t\", \"extra\": 1"), "/extra");
+  EXPECT_THROW(loadCarScene(writeTemp("trunc.json", "{\"format\": ")), InputError);
+  EXPECT_THROW(loadCarScene("/nonexistent/car.json"), InputError);
+}
+
+TEST(CarScene, SaveAndLoadGiveTheSameScene) {
+  CarScene a = libraryScene("garage");
+  const std::string p = (std::filesystem::temp_directory_path() / "lcnp-car-roundtrip.json").string();
+  saveCarScene(a, p);
+  CarScene b = loadCarScene(p);
+  EXPECT_EQ(carSceneToJson(a), carSceneToJson(b));
+  ASSERT_EQ(b.obstacles.size(), a.obstacles.size());
+  EXPECT_TRUE(b.obstacles[0].wall.has_value());
+}
