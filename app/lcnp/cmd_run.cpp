@@ -109,7 +109,9 @@ int run(const cli::Args& a) {
                 m.success ? "" : "", m.success ? "SUCCESS" : "FAILED", m.steps, m.pusher_distance);
     std::printf("contexts seen %zu, controllers built %d, replans %d, wall %.0f ms\n", m.contexts_seen.size(),
                 m.controllers_built, m.replans, m.wall_ms);
-    std::printf("final error (true pose): %.1f mm, %.1f deg\n", 1000 * m.final_position_error,
+    // Only a simulation knows the true pose; on hardware the figure is the camera's estimate.
+    std::printf("final error (%s): %.1f mm, %.1f deg\n", snap->true_pose ? "true pose" : "camera's estimate",
+                1000 * m.final_position_error,
                 radToDeg(m.final_theta_error));
     if (!m.failure.empty()) std::printf("failure: %s\n", m.failure.c_str());
   }
