@@ -11,4 +11,27 @@ void setParamFromFlag(Session& s, const std::string& flag, const std::string& na
   }
 }
 
+nlohmann::json paramsFlag(const Args& a) {
+  auto p = a.opt("--params");
+  if (!p) return nullptr;
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(*p);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError("", "", std::string("--params expects a JSON object: ") + e.what());
+  }
+  if (!j.is_object()) throw InputError("", "", "--params expects a JSON object");
+  return j;
+}
+
+void applyParamsFlag(Session& s, const Args& a) {
+  nlohmann::json j = paramsFlag(a);
+  if (j.is_null()) return;
+  try {
+    s.setParams(j);
+  } catch (const InputError& e) {
+    throw InputError("", "", "--params: at " + e.json_path + ": " + e.reason);
+  }
+}
+
 } // namespace lcnp::cli

@@ -1,6 +1,7 @@
 // lcnp bench tasks: the batch runner over the task library (LCNP and the free-space baseline), on
 // every core, and across MPI ranks when launched by mpirun (rank 0 gathers and writes the files).
 #include "app/lcnp/cli.h"
+#include "app/lcnp/cli_session.h"
 #include "core/experiment/batch.h"
 #include "core/util/error.h"
 
@@ -146,14 +147,7 @@ int tasks(const cli::Args& a) {
   spec.seeds = int(seeds);
   if (auto m = a.opt("--methods")) spec.methods = splitList(*m);
   if (auto sc = a.opt("--scenes")) spec.scenes = splitList(*sc);
-  if (auto p = a.opt("--params")) {
-    try {
-      spec.params = json::parse(*p);
-    } catch (const json::exception& e) {
-      throw InputError("", "", std::string("--params expects a JSON object: ") + e.what());
-    }
-    if (!spec.params.is_object()) throw InputError("", "", "--params expects a JSON object");
-  }
+  if (json p = cli::paramsFlag(a); !p.is_null()) spec.params = p;
   const long jobs = a.integer("--jobs", defaultJobs());
   if (jobs < 1 || jobs > 1024) throw InputError("", "", "--jobs expects a count from 1 to 1024");
   const std::string out = a.str("--out", "bench-results");

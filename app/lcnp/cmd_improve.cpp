@@ -35,19 +35,7 @@ int improve(const cli::Args& a) {
   Session s;
   s.loadScene(cli::sceneArgument(a));
   if (auto t = a.opt("--task")) s.selectTask(*t);
-  if (auto p = a.opt("--params")) {
-    json j;
-    try {
-      j = json::parse(*p);
-    } catch (const json::exception& e) {
-      throw InputError("", "", std::string("--params expects a JSON object: ") + e.what());
-    }
-    try {
-      s.setParams(j);
-    } catch (const InputError& e) {
-      throw InputError("", "", "--params: at " + e.json_path + ": " + e.reason);
-    }
-  }
+  cli::applyParamsFlag(s, a);
   if (a.has("--seed")) cli::setParamFromFlag(s, "--seed", "seed", a.integer("--seed", 1));
   if (auto g = a.opt("--grid")) {
     auto n = cli::parseGridFlag(*g);

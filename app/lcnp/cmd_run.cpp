@@ -57,19 +57,7 @@ int run(const cli::Args& a) {
   Session s;
   s.loadScene(cli::sceneArgument(a));
   if (auto t = a.opt("--task"); t && *t != "all") s.selectTask(*t);
-  if (auto p = a.opt("--params")) {
-    json j;
-    try {
-      j = json::parse(*p);
-    } catch (const json::exception& e) {
-      throw InputError("", "", std::string("--params expects a JSON object: ") + e.what());
-    }
-    try {
-      s.setParams(j);
-    } catch (const InputError& e) {
-      throw InputError("", "", "--params: at " + e.json_path + ": " + e.reason);
-    }
-  }
+  cli::applyParamsFlag(s, a);
   if (a.has("--seed")) cli::setParamFromFlag(s, "--seed", "seed", a.integer("--seed", 1));
   if (a.has("--max-steps")) cli::setParamFromFlag(s, "--max-steps", "max_steps", a.integer("--max-steps", 1500));
   if (a.has("--free-space-only")) s.setParam("free_space_only", true);

@@ -2,6 +2,7 @@
 #include "core/car/car_scene.h"
 
 #include "core/scene/json_read.h"
+#include "core/scene/scene_read.h"
 #include "core/scene/scene_io.h"
 #include "core/util/files.h"
 
@@ -20,38 +21,10 @@ namespace {
 
 constexpr const char* kFormat = "lcnp-car-scene/1";
 
-Pose2 readPose(const Reader& r, const json& j, const std::string& path) {
-  r.object(j, path, {"x", "y", "theta_deg"}, true);
-  Pose2 p;
-  p.x = r.number(r.require(j, path, "x"), child(path, "x"));
-  p.y = r.number(r.require(j, path, "y"), child(path, "y"));
-  p.theta = degToRad(r.number(r.require(j, path, "theta_deg"), child(path, "theta_deg")));
-  return p;
-}
-
-Obstacle readObstacle(const Reader& r, const json& j, const std::string& path, size_t index) {
-  r.object(j, path, {"id", "polygon", "wall"}, true);
-  Obstacle o;
-  const json* id = r.optional(j, "id");
-  o.id = id ? r.id(*id, child(path, "id")) : "obstacle-" + std::to_string(index);
-  const json* poly = r.optional(j, "polygon");
-  const json* wall = r.optional(j, "wall");
-  if (bool(poly) == bool(wall)) r.fail(path, "an obstacle needs exactly one of \"polygon\" or \"wall\"");
-  if (poly) {
-    o.polygon = polygonFromJson(*poly, r.file, child(path, "polygon"));
-  } else {
-    const std::string wp = child(path, "wall");
-    r.object(*wall, wp, {"from", "to", "thickness"}, true);
-    Wall w;
-    w.from = r.point(r.require(*wall, wp, "from"), child(wp, "from"));
-    w.to = r.point(r.require(*wall, wp, "to"), child(wp, "to"));
-    w.thickness = 0.2;
-    if (const json* t = r.optional(*wall, "thickness")) w.thickness = r.positive(*t, child(wp, "thickness"));
-    if (norm(w.to - w.from) <= 1e-9) r.fail(child(wp, "to"), "a wall needs distinct \"from\" and \"to\" points");
-    o.wall = w;
-    o.polygon.outer = wallRectangle(w.from, w.to, w.thickness);
-  }
-  if (auto prob = polygonProblem(o.polygon)) r.fail(child(path, poly ? "polygon" : "wall"), *prob);
+// Car-scene obstacles: the shared reader (walls 0.2 m thick unless given), and a valid polygon.
+Obstacle readCarObstacle(const Reader& r, const json& j, const std::string& path, size_t index) {
+  Obstacle o = jsonread::readObstacle(r, j, path, index, true, 0.2);
+  if (auto prob = polygonProblem(o.polygon)) r.fail(child(path, o.wall ? "wall" : "polygon"), *prob);
   return o;
 }
 
@@ -113,10 +86,10 @@ CarScene parseCarScene(const json& j, const std::string& file) {
   s.car = readCar(r, r.require(j, "", "car"), "/car");
   if (const json* obs = r.optional(j, "obstacles")) {
     r.array(*obs, "/obstacles");
-    for (size_t i = 0; i < obs->size(); ++i) s.obstacles.push_back(readObstacle(r, (*obs)[i], child("/obstacles", i), i));
+    for (size_t i = 0; i < obs->size(); ++i) s.obstacles.push_back(readCarObstacle(r, (*obs)[i], child("/obstacles", i), i));
   }
-  s.start = readPose(r, r.require(j, "", "start"), "/start");
-  s.goal = readPose(r, r.require(j, "", "goal"), "/goal");
+  s.start = jsonread::readPose(r, r.require(j, "", "start"), "/start", true);
+  s.goal = jsonread::readPose(r, r.require(j, "", "goal"), "/goal", true);
   if (const json* t = r.optional(j, "tolerance")) {
     r.object(*t, "/tolerance", {"position", "theta_deg"}, true);
     if (const json* p = r.optional(*t, "position")) s.tolerance.position = r.positive(*p, "/tolerance/position");

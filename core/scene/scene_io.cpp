@@ -2,6 +2,7 @@
 // problem, then semantic checks shared with validateScene (ids, references, workspace).
 #include "core/scene/scene_io.h"
 #include "core/scene/json_read.h"
+#include "core/scene/scene_read.h"
 #include "core/scene/shape_files.h"
 #include "core/util/files.h"
 
@@ -62,8 +63,12 @@ Polygon readPolygon(const Reader& r, const json& j, const std::string& path) {
   return p;
 }
 
-Pose2 readPose(const Reader& r, const json& j, const std::string& path) {
-  r.object(j, path, {"x", "y", "theta_deg"}, false);
+} // namespace
+
+namespace jsonread {
+
+Pose2 readPose(const Reader& r, const json& j, const std::string& path, bool strict) {
+  r.object(j, path, {"x", "y", "theta_deg"}, strict);
   Pose2 p;
   p.x = r.number(r.require(j, path, "x"), child(path, "x"));
   p.y = r.number(r.require(j, path, "y"), child(path, "y"));
@@ -71,8 +76,9 @@ Pose2 readPose(const Reader& r, const json& j, const std::string& path) {
   return p;
 }
 
-Obstacle readObstacle(const Reader& r, const json& j, const std::string& path, size_t index) {
-  r.object(j, path, {"id", "polygon", "wall"}, false);
+Obstacle readObstacle(const Reader& r, const json& j, const std::string& path, size_t index, bool strict,
+                      double default_thickness) {
+  r.object(j, path, {"id", "polygon", "wall"}, strict);
   Obstacle o;
   const json* id = r.optional(j, "id");
   o.id = id ? r.id(*id, child(path, "id")) : "obstacle-" + std::to_string(index);
@@ -83,8 +89,9 @@ Obstacle readObstacle(const Reader& r, const json& j, const std::string& path, s
     o.polygon = readPolygon(r, *poly, child(path, "polygon"));
   } else {
     const std::string wp = child(path, "wall");
-    r.object(*wall, wp, {"from", "to", "thickness"}, false);
+    r.object(*wall, wp, {"from", "to", "thickness"}, strict);
     Wall w;
+    w.thickness = default_thickness;
     w.from = r.point(r.require(*wall, wp, "from"), child(wp, "from"));
     w.to = r.point(r.require(*wall, wp, "to"), child(wp, "to"));
     if (const json* t = r.optional(*wall, "thickness")) w.thickness = r.positive(*t, child(wp, "thickness"));
@@ -94,6 +101,10 @@ Obstacle readObstacle(const Reader& r, const json& j, const std::string& path, s
   }
   return o;
 }
+
+} // namespace jsonread
+
+namespace {
 
 SupportModel readSupport(const Reader& r, const json& j, const std::string& path) {
   r.object(j, path, {"kind", "points", "weights"}, false);
@@ -157,8 +168,8 @@ Task readTask(const Reader& r, const json& j, const std::string& path) {
   Task t;
   t.id = r.id(r.require(j, path, "id"), child(path, "id"));
   t.object = r.string(r.require(j, path, "object"), child(path, "object"));
-  t.start = readPose(r, r.require(j, path, "start"), child(path, "start"));
-  t.goal = readPose(r, r.require(j, path, "goal"), child(path, "goal"));
+  t.start = readPose(r, r.require(j, path, "start"), child(path, "start"), false);
+  t.goal = readPose(r, r.require(j, path, "goal"), child(path, "goal"), false);
   if (const json* tol = r.optional(j, "tolerance")) {
     const std::string tp = child(path, "tolerance");
     r.object(*tol, tp, {"position", "theta_deg"}, false);
@@ -300,7 +311,7 @@ Scene parseScene(const json& j, const std::string& file) {
   }
   if (const json* os = r.optional(j, "obstacles")) {
     r.array(*os, "/obstacles");
-    for (size_t i = 0; i < os->size(); ++i) s.obstacles.push_back(readObstacle(r, (*os)[i], child("/obstacles", i), i));
+    for (size_t i = 0; i < os->size(); ++i) s.obstacles.push_back(readObstacle(r, (*os)[i], child("/obstacles", i), i, false, Wall{}.thickness));
   }
   if (const json* os = r.optional(j, "objects")) {
     r.array(*os, "/objects");
