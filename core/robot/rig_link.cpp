@@ -117,6 +117,10 @@ void LineSocket::shutdown() {
   if (fd_ >= 0) ::shutdown(fd_, SHUT_RDWR);
 }
 
+void LineSocket::finishWriting() {
+  if (fd_ >= 0) ::shutdown(fd_, SHUT_WR);
+}
+
 void LineSocket::close() {
   if (fd_ >= 0) ::close(fd_);
   fd_ = -1;

@@ -41,6 +41,8 @@ class LineSocket {
   ReadResult readLine(std::string& out, int timeout_ms);
   /// Wakes blocked readers and writers (shutdown); the descriptor stays until close().
   void shutdown();
+  /// Ends our side of the stream (SHUT_WR): the peer reads what was sent, then end-of-file.
+  void finishWriting();
   void close();
 
  private:

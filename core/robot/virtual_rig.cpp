@@ -168,18 +168,34 @@ void VirtualRig::sendToClient(const RigMessage& m) {
 // ---------------------------------------------------------------------------------------------
 // Clients
 
+namespace {
+// Tells a second client the rig is taken and hangs up so that it reads the reason: its hello is
+// read first and our side is closed for writing before the socket is, because closing a socket
+// with unread input resets the connection and the peer would lose the reply.
+void refuseBusy(LineSocket& s) {
+  std::string ignored;
+  s.readLine(ignored, 200);
+  s.sendLine(encodeRigLine(RigError{"busy: another client is connected"}), 200);
+  s.finishWriting();
+  for (int i = 0; i < 8 && s.readLine(ignored, 50) != ReadResult::Closed; ++i) {
+  }
+}
+} // namespace
+
 void VirtualRig::acceptLoop() {
   while (running_) {
     LineSocket s = listener_->accept(50);
     if (!s.valid()) continue;
     std::shared_ptr<RigLink> old;
+    bool busy = false;
     {
       std::lock_guard<std::mutex> g(client_mu_);
-      if (client_ && client_->open()) {
-        s.sendLine(encodeRigLine(RigError{"busy: another client is connected"}), 200);
-        continue;  // closes s
-      }
-      old = std::move(client_);
+      busy = client_ && client_->open();
+      if (!busy) old = std::move(client_);
+    }
+    if (busy) {
+      refuseBusy(s);
+      continue;  // closes s
     }
     old.reset();  // a closed link: joins its threads
     auto link = std::make_shared<RigLink>(
