@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 
 namespace lcnp {
 
@@ -168,6 +169,20 @@ std::string resolveCarScenePath(const std::string& arg) {
   for (const std::string& e : listCarScenes()) names += (names.empty() ? "" : ", ") + e;
   throw InputError(arg, "", "no such car scene file, and not a library car scene (library: " +
                                 (names.empty() ? std::string("none") : names) + ")");
+}
+
+bool isCarSceneRef(const std::string& arg) {
+  std::error_code ec;
+  if (fs::is_regular_file(arg, ec)) {
+    std::ifstream in(arg);
+    nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+    return j.is_object() && j.value("format", std::string()) == "lcnp-car-scene/1";
+  }
+  if (arg.empty() || arg.find('/') != std::string::npos || arg.find("..") != std::string::npos) return false;
+  std::string name = arg;
+  if (name.size() > 5 && name.compare(name.size() - 5, 5, ".json") == 0) name.resize(name.size() - 5);
+  if (fs::is_regular_file(assetDir() + "/environments/" + name + ".json", ec)) return false;
+  return fs::is_regular_file(assetDir() + "/car/" + name + ".json", ec);
 }
 
 } // namespace lcnp

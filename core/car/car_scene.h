@@ -43,6 +43,10 @@ nlohmann::json carSceneToJson(const CarScene& s);
 /// Writes the scene with writeFileAtomic.
 void saveCarScene(const CarScene& s, const std::string& path);
 
+/// True when `path_or_name` names a car scene: a file whose "format" is lcnp-car-scene/1, or a name
+/// in assets/car/ that is not also a pushing environment (those win). Never throws.
+bool isCarSceneRef(const std::string& path_or_name);
+
 /// Names of the car scenes in assets/car/, sorted.
 std::vector<std::string> listCarScenes();
 /// A path to an existing file, or a name like "parallel-park" → assets/car/parallel-park.json.

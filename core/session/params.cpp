@@ -86,6 +86,14 @@ const std::vector<ParamSpec>& paramSpecs() {
         "Collision response at obstacle contacts (§4.2.3)."),
       D("sim_step", "Integration step", 0.0005, 0.00005, 0.005, "m", "simulator",
         "Pusher advance per integration step of the simulated world."),
+      I("car_rmax", "Car: reversals R_max", 3, 0, 20, "car",
+        "Reversals the backchained car path may have (§3.3.2)."),
+      I("car_kmax", "Car: largest k", 3, 1, 5, "car",
+        "Longest action sequence tried for the k–δ table (§4.3.1)."),
+      B("car_noise", "Car: control noise", true, "car",
+        "Steering, duration and heading-slip noise while tracking the car path."),
+      I("car_track_steps", "Car: max tracking steps", 200, 1, 10000, "car",
+        "Sequences the car's local controller may execute before it gives up."),
       D("table_sim_step", "Learning integration step", 0.001, 0.00005, 0.005, "m", "simulator",
         "Integration step used when sampling the controllers' forward tables (coarser = faster learning)."),
   };
@@ -232,6 +240,16 @@ ErrorModel errorModelOf(const Params& p) {
   e.position = p.num("position_error");
   e.theta = degToRad(p.num("theta_error_deg"));
   return e;
+}
+
+CarOptions carOptionsOf(const Params& p) {
+  CarOptions o;
+  o.rmax = p.integer("car_rmax");
+  o.kmax = p.integer("car_kmax");
+  o.seed = uint64_t(p.integer("seed"));
+  o.track_steps = p.integer("car_track_steps");
+  if (!p.flag("car_noise")) o.noise = ControlNoise{0, 0, 0};
+  return o;
 }
 
 PushParams pushParamsOf(const Params& p, const Object* object) {

@@ -1,6 +1,7 @@
 #pragma once
 // Every tunable of the engine, declared once with its range, default and help, so the studio, the
 // browser and the CLI build their controls from one list (get/set by name, JSON in and out).
+#include "core/car/car_run.h"
 #include "core/control/library.h"
 #include "core/exec/engine.h"
 #include "core/push/push.h"
@@ -25,7 +26,7 @@ struct ParamSpec {
   double min = 0, max = 0;           // for Int / Double
   std::vector<std::string> choices;  // for Choice
   std::string unit;     // "m", "deg", "" …
-  std::string group;    // "planner", "controller", "errors", "engine", "simulator"
+  std::string group;    // "planner", "controller", "errors", "engine", "simulator", "car"
   std::string help;
 };
 
@@ -64,6 +65,8 @@ GridSpec gridSpecOf(const Params& p, const Box2& workspace);
 ControllerParams controllerParamsOf(const Params& p);
 EngineParams engineParamsOf(const Params& p);
 ErrorModel errorModelOf(const Params& p);
+/// Car planning and tracking options (car_* parameters and the seed).
+CarOptions carOptionsOf(const Params& p);
 /// Simulator settings; the object's own support model and μ_c (when given) win over the defaults.
 PushParams pushParamsOf(const Params& p, const Object* object = nullptr);
 

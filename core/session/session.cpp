@@ -242,6 +242,9 @@ void Session::publish(const std::string& status, const std::string& message) {
     }
   }
   if (s.world) snap->hardware = s.world->status();
+  snap->domain = s.domain;
+  snap->car_scene = s.car_scene;
+  snap->car_run = s.car_run;
   if (s.engine) {
     std::lock_guard<std::mutex> l(live_mu_);
     const auto& log = s.engine->log();
@@ -297,6 +300,9 @@ void Session::doSetScene(Scene sc) {
   s.scene = std::make_shared<Scene>(std::move(sc));
   s.scene_view = std::make_shared<const Scene>(*s.scene);
   s.params = p;
+  s.domain = "push";
+  s.car_scene.reset();
+  s.car_run.reset();
   ++s.scene_rev;
   invalidate(true, true);
   s.task_id.clear();
@@ -323,6 +329,7 @@ void Session::doSelectTask(const std::string& id) {
 }
 
 void Session::doBuildCSpace() {
+  requirePushDomain("building the C-space");
   State& s = *st_;
   if (!s.scene) throw InputError("", "", "no scene loaded");
   GridSpec g = gridSpecOf(s.params, s.scene->workspace);
@@ -368,6 +375,7 @@ PlannedPath Session::doPlan() {
 }
 
 void Session::ensureEngine() {
+  requirePushDomain("running the engine");
   State& s = *st_;
   if (s.engine) return;
   doBuildCSpace();
@@ -437,9 +445,25 @@ RunMetrics Session::doRun() {
 // Synchronous API
 
 void Session::loadScene(const std::string& path_or_name) {
+  if (isCarSceneRef(path_or_name)) return loadCarScene(path_or_name);
   Scene sc = ::lcnp::loadScene(resolveScenePath(path_or_name));
   callSync([&] { doSetScene(sc); });
 }
+
+void Session::loadCarScene(const std::string& path_or_name) {
+  CarScene sc = ::lcnp::loadCarScene(resolveCarScenePath(path_or_name));
+  callSync([&] { doSetCarScene(sc); });
+}
+
+void Session::setCarScene(const CarScene& scene) {
+  callSync([&] { doSetCarScene(scene); });
+}
+
+CarRunResult Session::runCar() {
+  return callSync([&] { return doRunCar(); });
+}
+
+void Session::postRunCar() { post({{"cmd", "car_run"}}); }
 
 void Session::setScene(const Scene& scene) {
   callSync([&] { doSetScene(scene); });
@@ -727,10 +751,24 @@ nlohmann::json Session::doExecute(const nlohmann::json& c) {
     if (!c.contains(k) || !c[k].is_string()) throw InputError("", std::string("/") + k, "expected a string");
     return c[k].get<std::string>();
   };
-  if (cmd == "load") {
-    if (c.contains("scene") && c["scene"].is_object()) doSetScene(parseScene(c["scene"], "<posted scene>"));
+  if (cmd == "load" || cmd == "load_car") {
+    // a pushing scene or a car scene, told apart by its format (or, for a library name, its folder)
+    const bool posted = c.contains("scene") && c["scene"].is_object();
+    const bool car = cmd == "load_car" ||
+                     (posted ? c["scene"].value("format", std::string()) == "lcnp-car-scene/1" : isCarSceneRef(str("path")));
+    if (car) {
+      doSetCarScene(posted ? parseCarScene(c["scene"], "<posted car scene>")
+                           : ::lcnp::loadCarScene(resolveCarScenePath(str("path"))));
+      return {{"ok", true}, {"domain", "car"}, {"scene", st_->car_scene->name}};
+    }
+    if (posted) doSetScene(parseScene(c["scene"], "<posted scene>"));
     else doSetScene(::lcnp::loadScene(resolveScenePath(str("path"))));
-    return {{"ok", true}, {"task", st_->task_id}};
+    return {{"ok", true}, {"domain", "push"}, {"task", st_->task_id}};
+  }
+  if (cmd == "car_run") {
+    nlohmann::json r = carRunToJson(doRunCar(), c.value("paths", false));
+    r["ok"] = true;
+    return r;
   }
   if (cmd == "select_task") { doSelectTask(c.value("id", std::string())); return {{"ok", true}, {"task", st_->task_id}}; }
   if (cmd == "set_start") { setStart(poseArg(c, "/start")); return {{"ok", true}}; }

@@ -59,6 +59,7 @@ class Session {
 
   // ---- synchronous API (blocks; bad input throws InputError; the state is unchanged then) ----
   /// Loads a scene file or a library name ("peg-in-hole"); selects its first task.
+  /// A pushing scene, or a car scene (isCarSceneRef) which turns the session to the car domain.
   void loadScene(const std::string& path_or_name);
   /// Replaces the scene (validated); selects its first task.
   void setScene(const Scene& scene);
@@ -94,6 +95,17 @@ class Session {
   /// library; leaves the session's path, run and controllers as they were. `progress` is called on
   /// the worker thread after each round. cancel() stops it.
   ImproveReport improve(const ImproveOptions& opt, const ImproveProgress& progress = {});
+
+  // ---- the car domain (§4.3, docs/car.md) ----
+  // A session holds a pushing scene or a car scene (Snapshot::domain); loading one replaces the
+  // other. In the car domain the pushing calls (build C-space, plan, step, run, improve) are input
+  // errors that say so; the parameters are shared (the car_* group and the seed).
+  void loadCarScene(const std::string& path_or_name);
+  void setCarScene(const CarScene& scene);
+  /// Holonomic path + plain controller, k–δ table, backchaining and tracking (runCarScene) with
+  /// carOptionsOf(params()); cancellable; the result is published in the snapshot (car_run).
+  CarRunResult runCar();
+  void postRunCar();
   /// Drops the run (keeps the C-space, path and controllers); the next step starts again from the start.
   void reset();
   /// Forgets the learned controllers (they are kept across runs otherwise, Fig. 4-32).
@@ -156,6 +168,9 @@ class Session {
   LogRecord doStep();
   RunMetrics doRun();
   ImproveReport doImprove(const ImproveOptions& opt, const ImproveProgress& progress);  // session_improve.cpp
+  void doSetCarScene(CarScene s);                                                       // session_car.cpp
+  CarRunResult doRunCar();                                                              // session_car.cpp
+  void requirePushDomain(const char* what) const;                                       // session_car.cpp
   void ensureEngine();
   void invalidate(bool cspace, bool controllers);
   void publish(const std::string& status, const std::string& message = "");

@@ -34,6 +34,11 @@ struct Session::State {
   std::unique_ptr<Engine> engine;
   std::vector<Pose2> trail, sensed_trail;
   std::string status = "empty";
+
+  // the car domain (session_car.cpp)
+  std::string domain = "push";                        // "push" or "car": which scene the session holds
+  std::shared_ptr<const CarScene> car_scene;
+  std::shared_ptr<const CarRunResult> car_run;        // the last car run (null until one ran)
 };
 
 } // namespace lcnp

@@ -69,6 +69,9 @@ nlohmann::json toJson(const Snapshot& s, bool with_scene) {
   } else {
     j["run"] = nullptr;
   }
+  j["domain"] = s.domain;
+  if (with_scene) j["car_scene"] = s.car_scene ? carSceneToJson(*s.car_scene) : nlohmann::json();
+  j["car_run"] = s.car_run ? carRunToJson(*s.car_run, true) : nlohmann::json();
   return j;
 }
 

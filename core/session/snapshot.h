@@ -1,6 +1,7 @@
 #pragma once
 // What the GUI and the web client draw, as plain immutable data: produced by the Session after every
 // change, never mutated afterwards (shared_ptr<const Snapshot>).
+#include "core/car/car_run.h"
 #include "core/exec/engine.h"
 #include "core/scene/scene.h"
 
@@ -61,6 +62,11 @@ struct Snapshot {
   RunMetrics metrics;
   std::vector<uint8_t> controllers_built;  // contexts with a controller, in build order
   std::vector<size_t> controller_sizes;    // table size of each, same order
+
+  // the car domain: with domain == "car" the pushing fields above are empty
+  std::string domain = "push";                    // "push" or "car"
+  std::shared_ptr<const CarScene> car_scene;      // the car scene (car domain)
+  std::shared_ptr<const CarRunResult> car_run;    // the last car run, null until one ran
 };
 
 nlohmann::json toJson(const Snapshot& s, bool with_scene = true);

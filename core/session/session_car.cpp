@@ -1,0 +1,58 @@
+// The Session's car domain (§4.3, docs/car.md): a car scene instead of a pushing scene, planned and
+// tracked by runCarScene on the worker like every other long job.
+#include "core/session/session_state.h"
+#include "core/util/error.h"
+
+namespace lcnp {
+
+void Session::doSetCarScene(CarScene sc) {
+  // parseCarScene has validated it; a scene built in code is checked the same way
+  sc = parseCarScene(carSceneToJson(sc), sc.source_file.empty() ? "<car scene>" : sc.source_file);
+  State& s = *st_;
+  dropLiveWorld();
+  s.engine.reset();
+  s.world.reset();
+  s.trail.clear();
+  s.sensed_trail.clear();
+  invalidate(true, true);
+  s.scene.reset();
+  s.scene_view.reset();
+  s.task_id.clear();
+  s.task = Task{};
+  s.object = Object{};
+  ++s.scene_rev;
+  s.domain = "car";
+  s.car_scene = std::make_shared<const CarScene>(std::move(sc));
+  s.car_run.reset();
+  publish("idle");
+}
+
+CarRunResult Session::doRunCar() {
+  State& s = *st_;
+  if (s.domain != "car" || !s.car_scene)
+    throw InputError("", "/cmd", "the session holds no car scene: load one first (assets/car/, docs/car.md)");
+  CarOptions o = carOptionsOf(s.params);
+  o.cancel = &cancel_;
+  progress_ = 0;
+  publish("planning");
+  CarRunResult r;
+  try {
+    r = runCarScene(*s.car_scene, o);
+  } catch (const Cancelled&) {
+    publish("idle", "cancelled");
+    throw;
+  }
+  s.car_run = std::make_shared<const CarRunResult>(r);
+  progress_ = 1;
+  publish(r.success ? "succeeded" : "failed", r.reason);
+  return r;
+}
+
+void Session::requirePushDomain(const char* what) const {
+  if (st_->domain == "car")
+    throw InputError("", "/cmd", std::string("the session holds a car scene ('") +
+                                     (st_->car_scene ? st_->car_scene->name : std::string()) + "'): " + what +
+                                     " is for pushing scenes; use car_run, or load a pushing scene");
+}
+
+} // namespace lcnp
