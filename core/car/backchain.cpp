@@ -1,6 +1,8 @@
 // Backchaining from the goal set over 2+1D cells with exact representative poses (§3.3.2, §4.3.1).
 #include "core/car/backchain.h"
 
+#include "core/car/reeds_shepp.h"
+
 #include <chrono>
 #include <cstdio>
 #include <limits>
@@ -8,6 +10,7 @@
 #include <memory>
 #include <mutex>
 #include <cmath>
+#include <optional>
 #include <queue>
 
 namespace lcnp {
@@ -22,7 +25,33 @@ struct Node {
   int dir = 2;      // sign of v of the first action of the suffix path: 0 forwards, 1 backwards, 2 none yet
   int rev = 0;      // reversals along the suffix path
   bool closed = false;
-  uint64_t key = 0;
+  uint32_t cell = 0;  // cell index in the grid
+  uint8_t slot = 0;   // direction × reversal slot within the cell
+};
+
+/// Search states per cell (first direction × reversal slots), found through a dense per-cell array
+/// whose blocks are allocated on first touch: a few hundred kB to clear per plan instead of
+/// megabytes, and the states of one cell share a cache line.
+class StateIndex {
+ public:
+  StateIndex(size_t cells, int per_cell) : per_cell_(per_cell), block_(cells, -1) {}
+  int& at(size_t cell, int slot) {
+    int& b = block_[cell];
+    if (b < 0) {
+      b = int(slots_.size());
+      slots_.resize(slots_.size() + size_t(per_cell_), -1);
+    }
+    return slots_[size_t(b) + size_t(slot)];
+  }
+  int find(size_t cell, int slot) const {
+    const int b = block_[cell];
+    return b < 0 ? -1 : slots_[size_t(b) + size_t(slot)];
+  }
+
+ private:
+  int per_cell_;
+  std::vector<int> block_;
+  std::vector<int> slots_;
 };
 
 struct CellGrid {
@@ -66,12 +95,19 @@ HolonomicField holonomicField(const CarCollider& col, const Pose2& start, double
   const double r = std::min(col.car().rear_overhang, 0.5 * col.car().width) - 0.5 * std::sqrt(2.0) * cell;
   std::vector<uint8_t> blocked(n, 0);
   if (r > 0) {
+    std::vector<Box2> near_boxes;  // each obstacle's box grown by r: cells outside it are clear of it
+    for (const Polygon& o : col.obstacles()) {
+      Box2 b = bounds(o);
+      near_boxes.push_back({b.xmin - r, b.ymin - r, b.xmax + r, b.ymax + r});
+    }
     for (long j = 0; j < f.ny; ++j)
       for (long i = 0; i < f.nx; ++i) {
         Vec2 p{f.ws.xmin + (i + 0.5) * cell, f.ws.ymin + (j + 0.5) * cell};
         bool b = p.x - f.ws.xmin < r || f.ws.xmax - p.x < r || p.y - f.ws.ymin < r || f.ws.ymax - p.y < r;
-        for (const Polygon& o : col.obstacles()) {
+        for (size_t oi = 0; oi < col.obstacles().size(); ++oi) {
           if (b) break;
+          if (!near_boxes[oi].contains(p)) continue;
+          const Polygon& o = col.obstacles()[oi];
           if (pointInPolygon(o, p)) { b = true; break; }
           auto near = [&](const Loop& l) {
             for (size_t e = 0; e < l.size(); ++e)
@@ -229,10 +265,8 @@ CarPlan backchainPlan(const CarCollider& col, const SequenceTable& table, const 
   // with exact_reversals every reversal count is a search state of its own (complete for R_max);
   // otherwise a state is (cell, direction) and keeps the cheapest way in, its reversals counted along
   const int rev_slots = opt.exact_reversals ? rmax + 1 : 1;
-  auto key = [&](long i, long j, long k, int dir, int rev) -> uint64_t {
-    return ((uint64_t((k * grid.ny + j) * grid.nx + i) * 3 + uint64_t(dir)) * uint64_t(rev_slots)) +
-           uint64_t(opt.exact_reversals ? rev : 0);
-  };
+  auto cellIndex = [&](long i, long j, long k) { return uint32_t((k * grid.ny + j) * grid.nx + i); };
+  auto slotOf = [&](int dir, int rev) { return uint8_t(dir * rev_slots + (opt.exact_reversals ? rev : 0)); };
   long si = 0, sj = 0, sk = 0;
   grid.cellOf(start, si, sj, sk);
   auto atStart = [&](const Pose2& p) {
@@ -246,39 +280,97 @@ CarPlan backchainPlan(const CarCollider& col, const SequenceTable& table, const 
   std::shared_ptr<const FreeSpaceCost> free_cost;
   if (opt.free_space_heuristic)
     free_cost = freeSpaceCost(table, opt.cell_xy, opt.cell_theta, opt.backward_factor, plan.heuristic_ms);
+  const double cs = std::cos(start.theta), sn = std::sin(start.theta);
   auto h = [&](const Pose2& p) {
     // estimates of the length still to drive from the start to p: straight line, turning at the smallest
     // radius, the obstacle-aware distance of the reference point, and the table's own free-space cost
-    double d = std::max(std::hypot(p.x - start.x, p.y - start.y), rmin * std::abs(wrapPi(p.theta - start.theta)));
+    const double dx = p.x - start.x, dy = p.y - start.y, dth = wrapPi(p.theta - start.theta);
+    double d = std::max(std::sqrt(dx * dx + dy * dy), rmin * std::abs(dth));
     d = std::max(d, field.at(p));
-    if (free_cost) d = std::max(d, free_cost->at(relative(start, p)));
+    if (free_cost) d = std::max(d, free_cost->at(Pose2{cs * dx + sn * dy, -sn * dx + cs * dy, dth}));
     return opt.heuristic_weight * d;
   };
 
   std::vector<Node> nodes;
+  nodes.reserve(4096);
   // one slot per search state (cell × first direction × reversals): -1 = not reached
-  std::vector<int> index(size_t(grid.nx * grid.ny * grid.nt) * 3 * size_t(rev_slots), -1);
+  StateIndex index(size_t(grid.nx * grid.ny * grid.nt), 3 * rev_slots);
   using Item = std::pair<double, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+  std::vector<Item> heap_store;
+  heap_store.reserve(8192);
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open(std::greater<Item>(), std::move(heap_store));
   {
     long i = 0, j = 0, k = 0;
     grid.cellOf(goal, i, j, k);
-    nodes.push_back(Node{goal, 0, -1, -1, 2, 0, false, key(i, j, k, 2, 0)});
-    index[key(i, j, k, 2, 0)] = 0;
+    nodes.push_back(Node{goal, 0, -1, -1, 2, 0, false, cellIndex(i, j, k), slotOf(2, 0)});
+    index.at(nodes[0].cell, nodes[0].slot) = 0;
     open.push({h(goal), 0});
   }
-  // Inverse motions of the table, computed once.
-  std::vector<Pose2> inv(table.seqs.size());
-  for (size_t s = 0; s < table.seqs.size(); ++s) inv[s] = inverse(table.seqs[s].delta);
+  // Per sequence, computed once: the inverse motion, the cost of driving it, its directions.
+  struct SeqInfo { Pose2 inv; double cost; int first, last; };
+  std::vector<SeqInfo> info(table.seqs.size());
+  for (size_t s = 0; s < table.seqs.size(); ++s) {
+    const ActionSequence& seq = table.seqs[s];
+    double step = 0;
+    for (uint8_t ai : seq.actions) {
+      const CarAction& a = table.actions[ai];
+      step += std::abs(a.v) * table.delta_t * (a.v < 0 ? opt.backward_factor : 1.0);
+    }
+    info[s] = {inverse(seq.delta), step, seq.first_dir > 0 ? 0 : 1, seq.last_dir > 0 ? 0 : 1};
+  }
   const double dt = table.delta_t;
 
+  // An analytic shot from the start to node n: the cheapest free one among the Reeds–Shepp path (it
+  // may reverse) and the Dubins paths of either driving direction, within the reversal budget and
+  // no longer than shot_slack × the lower bound h / w (+ one cell); reversals cost as in the search.
+  CarParams grown = col.car();
+  grown.length += 2 * opt.shot_margin;
+  grown.width += 2 * opt.shot_margin;
+  grown.rear_overhang += opt.shot_margin;
+  const CarCollider shot_col(grown, col.obstacles(), col.workspace(), col.checkStep());
+  auto tryShot = [&](const Node& n, double& best_cost) -> std::optional<std::vector<CarPiece>> {
+    const double bound = opt.shot_slack * h(n.pose) / opt.heuristic_weight + opt.cell_xy;
+    std::optional<std::vector<CarPiece>> best;
+    auto consider = [&](const std::vector<CarPiece>& pieces, double length, double backward, int cusps) {
+      if (pieces.empty() || length > bound) return;
+      const int last = pieces.back().action.v > 0 ? 0 : 1;
+      const int revs = cusps + (n.dir != 2 && n.dir != last ? 1 : 0);
+      if (n.rev + revs > rmax) return;
+      const double cost = length + (opt.backward_factor - 1) * backward + rev_cost * revs;
+      if (cost >= best_cost) return;
+      ++plan.shots;
+      Pose2 q = start;
+      for (const CarPiece& c : pieces) {
+        if (!shot_col.motionFree(q, c.action, c.time)) return;
+        q = integrateArc(q, c.action, col.car().wheelbase, c.time);
+      }
+      best_cost = cost;
+      best = pieces;
+    };
+    if (auto rs = reedsSheppPath(col.car(), start, n.pose)) consider(rs->pieces, rs->length, rs->backward_length, rs->cusps);
+    for (bool backwards : {false, true}) {
+      std::vector<DubinsPath> paths = dubinsPaths(col.car(), start, n.pose, backwards);
+      if (paths.empty()) continue;
+      std::vector<CarPiece> pieces;
+      for (const CarPiece& c : paths.front().pieces)
+        if (c.time > 1e-9) pieces.push_back(c);
+      consider(pieces, paths.front().length, backwards ? paths.front().length : 0.0, 0);
+    }
+    return best;
+  };
+
   int found = -1;
+  int shot_node = -1;  // the cheapest shot so far ends at this node
+  std::vector<CarPiece> shot_pieces;
+  double shot_total = std::numeric_limits<double>::infinity();
   while (!open.empty()) {
     if (opt.cancel && opt.cancel->load()) {
       plan.reason = "cancelled";
       return finish(plan);
     }
     auto [f, ni] = open.top();
+    // with a shot in hand, search on only while a cheaper path may still come out of the fringe
+    if (shot_node >= 0 && f * opt.shot_accept >= shot_total) break;
     open.pop();
     if (nodes[ni].closed) continue;
     nodes[ni].closed = true;
@@ -295,60 +387,71 @@ CarPlan backchainPlan(const CarCollider& col, const SequenceTable& table, const 
       }
       if (!free) {
         ++plan.rejected;
-        index[nodes[ni].key] = -1;
+        index.at(nodes[ni].cell, nodes[ni].slot) = -1;
         continue;
       }
     }
     ++plan.expanded;
-    if (atStart(nodes[ni].pose)) {
+    if (atStart(nodes[ni].pose) && (shot_node < 0 || nodes[ni].g < shot_total)) {
       found = ni;
+      shot_node = -1;
       break;
+    }
+    if (opt.shot_every > 0 && (plan.expanded - 1) % size_t(opt.shot_every) == 0) {
+      double c = shot_total - nodes[ni].g;
+      if (auto shot = tryShot(nodes[ni], c)) {
+        shot_pieces = std::move(*shot);
+        shot_node = ni;
+        shot_total = nodes[ni].g + c;
+      }
     }
     if (plan.expanded > opt.max_expansions) {
       plan.reason = "gave up after " + std::to_string(opt.max_expansions) + " expansions";
       return finish(plan);
     }
     const Node cur = nodes[ni];
+    const double cc = std::cos(cur.pose.theta), cn = std::sin(cur.pose.theta);
     for (size_t s = 0; s < table.seqs.size(); ++s) {
       const ActionSequence& seq = table.seqs[s];
+      const SeqInfo& si_ = info[s];
       // reversals: inside the sequence, plus one where it joins the suffix in the other direction
-      const int last = seq.last_dir > 0 ? 0 : 1;
-      const int rev = cur.rev + seq.reversals + (cur.dir != 2 && cur.dir != last ? 1 : 0);
+      const int rev = cur.rev + seq.reversals + (cur.dir != 2 && cur.dir != si_.last ? 1 : 0);
       if (rev > rmax) continue;
-      const Pose2 p = compose(cur.pose, inv[s]);
+      const Pose2 p{cur.pose.x + cc * si_.inv.x - cn * si_.inv.y, cur.pose.y + cn * si_.inv.x + cc * si_.inv.y,
+                    cur.pose.theta + si_.inv.theta};
       long i = 0, j = 0, k = 0;
       if (!grid.cellOf(p, i, j, k)) continue;
-      const int dir = seq.first_dir > 0 ? 0 : 1;
-      const uint64_t kk = key(i, j, k, dir, rev);
-      double step = 0;
-      for (uint8_t ai : seq.actions) {
-        const CarAction& a = table.actions[ai];
-        step += std::abs(a.v) * dt * (a.v < 0 ? opt.backward_factor : 1.0);
-      }
-      const double g = cur.g + step + rev_cost * (rev - cur.rev);
-      const int at = index[kk];
+      const int dir = si_.first;
+      const uint32_t cell = cellIndex(i, j, k);
+      const uint8_t slot = slotOf(dir, rev);
+      const double g = cur.g + si_.cost + rev_cost * (rev - cur.rev);
+      const int at = index.find(cell, slot);
       if (at >= 0 && (nodes[size_t(at)].closed || nodes[size_t(at)].g <= g)) continue;
       // dominated: the same cell and direction already settled with no more reversals
       bool dominated = false;
       for (int r2 = 0; opt.exact_reversals && r2 < rev && !dominated; ++r2) {
-        const int jt = index[key(i, j, k, dir, r2)];
+        const int jt = index.find(cell, slotOf(dir, r2));
         dominated = jt >= 0 && nodes[size_t(jt)].closed;
       }
       if (dominated) continue;
       ++plan.generated;
       // lazy collision checking: only the predecessor pose now; the motion when the node is expanded
       if (col.collides(p)) continue;
-      Node n{p, g, ni, int(s), dir, rev, false, kk};
+      Node n{p, g, ni, int(s), dir, rev, false, cell, slot};
       int idx = at;
       if (idx < 0) {
         idx = int(nodes.size());
         nodes.push_back(n);
-        index[kk] = idx;
+        index.at(cell, slot) = idx;
       } else {
         nodes[size_t(idx)] = n;
       }
       open.push({g + h(p), idx});
     }
+  }
+  if (shot_node >= 0) {
+    found = shot_node;
+    plan.lead_in = std::move(shot_pieces);
   }
   if (found < 0) {
     plan.reason = "the goal set is not reachable from the start cell with these sequences (R_max = " +
@@ -362,15 +465,62 @@ CarPlan backchainPlan(const CarCollider& col, const SequenceTable& table, const 
   }
   plan.knots.back() = goal;
   for (int s : plan.seqs) plan.length += table.seqs[s].length;
-  plan.reversals = countReversals(table, planActions(table, plan));
-  plan.start_gap = std::hypot(plan.knots[0].x - start.x, plan.knots[0].y - start.y);
-  plan.start_gap_theta = std::abs(wrapPi(plan.knots[0].theta - start.theta));
+  std::vector<double> dirs;  // signs of v along the whole path, the lead-in first
+  for (const CarPiece& c : plan.lead_in) {
+    plan.length += std::abs(c.action.v) * c.time;
+    dirs.push_back(c.action.v);
+  }
+  for (int a : planActions(table, plan)) dirs.push_back(table.actions[size_t(a)].v);
+  for (size_t i = 1; i < dirs.size(); ++i) plan.reversals += (dirs[i] > 0) != (dirs[i - 1] > 0);
+  const Pose2 first = plan.lead_in.empty() ? plan.knots[0] : start;
+  plan.start_gap = std::hypot(first.x - start.x, first.y - start.y);
+  plan.start_gap_theta = std::abs(wrapPi(first.theta - start.theta));
   return finish(plan);
+}
+
+namespace {
+// Poses along the lead-in, from its start, every `step` seconds at most (the start not included).
+std::vector<Pose2> leadPoses(const SequenceTable& table, const CarPlan& plan, const Pose2& from, double step) {
+  std::vector<Pose2> out;
+  Pose2 q = from;
+  for (const CarPiece& c : plan.lead_in) {
+    const int n = std::max(1, int(std::ceil(c.time / step - 1e-9)));
+    for (int i = 0; i < n; ++i) {
+      q = integrateArc(q, c.action, table.car.wheelbase, c.time / n);
+      out.push_back(q);
+    }
+  }
+  return out;
+}
+
+// Where the lead-in starts: it ends exactly on knots[0].
+Pose2 leadStart(const SequenceTable& table, const CarPlan& plan) {
+  Pose2 q = plan.knots[0];
+  for (auto it = plan.lead_in.rbegin(); it != plan.lead_in.rend(); ++it)
+    q = integrateArc(q, it->action, table.car.wheelbase, -it->time);
+  return q;
+}
+} // namespace
+
+std::vector<Pose2> trackingKnots(const SequenceTable& table, const CarPlan& plan) {
+  if (plan.lead_in.empty() || plan.knots.empty()) return plan.knots;
+  double seq_time = 0;  // a typical sequence's duration: knots about one inversion apart
+  for (const ActionSequence& s : table.seqs) seq_time = std::max(seq_time, double(s.actions.size()) * table.delta_t);
+  std::vector<Pose2> out = leadPoses(table, plan, leadStart(table, plan), seq_time > 0 ? seq_time : table.delta_t);
+  if (!out.empty()) out.pop_back();  // that is knots[0]
+  out.insert(out.end(), plan.knots.begin(), plan.knots.end());
+  return out;
 }
 
 std::vector<Pose2> planPoses(const SequenceTable& table, const CarPlan& plan) {
   std::vector<Pose2> out;
   if (plan.knots.empty()) return out;
+  if (!plan.lead_in.empty()) {
+    out.push_back(leadStart(table, plan));
+    std::vector<Pose2> lead = leadPoses(table, plan, out.back(), table.delta_t);
+    if (!lead.empty()) lead.pop_back();  // ends on knots[0], pushed next
+    out.insert(out.end(), lead.begin(), lead.end());
+  }
   out.push_back(plan.knots[0]);
   for (size_t i = 0; i < plan.seqs.size(); ++i) {
     std::vector<Pose2> ps = sequencePoses(table, table.seqs[plan.seqs[i]], plan.knots[i]);

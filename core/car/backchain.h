@@ -7,6 +7,7 @@
 // the path join exactly; only the first piece starts at a pose of the start cell rather than at the
 // start itself (start_gap), which the local controllers absorb when they track the path.
 #include "core/car/car_scene.h"
+#include "core/car/dubins.h"
 #include "core/car/sequences.h"
 
 #include <atomic>
@@ -31,12 +32,24 @@ struct BackchainOptions {
   /// way in: several times fewer states, but a cell reached cheaply with many reversals can hide a
   /// dearer way with fewer.
   bool exact_reversals = true;
+  /// Analytic shots (Hybrid A*'s analytic expansion): every `shot_every` expansions, try the Dubins
+  /// paths (one driving direction) from the start to the expanded state; a free one within
+  /// `shot_slack` × the heuristic's lower bound (+ one cell) ends the search. 0 = off.
+  /// A shot found, the search goes on while the fringe's best key × shot_accept is below the shot
+  /// path's cost (1 = only while a cheaper path can still come out).
+  int shot_every = 4;
+  double shot_slack = 1.6;
+  double shot_accept = 1.0;
+  /// Shots are checked with the body grown by this much on every side: a shortest path hugs the
+  /// obstacles, and the local controller tracking it under noise needs the room.
+  double shot_margin = 0.1;
   const std::atomic<bool>* cancel = nullptr;
 };
 
 struct CarPlan {
   bool found = false;
   std::string reason;
+  std::vector<CarPiece> lead_in;  // an analytic shot from the start itself to knots[0] (empty: none)
   std::vector<int> seqs;      // table sequences in driving order
   std::vector<Pose2> knots;   // knots[0] = first pose, knots[i + 1] = pose after seqs[i]; back() = goal
   double length = 0;          // metres driven by the reference point
@@ -46,6 +59,7 @@ struct CarPlan {
   size_t expanded = 0;        // states taken off the fringe
   size_t generated = 0;       // predecessor states tried
   size_t rejected = 0;        // expanded states whose motion turned out to collide (checked lazily)
+  size_t shots = 0;           // analytic shots collision-checked
   double ms = 0;              // wall time of the search (including heuristic_ms)
   double heuristic_ms = 0;    // time spent building the free-space cost (0 when it was kept from before)
 };
@@ -55,9 +69,13 @@ struct CarPlan {
 CarPlan backchainPlan(const CarCollider& col, const SequenceTable& table, const Pose2& start, const Pose2& goal,
                       const BackchainOptions& opt = {});
 
-/// Every pose of a plan after each single action (knots[0] first), for drawing and tracking.
+/// Every pose of a plan after each single action (the start or knots[0] first; the lead-in in
+/// steps of at most δ), for drawing and tracking.
 std::vector<Pose2> planPoses(const SequenceTable& table, const CarPlan& plan);
-/// The plan's actions in driving order (indices into table.actions).
+/// The knots a local controller tracks: poses along the lead-in about one sequence apart, then
+/// plan.knots (back() = goal).
+std::vector<Pose2> trackingKnots(const SequenceTable& table, const CarPlan& plan);
+/// The plan's table actions in driving order (indices into table.actions; the lead-in is not in it).
 std::vector<int> planActions(const SequenceTable& table, const CarPlan& plan);
 /// Sign changes of v along a list of action indices.
 int countReversals(const SequenceTable& table, const std::vector<int>& actions);

@@ -93,7 +93,7 @@ CarRunResult runCarScene(const CarScene& scene, const CarOptions& opt) {
     to.noise = opt.noise;
     to.seed = opt.seed;
     to.max_steps = opt.track_steps;
-    r.track = trackPlan(col, table, r.plan.knots, r.path, scene.start, scene.goal, scene.tolerance, to);
+    r.track = trackPlan(col, table, trackingKnots(table, r.plan), r.path, scene.start, scene.goal, scene.tolerance, to);
     r.track_error = r.track.track_error;
     r.success = r.track.success;
     if (!r.success) r.reason = "tracking failed: " + r.track.reason;

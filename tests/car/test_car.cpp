@@ -186,7 +186,7 @@ TEST(CarControl, TrackingUnderNoiseReachesTheGoalOnEveryScene) {
     for (uint64_t seed = 1; seed <= 5; ++seed) {
       TrackOptions to;
       to.seed = seed;
-      TrackResult t = trackPlan(col, table, r.plan.knots, r.path, sc.start, sc.goal, sc.tolerance, to);
+      TrackResult t = trackPlan(col, table, trackingKnots(table, r.plan), r.path, sc.start, sc.goal, sc.tolerance, to);
       if (t.success) {
         ++ok;
         EXPECT_TRUE(sc.tolerance.contains(sc.goal, t.poses.back()));
@@ -210,7 +210,9 @@ TEST(CarControl, WithoutNoiseTheTrackedRunFollowsThePlan) {
   opt.noise = ControlNoise{0, 0, 0};
   CarRunResult r = runCarScene(sc, opt);
   ASSERT_TRUE(r.success) << r.reason;
-  EXPECT_LT(r.track_error, 3 * r.plan.start_gap + 0.05);  // only the start gap separates it from the path
+  // only the start gap and the lead-in (an analytic shot, followed by table inversions between knots
+  // about one sequence apart) separate it from the path: within a cell
+  EXPECT_LT(r.track_error, 3 * r.plan.start_gap + opt.cell_xy);
   EXPECT_EQ(r.track.reversals, r.reversals);
 }
 
