@@ -210,6 +210,22 @@ void EngineAdapter::reset() {
   takeSnapshot();
 }
 
+void EngineAdapter::openCar(const std::string& path_or_name) {
+  running_ = false;
+  session_.cancel();
+  session_.loadCarScene(path_or_name);  // throws before changing anything on bad input
+  pending_ = false;                     // the pushing scene's edits do not follow it
+  error_.clear();
+  takeSnapshot();
+}
+
+void EngineAdapter::runCar() {
+  running_ = false;
+  error_.clear();
+  session_.postRunCar();
+  takeSnapshot();
+}
+
 bool EngineAdapter::stepNow(int n) {
   if (pending_) pushScene();
   running_ = false;

@@ -75,6 +75,17 @@ class EngineAdapter {
   /// Synchronous steps for scripts; false when the run has finished before n steps.
   bool stepNow(int n);
 
+  // ---- the car domain (§4.3): a car scene is loaded through the Session, which turns to "car"
+  /// Loads a car scene file or name (Session::loadScene); throws InputError on bad input, leaving
+  /// the Session as it was. Pending pushing edits are dropped (the car scene replaces the scene).
+  void openCar(const std::string& path_or_name);
+  /// Posts the car run (Session::postRunCar): planning and tracking on the worker.
+  void runCar();
+  bool carDomain() const { return snap_->domain == "car"; }
+  /// The car scene shown (null in the pushing domain) and its last run (null before one).
+  std::shared_ptr<const CarScene> carScene() const { return carDomain() ? snap_->car_scene : nullptr; }
+  std::shared_ptr<const CarRunResult> carRun() const { return carDomain() ? snap_->car_run : nullptr; }
+
   /// The Session's latest snapshot (never null).
   std::shared_ptr<const Snapshot> snapshot() const { return snap_; }
   Session& session() { return session_; }

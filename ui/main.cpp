@@ -1,4 +1,5 @@
 // lcnp-studio: command line, GLFW + ImGui setup, the frame loop, screenshots.
+#include "core/car/car_scene.h"
 #include "core/scene/scene_io.h"
 #include "core/util/error.h"
 #include "core/util/files.h"
@@ -29,8 +30,9 @@ using namespace lcnp::ui;
 namespace {
 
 const char* kUsage =
-    "usage: lcnp-studio [SCENE.json | ENVIRONMENT] [options]\n"
-    "  Opens the scene (default: the peg-in-hole environment) in the LCNP Studio window.\n"
+    "usage: lcnp-studio [SCENE.json | ENVIRONMENT | CAR-SCENE] [options]\n"
+    "  Opens the scene (default: the peg-in-hole environment) in the LCNP Studio window; a car scene\n"
+    "  (assets/car/, e.g. parallel-park, or a lcnp-car-scene/1 file) opens in the car domain.\n"
     "options:\n"
     "  --window-size WxH   window size in pixels (default: last size, or 1280x800)\n"
     "  --frames N          scripted mode: render N frames (after the script), then exit\n"
@@ -171,7 +173,10 @@ int main(int argc, char** argv) {
   try {
     opt = parseArgs(argc, argv);
     if (!opt.script.empty()) script = loadScript(opt.script);
-    if (!opt.scene.empty()) loadScene(resolveScenePath(opt.scene));  // bad input fails before any window
+    if (!opt.scene.empty()) {  // bad input fails before any window
+      if (isCarSceneRef(opt.scene)) loadCarScene(resolveCarScenePath(opt.scene));
+      else loadScene(resolveScenePath(opt.scene));
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "lcnp-studio: %s\n", e.what());
     return 2;

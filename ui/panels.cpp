@@ -96,6 +96,7 @@ void Studio::cancelPolygon() {
 
 bool Studio::loadRunLog(const std::string& path, std::string* error) {
   try {
+    if (car_mode_) throw InputError(path, "", "a run log replays a pushing run: open its pushing scene first (this is a car scene)");
     std::vector<LogRecord> log = readRunLog(path);
     if (log.empty()) throw InputError(path, "", "the run log has no records");
     startReplay(std::move(log), std::filesystem::absolute(path).string());
@@ -277,59 +278,68 @@ void Studio::paramsPanel() {
   for (const ParamSpec& p : paramSpecs())
     if (std::find(groups.begin(), groups.end(), p.group) == groups.end()) groups.push_back(p.group);
   ImGui::TextDisabled("Enter applies a typed value; hover for help");
+  if (car_mode_) {  // a car scene: its group first and open, the pushing groups closed (own ids)
+    auto car = std::find(groups.begin(), groups.end(), "car");
+    if (car != groups.end()) std::rotate(groups.begin(), car, car + 1);
+  }
   for (const std::string& g : groups) {
-    if (!ImGui::CollapsingHeader(g.c_str(), ImGuiTreeNodeFlags_DefaultOpen)) continue;
-    for (const ParamSpec& p : paramSpecs()) {
-      if (p.group != g) continue;
-      ImGui::PushID(p.name.c_str());
-      const nlohmann::json v = values.contains(p.name) ? values[p.name] : p.def;
-      std::string label = p.label + (p.unit.empty() ? "" : " [" + p.unit + "]");
-      ImGui::SetNextItemWidth(p.kind == ParamKind::Int ? 100.0f : 80.0f);
-      switch (p.kind) {
-        case ParamKind::Int: {
-          int x = v.is_number() ? v.get<int>() : 0;
-          if (ImGui::InputInt(label.c_str(), &x, 1, 10, ImGuiInputTextFlags_EnterReturnsTrue)) applyParam(p.name, x);
-          break;
-        }
-        case ParamKind::Double: {
-          double x = v.is_number() ? v.get<double>() : 0.0;
-          if (ImGui::InputDouble(label.c_str(), &x, 0, 0, "%.5g", ImGuiInputTextFlags_EnterReturnsTrue)) applyParam(p.name, x);
-          break;
-        }
-        case ParamKind::Bool: {
-          bool x = v.is_boolean() && v.get<bool>();
-          if (ImGui::Checkbox(label.c_str(), &x)) applyParam(p.name, x);
-          break;
-        }
-        case ParamKind::Choice: {
-          const std::string cur = v.is_string() ? v.get<std::string>() : "";
-          if (ImGui::BeginCombo(label.c_str(), cur.c_str())) {
-            for (const std::string& c : p.choices)
-              if (ImGui::Selectable(c.c_str(), c == cur)) applyParam(p.name, c);
-            ImGui::EndCombo();
-          }
-          break;
-        }
+    const bool open = !car_mode_ || g == "car";
+    const std::string label = g + (car_mode_ ? "##car-domain" : "");
+    if (!ImGui::CollapsingHeader(label.c_str(), open ? ImGuiTreeNodeFlags_DefaultOpen : 0)) continue;
+    for (const ParamSpec& p : paramSpecs())
+      if (p.group == g) paramControl(p, values);
+  }
+}
+
+// one parameter's control (shared by the Parameters tab and the Car panel)
+void Studio::paramControl(const ParamSpec& p, const nlohmann::json& values) {
+  ImGui::PushID(p.name.c_str());
+  const nlohmann::json v = values.contains(p.name) ? values[p.name] : p.def;
+  std::string label = p.label + (p.unit.empty() ? "" : " [" + p.unit + "]");
+  ImGui::SetNextItemWidth(p.kind == ParamKind::Int ? 100.0f : 80.0f);
+  switch (p.kind) {
+    case ParamKind::Int: {
+      int x = v.is_number() ? v.get<int>() : 0;
+      if (ImGui::InputInt(label.c_str(), &x, 1, 10, ImGuiInputTextFlags_EnterReturnsTrue)) applyParam(p.name, x);
+      break;
+    }
+    case ParamKind::Double: {
+      double x = v.is_number() ? v.get<double>() : 0.0;
+      if (ImGui::InputDouble(label.c_str(), &x, 0, 0, "%.5g", ImGuiInputTextFlags_EnterReturnsTrue)) applyParam(p.name, x);
+      break;
+    }
+    case ParamKind::Bool: {
+      bool x = v.is_boolean() && v.get<bool>();
+      if (ImGui::Checkbox(label.c_str(), &x)) applyParam(p.name, x);
+      break;
+    }
+    case ParamKind::Choice: {
+      const std::string cur = v.is_string() ? v.get<std::string>() : "";
+      if (ImGui::BeginCombo(label.c_str(), cur.c_str())) {
+        for (const std::string& c : p.choices)
+          if (ImGui::Selectable(c.c_str(), c == cur)) applyParam(p.name, c);
+        ImGui::EndCombo();
       }
-      if (ImGui::IsItemHovered()) {
-        ImGui::BeginTooltip();
-        ImGui::Text("%s (%s)", p.name.c_str(), paramKindName(p.kind));
-        ImGui::PushTextWrapPos(360);
-        ImGui::TextUnformatted(p.help.c_str());
-        ImGui::PopTextWrapPos();
-        if (p.kind == ParamKind::Int || p.kind == ParamKind::Double)
-          ImGui::TextDisabled("range %g … %g%s%s, default %s", p.min, p.max, p.unit.empty() ? "" : " ", p.unit.c_str(),
-                              p.def.dump().c_str());
-        ImGui::EndTooltip();
-      }
-      if (auto it = param_errors_.find(p.name); it != param_errors_.end()) {
-        ImGui::PushStyleColor(ImGuiCol_Text, kError);
-        ImGui::TextWrapped("%s", it->second.c_str());
-        ImGui::PopStyleColor();
-      }
-      ImGui::PopID();
+      break;
     }
   }
+  if (ImGui::IsItemHovered()) {
+    ImGui::BeginTooltip();
+    ImGui::Text("%s (%s)", p.name.c_str(), paramKindName(p.kind));
+    ImGui::PushTextWrapPos(360);
+    ImGui::TextUnformatted(p.help.c_str());
+    ImGui::PopTextWrapPos();
+    if (p.kind == ParamKind::Int || p.kind == ParamKind::Double)
+      ImGui::TextDisabled("range %g … %g%s%s, default %s", p.min, p.max, p.unit.empty() ? "" : " ", p.unit.c_str(),
+                          p.def.dump().c_str());
+    ImGui::EndTooltip();
+  }
+  if (auto it = param_errors_.find(p.name); it != param_errors_.end()) {
+    ImGui::PushStyleColor(ImGuiCol_Text, kError);
+    ImGui::TextWrapped("%s", it->second.c_str());
+    ImGui::PopStyleColor();
+  }
+  ImGui::PopID();
 }
 
 // ---------------------------------------------------------------- [SECTION] backend
@@ -373,7 +383,9 @@ void Studio::emergencyStop() {
 
 void Studio::titleBar() {
   auto snap = engine_.snapshot();
-  std::string t = "LCNP Studio — " + (scene_.name.empty() ? std::string("(unnamed)") : scene_.name) + (dirty_ ? " *" : "") +
+  const std::string& name = car_mode_ && car_scene_ ? car_scene_->name : scene_.name;
+  std::string t = "LCNP Studio — " + (car_mode_ ? std::string("car: ") : std::string()) +
+                  (name.empty() ? std::string("(unnamed)") : name) + (dirty_ ? " *" : "") +
                   " — " + (snap->backend == "sim" ? std::string("Sim") : snap->backend == "rig" ? std::string("Rig (hardware)") : snap->backend) +
                   (replay_ ? " — REPLAY" : "");
   if (t != title_shown_) {

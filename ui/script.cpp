@@ -26,7 +26,11 @@ struct Spec {
 
 const std::map<std::string, Spec>& specs() {
   static const std::map<std::string, Spec> s = {
-      {"load", {{{"file", T::Str, true}}, "open a scene file or library environment"}},
+      {"load", {{{"file", T::Str, true}}, "open a scene file or library environment, or a car scene (assets/car/)"}},
+      {"car_run", {{{"timeout_s", T::Num, false}, {"wait", T::Bool, false}},
+                   "car scene: Plan & track (as the Car panel's button); waits for the result unless wait is false"}},
+      {"car_scrub", {{{"pose", T::Num, true}}, "car scene: show pose n of the tracked run (0-based; clamped; -1 = last)"}},
+      {"car_play", {{{"on", T::Bool, true}}, "car scene: play or pause the tracked run"}},
       {"select_view", {{{"view", T::Str, true}}, "layout: tiled, table (editor), slice, facets, free, hardware (camera + arm)"}},
       {"set_theta", {{{"deg", T::Num, true}}, "θ of the slice view and the 3-D slice plane"}},
       {"set_task", {{{"task", T::Any, true}}, "task id or index"}},
@@ -51,7 +55,8 @@ const std::map<std::string, Spec>& specs() {
                               {"spin_deg", T::Num, false}},
                   "3-D view camera; spin_deg turns it that much every frame"}},
       {"show", {{{"what", T::Str, true}, {"on", T::Bool, true}},
-                "toggle grid, boundary, legend, plane, cutaway or help"}},
+                "toggle grid, boundary, legend, plane, cutaway or help; car scenes: car_path, car_outlines, car_track, "
+                "car_holonomic, car_plain"}},
       {"fit", {{}, "fit the 2-D views"}},
       {"mouse", {{{"x", T::Num, false}, {"y", T::Num, false}, {"down", T::Bool, false}, {"wheel", T::Num, false},
                   {"shift", T::Bool, false}},
@@ -74,7 +79,7 @@ const std::map<std::string, Spec>& specs() {
       {"replay", {{}, "replay the current run's log so far"}},
       {"scrub", {{{"record", T::Num, true}}, "replay: show record n (0-based; clamped)"}},
       {"live", {{}, "leave the replay: back to the live run"}},
-      {"panel", {{{"tab", T::Str, true}}, "side panel tab: scene, run, params, backend"}},
+      {"panel", {{{"tab", T::Str, true}}, "side panel tab: scene, run, params, backend, car"}},
       {"param", {{{"name", T::Str, true}, {"value", T::Value, true}, {"expect_error", T::Bool, false}},
                  "set a parameter as its control in the Parameters tab does"}},
       {"backend", {{{"name", T::Str, true}, {"address", T::Str, false}},
@@ -177,6 +182,20 @@ bool ScriptPlayer::beforeFrame(Studio& st) {
     if (n == "load") {
       std::string err;
       if (!st.open(j["file"], &err)) return fail(err);
+    } else if (n == "car_run") {
+      if (!st.carMode()) return fail("not a car scene: load one first (e.g. parallel-park)");
+      st.runCar();
+      if (j.value("wait", true) && !st.engine().waitIdle(j.value("timeout_s", 120.0))) {
+        st.engine().session().cancel();
+        return fail("the car run did not finish in time");
+      }
+    } else if (n == "car_scrub") {
+      if (!st.carMode()) return fail("not a car scene");
+      const int pose = j["pose"].get<int>();
+      st.carScrubTo(pose < 0 ? (1 << 30) : pose);
+    } else if (n == "car_play") {
+      if (!st.carMode()) return fail("not a car scene");
+      st.setCarPlaying(j["on"].get<bool>());
     } else if (n == "select_view") {
       Layout l;
       if (!parseLayout(j["view"], l)) return fail("unknown view \"" + j["view"].get<std::string>() + "\"");
@@ -191,6 +210,8 @@ bool ScriptPlayer::beforeFrame(Studio& st) {
           if (st.scene().tasks[t].id == j["task"].get<std::string>()) idx = int(t);
       if (idx < 0 || idx >= int(st.scene().tasks.size())) return fail("no such task");
       st.setTask(idx);
+    } else if ((n == "wait_cspace" || n == "plan" || n == "step" || n == "run") && st.carMode()) {
+      return fail("car scene: \"" + n + "\" is for pushing scenes (use car_run)");
     } else if (n == "wait_cspace") {
       if (!st.engine().waitCSpace(j.value("timeout_s", 120.0)))
         return fail("C-space not built: " + st.engine().status().error);
@@ -258,6 +279,8 @@ bool ScriptPlayer::beforeFrame(Studio& st) {
       else if (w == "plane") s.show_plane = on;
       else if (w == "cutaway") s.cutaway = on;
       else if (w == "help") st.showHelp(on);
+      else if (w.rfind("car_", 0) == 0 && st.showCarLayer(w.substr(4), on)) {
+      }
       else return fail("unknown \"what\": " + w);
     } else if (n == "fit") {
       st.fitViews();
@@ -343,6 +366,7 @@ bool ScriptPlayer::beforeFrame(Studio& st) {
       else if (t == "run") st.selectTab(PanelTab::Run);
       else if (t == "params") st.selectTab(PanelTab::Params);
       else if (t == "backend") st.selectTab(PanelTab::Backend);
+      else if (t == "car") st.selectTab(PanelTab::Car);
       else return fail("unknown tab \"" + t + "\"");
     } else if (n == "param") {
       const bool ok = st.applyParam(j["name"], j["value"]);

@@ -46,6 +46,7 @@ void Studio::applyScene(Scene s, const std::string& file, bool clean) {
 }
 
 bool Studio::open(const std::string& path, std::string* error) {
+  if (isCarSceneRef(path)) return openCar(path, error);
   try {
     std::string resolved = resolveScenePath(path);
     Scene s = loadScene(resolved);
@@ -55,6 +56,9 @@ bool Studio::open(const std::string& path, std::string* error) {
     if (replay_) stopReplay();  // a replayed log belongs to the scene it was recorded in
     task_ = 0;
     std::string abs = std::filesystem::absolute(resolved).string();
+    if (car_mode_ && (tab_ == PanelTab::Car || tab_request_ == int(PanelTab::Car))) tab_request_ = int(PanelTab::Scene);
+    car_mode_ = false;  // the Session turns back to the pushing domain with this scene
+    car_scene_.reset();
     applyScene(std::move(s), abs, true);
     // a new scene shows the slice of its start; reopening the last scene keeps the persisted θ
     const bool keep_theta = first_open_ && abs == settings_.last_scene;
@@ -79,8 +83,11 @@ bool Studio::save(const std::string& path, std::string* error) {
     return false;
   }
   try {
-    validateScene(scene_);
-    saveScene(scene_, target);  // writeFileAtomic inside
+    if (car_mode_ && car_scene_) saveCarScene(*car_scene_, target);  // writeFileAtomic inside
+    else {
+      validateScene(scene_);
+      saveScene(scene_, target);  // writeFileAtomic inside
+    }
     file_ = std::filesystem::absolute(target).string();
     dirty_ = false;
     addRecent(settings_, file_);
@@ -284,7 +291,7 @@ void Studio::menuBar() {
     if (ImGui::MenuItem("Quit", "Ctrl+Q")) requestQuit();
     ImGui::EndMenu();
   }
-  if (ImGui::BeginMenu("Edit")) {
+  if (ImGui::BeginMenu("Edit", !car_mode_)) {
     if (ImGui::MenuItem("Undo", "Ctrl+Z", false, history_.canUndo())) undo();
     if (ImGui::MenuItem("Redo", "Ctrl+Y", false, history_.canRedo())) redo();
     ImGui::Separator();
@@ -309,7 +316,12 @@ void Studio::menuBar() {
     if (ImGui::MenuItem("Fit views", "F")) fitViews();
     ImGui::EndMenu();
   }
-  if (ImGui::BeginMenu("Run")) {
+  if (car_mode_ && ImGui::BeginMenu("Run")) {
+    if (ImGui::MenuItem("Plan & track the car", "T")) runCar();
+    if (ImGui::MenuItem("Play the tracked run", "Space", car_play_, bool(engine_.carRun()))) car_play_ = !car_play_;
+    ImGui::EndMenu();
+  }
+  if (!car_mode_ && ImGui::BeginMenu("Run")) {
     if (ImGui::MenuItem("Plan (breadth-first)")) plan(SearchKind::BreadthFirst);
     if (ImGui::MenuItem("Plan (best-first)")) plan(SearchKind::BestFirst);
     ImGui::Separator();
@@ -355,6 +367,11 @@ void Studio::shortcuts() {
   }
   if (pressed(GLFW_KEY_F1)) show_help_ = !show_help_;
   if (ctrl) return;
+  if (car_mode_) {
+    carShortcuts();  // no editor, no pushing run: the car's own keys
+    return;
+  }
+  if (pressed(GLFW_KEY_T)) status_ = "T (plan & track) is for car scenes: open one from File > Open";
   if (tool_ == Tool::Polygon && !polygon_pts_.empty()) {
     if (pressed(GLFW_KEY_ENTER) || pressed(GLFW_KEY_KP_ENTER)) closePolygon();
     if (pressed(GLFW_KEY_ESCAPE)) cancelPolygon();
@@ -412,8 +429,9 @@ void Studio::frame() {
       }
   }
   titleBar();
+  if (car_mode_) carFollowRun();
   // report a finished plan once
-  if (auto p = engine_.path(); p && p != reported_path_) {
+  if (auto p = engine_.path(); !car_mode_ && p && p != reported_path_) {
     reported_path_ = p;
     status_ = p->found ? "path: " + std::to_string(p->cells.size()) + " cells, " + std::to_string(p->segments.size()) +
                              " segments, " + std::to_string(p->expanded) + " expanded in " +
@@ -431,7 +449,11 @@ void Studio::frame() {
   layoutWindow("Scene", {vp->WorkPos.x, top}, {pw, H});
   sidePanel();
   const Layout L = settings_.layout;
-  if (L == Layout::Tiled || L == Layout::Free) {
+  if (car_mode_) {
+    // a car scene has no C-space slices, facets, camera or arm: the car view takes the whole area
+    layoutWindow("Car scene", {x0, top}, {w, H});
+    carView();
+  } else if (L == Layout::Tiled || L == Layout::Free) {
     const float tw = std::floor(w * 0.5f), hh = std::floor(H * 0.5f);
     layoutWindow("Table", {x0, top}, {tw, H});
     tableView();
@@ -472,6 +494,10 @@ void Studio::sidePanel() {
     return;
   }
   if (settings_.layout != Layout::Free) settings_.panel_width = ImGui::GetWindowWidth();
+  if (car_mode_) {
+    carSceneHeader();
+    return;  // carSceneHeader draws the car tabs and ends the window
+  }
   ImGui::Text("%s%s", scene_.name.empty() ? "(unnamed)" : scene_.name.c_str(), dirty_ ? "  *modified*" : "");
   ImGui::TextDisabled("%s", file_.empty() ? "not saved yet" : std::filesystem::path(file_).filename().c_str());
   if (!scene_.tasks.empty()) {
@@ -650,7 +676,7 @@ void Studio::statusBar() {
     ImGui::PopStyleColor();
     ImGui::SameLine();
   }
-  if (!st.error.empty()) ImGui::TextColored({1, 0.45f, 0.35f, 1}, "engine refused the scene (see the Scene panel)");
+  if (!st.error.empty() && !car_mode_) ImGui::TextColored({1, 0.45f, 0.35f, 1}, "engine refused the scene (see the Scene panel)");
   else {
     // cut a long message short of the frame rate (the whole of it in a tooltip)
     const float room = ImGui::GetWindowWidth() - 180 - ImGui::GetCursorPosX();
@@ -681,10 +707,28 @@ void Studio::modals() {
   const ImVec2 centre = ImGui::GetMainViewport()->GetCenter();
   ImGui::SetNextWindowPos(centre, ImGuiCond_Appearing, {0.5f, 0.5f});
   if (ImGui::BeginPopupModal("Open scene", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    open_modal_name_ = "Open scene";
+    open_choices_.clear();
     ImGui::Text("A scene file, or a library environment:");
     try {
-      for (const std::string& e : listEnvironments())
+      for (const std::string& e : listEnvironments()) {
+        open_choices_.push_back(e);
         if (ImGui::Selectable(e.c_str())) std::snprintf(path_buf_, sizeof path_buf_, "%s", e.c_str());
+      }
+    } catch (...) {
+    }
+    // the car-parking scenes of §4.3 (assets/car/) open in the car domain
+    try {
+      std::vector<std::string> cars = listCarScenes();
+      if (!cars.empty()) {
+        ImGui::Separator();
+        ImGui::TextDisabled("Car scenes (§4.3):");
+        for (const std::string& c : cars) {
+          const std::string label = "car: " + c;
+          open_choices_.push_back(label);
+          if (ImGui::Selectable(label.c_str())) std::snprintf(path_buf_, sizeof path_buf_, "%s", c.c_str());
+        }
+      }
     } catch (...) {
     }
     ImGui::SetNextItemWidth(480);
@@ -792,6 +836,7 @@ void Studio::helpOverlay() {
       {"G / B / L", "inch grid / C-obstacle boundary / legends"},
       {"C", "3-D view: cut away the facets above the slice"},
       {"F", "fit the 2-D views"},        {"F1", "this help"},
+      {"T", "car scene: plan & track (Space plays the tracked run, ← / → scrub it)"},
       {"mouse", "left: select, drag, place; wheel: zoom (turn the selection);"},
       {"", "right or middle drag: pan; 3-D view: left drag orbits, wheel zooms"},
       {"files", "drop a scene file on the window to open it, a .jsonl run log to replay it"}};
@@ -840,6 +885,8 @@ nlohmann::json Studio::viewGeometry() const {
     r["neighbours"] = nb;
     j["run"] = r;
   }
+  j["domain"] = car_mode_ ? "car" : "push";
+  j["car"] = carGeometry();
   j["scene"] = {{"file", file_}, {"dirty", dirty_}, {"obstacles", scene_.obstacles.size()}, {"selected", selected_}};
   {
     nlohmann::json ids = nlohmann::json::array();
@@ -847,6 +894,7 @@ nlohmann::json Studio::viewGeometry() const {
     j["scene"]["obstacle_ids"] = ids;
   }
   j["modal"] = open_modal_name_;
+  if (open_modal_name_ == "Open scene") j["open_choices"] = open_choices_;
   j["status_text"] = status_;
   j["tool"] = tool_ == Tool::Polygon ? "polygon" : tool_ == Tool::Place ? "place" : tool_ == Tool::Wall ? "wall" : "select";
   {
@@ -865,7 +913,8 @@ nlohmann::json Studio::viewGeometry() const {
     j["replay"]["shown"] = r;
   }
   if (metrics_frame_ == frame_no_) j["metrics"] = metrics_geom_;
-  j["panel_tab"] = tab_ == PanelTab::Run ? "run" : tab_ == PanelTab::Params ? "params" : tab_ == PanelTab::Backend ? "backend" : "scene";
+  j["panel_tab"] = tab_ == PanelTab::Run ? "run" : tab_ == PanelTab::Params ? "params" : tab_ == PanelTab::Backend ? "backend"
+                  : tab_ == PanelTab::Car ? "car" : "scene";
   j["params"] = snap->params;
   {
     nlohmann::json e = nlohmann::json::object();

@@ -6,6 +6,8 @@
 //   panels.cpp          run log replay and metrics, parameters, backend switch, arm and camera panels
 //   run_frame.cpp       what the run overlay shows, from the live snapshot or a replayed record
 //   camera_feed.cpp     Session::camera() on a background std::async, the last result kept
+//   car_view.cpp        the car domain (§4.3): car scene view, Car panel, its scrubber and run
+//   car_drawing.cpp     what the car view draws, as plain data (scene + last run)
 //   editor.cpp          scene edits and the undo/redo stack (scene snapshots)
 //   facet_renderer.cpp  OpenGL 3.3 core rendering of the 3-D view into a texture
 //   script.cpp          scripted UI actions for tests (--script)
@@ -15,6 +17,7 @@
 #include "core/view/cspace_view.h"
 #include "core/view/scene_view.h"
 #include "ui/camera_feed.h"
+#include "ui/car_drawing.h"
 #include "ui/editor.h"
 #include "ui/engine_adapter.h"
 #include "ui/facet_renderer.h"
@@ -47,7 +50,16 @@ struct View2D {
 enum class Tool { Select, Place, Wall, Polygon };
 
 /// The side panel's tabs.
-enum class PanelTab { Scene, Run, Params, Backend };
+enum class PanelTab { Scene, Run, Params, Backend, Car };
+
+/// Which parts of a car run the car view draws.
+struct CarLayers {
+  bool path = true;        // the backchained path (forward / backward stretches, reversals)
+  bool outlines = true;    // car outlines along it
+  bool track = true;       // the tracked run under noise
+  bool holonomic = false;  // the 2+1D grid path
+  bool plain = false;      // the plain controller's thrashing run (Fig. 4-38)
+};
 
 class Studio {
  public:
@@ -72,6 +84,18 @@ class Studio {
   /// The window's close button / Quit: asks about unsaved changes; true when it may close now.
   bool requestQuit();
   bool quitRequested() const { return quit_now_; }
+
+  // ---- the car domain (§4.3): a car scene replaces the pushing scene; File > Open and the
+  // command line take car scenes too (isCarSceneRef), and the views turn to the car view
+  bool carMode() const { return car_mode_; }
+  /// Posts Plan & track (Session::postRunCar); the status line follows it. False outside a car scene.
+  bool runCar();
+  /// The tracked run's pose shown by the car scrubber (clamped; -1 = its last pose).
+  void carScrubTo(int pose);
+  int carScrub() const;
+  void setCarPlaying(bool on) { car_play_ = on; }
+  /// Turns a car view layer on or off: path, outlines, track, holonomic, plain. False when unknown.
+  bool showCarLayer(const std::string& what, bool on);
 
   // ---- one frame
   void frame();
@@ -172,7 +196,16 @@ class Studio {
   /// The found path to draw, or null.
   std::shared_ptr<const PlannedPath> shownPath() const;
   void runPanel();
+  // car_view.cpp
+  bool openCar(const std::string& path, std::string* error);
+  void carView();
+  void carPanel();
+  void carSceneHeader();
+  void carShortcuts();
+  void carFollowRun();
+  nlohmann::json carGeometry() const;
   // panels.cpp
+  void paramControl(const ParamSpec& p, const nlohmann::json& values);
   void replayPanel();
   void metricsPanel();
   void paramsPanel();
@@ -209,6 +242,7 @@ class Studio {
   bool open_log_modal_ = false, save_log_modal_ = false;
   std::string modal_answer_;  // a scripted button press for the open modal
   std::string open_modal_name_;  // the modal shown in the last frame ("" when none)
+  std::vector<std::string> open_choices_;  // what the Open scene modal listed (scenes, then "car: NAME")
   bool answered(const char* button);
   std::function<void()> after_unsaved_;  // what to do once saved or discarded
   char path_buf_[1024] = {0};
@@ -271,6 +305,21 @@ class Studio {
   char address_buf_[256] = "127.0.0.1:7650";
   std::string backend_error_;
   std::string title_shown_;
+
+  // the car domain
+  bool car_mode_ = false;
+  std::shared_ptr<const CarScene> car_scene_;
+  View2D car_view_;
+  int car_frame_ = -1;
+  int car_scrub_ = -1;  // -1: the tracked run's last pose
+  bool car_play_ = false;
+  double car_play_at_ = 0;
+  CarLayers car_layers_;
+  std::shared_ptr<const CarRunResult> car_reported_;  // the run last reported in the status line
+  bool car_waiting_ = false;                          // Plan & track posted, not reported yet
+  CarDrawing car_drawing_;
+  const void* car_drawing_scene_ = nullptr;
+  const void* car_drawing_run_ = nullptr;
 
   // arm and camera panels
   std::optional<nlohmann::json> arm_override_;

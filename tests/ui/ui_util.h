@@ -40,12 +40,18 @@ struct RunResult {
 inline RunResult run(const std::string& args, bool xvfb = true, const std::string& env = "") {
   std::string cmd = env + (xvfb ? " xvfb-run -a -s \"-screen 0 1280x800x24\" " : " ") + kStudio + " " + args + " 2>&1";
   RunResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) r.out.append(buf, n);
-  int st = pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  // xvfb-run itself sometimes fails to remove its temporary directory (exit 5) after the studio has
+  // finished, which hides the studio's own exit code: that run is made once more
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    r = RunResult{};
+    FILE* p = popen(cmd.c_str(), "r");
+    if (!p) return r;
+    char buf[4096];
+    while (size_t n = fread(buf, 1, sizeof buf, p)) r.out.append(buf, n);
+    int st = pclose(p);
+    r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    if (!(xvfb && r.code == 5 && r.out.find("problem while cleaning up temporary directory") != std::string::npos)) break;
+  }
   return r;
 }
 
