@@ -1,9 +1,12 @@
 #include "web/api.h"
 
+#include "core/car/car_model.h"
+#include "core/car/car_scene.h"
 #include "core/exec/runlog.h"
 #include "core/render/slice_png.h"
 #include "core/scene/scene_io.h"
 #include "core/util/error.h"
+#include "core/util/files.h"
 #include "core/view/view_json.h"
 
 #include <opencv2/imgcodecs.hpp>
@@ -97,11 +100,56 @@ std::string joinNames(const std::vector<std::string>& v) {
   return s;
 }
 
+// The car scenes a remote client may name: assets/car/ less the names a pushing environment also
+// has (those win, as in isCarSceneRef).
+std::vector<std::string> libraryCarScenes() {
+  const auto envs = listEnvironments();
+  std::vector<std::string> out;
+  for (const std::string& n : listCarScenes())
+    if (std::find(envs.begin(), envs.end(), n) == envs.end()) out.push_back(n);
+  return out;
+}
+
+bool isLibraryCarScene(const std::string& name) {
+  auto names = libraryCarScenes();
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+// The library file itself (never a file of that name in the server's working directory).
+std::string libraryCarScenePath(const std::string& name) { return assetDir() + "/car/" + name + ".json"; }
+
+std::string availableScenes() {
+  return "scenes: " + joinNames(listEnvironments()) + "; car scenes: " + joinNames(libraryCarScenes());
+}
+
+bool isCarSceneObject(const json& j) {
+  return j.is_object() && j.contains("format") && j["format"].is_string() && j["format"] == "lcnp-car-scene/1";
+}
+
 json sessionSummary(const SessionEntry& e) {
   auto snap = e.session->snapshot();
   const double idle = std::chrono::duration<double>(std::chrono::steady_clock::now() - e.last_used).count();
-  return {{"id", e.id}, {"scene", snap->scene ? json(snap->scene->name) : json()}, {"task", snap->task_id},
+  json name = snap->scene ? json(snap->scene->name) : snap->car_scene ? json(snap->car_scene->name) : json();
+  return {{"id", e.id}, {"domain", snap->domain}, {"scene", name}, {"task", snap->task_id},
           {"status", snap->status}, {"version", snap->version}, {"idle_s", idle}};
+}
+
+// Routes and commands of one domain only: the other domain's session answers 409 naming the way out.
+void requirePushDomain(const Session& s, const std::string& what) {
+  auto snap = s.snapshot();
+  if (snap->domain != "car") return;
+  fail(409, "the session holds a car scene ('" + (snap->car_scene ? snap->car_scene->name : std::string()) + "'): " +
+                what + " is for pushing scenes; use POST .../car_run, or load a pushing scene");
+}
+
+void requireCarDomain(const Session& s, const std::string& what) {
+  if (s.snapshot()->domain == "car") return;
+  fail(409, what + " is for car scenes (docs/car.md): create the session with a car scene_id, or "
+                   "{\"cmd\": \"load\", \"path\": NAME} one (car scenes: " + joinNames(libraryCarScenes()) + ")");
+}
+
+bool pushOnlyCommand(const std::string& cmd) {
+  return cmd == "build_cspace" || cmd == "plan" || cmd == "step" || cmd == "run" || cmd == "improve" || cmd == "reset";
 }
 
 // Commands that must not queue behind running work (the worker is busy with the run itself).
@@ -142,16 +190,22 @@ bool parseCell(const std::string& v, Cell& c) {
 // remote client must not make the server read arbitrary files), long work is refused while busy.
 bool working(const Session& s);
 
-json executeCommand(Session& s, const json& c) {
-  if (!c.is_object() || !c.contains("cmd") || !c["cmd"].is_string())
+json executeCommand(Session& s, const json& command) {
+  if (!command.is_object() || !command.contains("cmd") || !command["cmd"].is_string())
     fail(400, "a command is an object with a string \"cmd\"");
+  json c = command;
   const std::string cmd = c["cmd"].get<std::string>();
   if (immediateCommand(cmd)) return runImmediate(s, c);
-  if (cmd == "load" && !(c.contains("scene") && c["scene"].is_object())) {
-    if (!c.contains("path") || !c["path"].is_string()) fail(400, "load needs \"scene\" (object) or \"path\" (library name)");
-    if (!isLibraryScene(c["path"].get<std::string>()))
-      fail(404, "unknown library scene '" + c["path"].get<std::string>() + "' (available: " + joinNames(listEnvironments()) + ")");
+  if ((cmd == "load" || cmd == "load_car") && !(c.contains("scene") && c["scene"].is_object())) {
+    if (!c.contains("path") || !c["path"].is_string())
+      fail(400, cmd + " needs \"scene\" (object) or \"path\" (library name)");
+    const std::string name = c["path"].get<std::string>();
+    const bool push = cmd == "load" && isLibraryScene(name);
+    if (!push && !isLibraryCarScene(name)) fail(404, "unknown library scene '" + name + "' (" + availableScenes() + ")");
+    if (!push) c = {{"cmd", "load_car"}, {"path", libraryCarScenePath(name)}, {"async", c.value("async", false)}};
   }
+  if (pushOnlyCommand(cmd)) requirePushDomain(s, cmd);
+  if (cmd == "car_run") requireCarDomain(s, cmd);
   if (c.value("async", false)) {
     if (cmd == "run") s.postRun();
     else s.post(c);
@@ -169,6 +223,25 @@ bool working(const Session& s) {
 }
 
 bool finished(const std::string& status) { return status == "succeeded" || status == "failed"; }
+
+// GET /scene in the car domain: the scene file and what the client draws, in metres: the workspace
+// rectangle, every obstacle as a polygon (walls as their rectangles), the car body in the car frame.
+json carSceneDrawing(const CarScene& sc) {
+  json obstacles = json::array();
+  for (const Obstacle& o : sc.obstacles) {
+    json p = polygonToJson(o.polygon);
+    p["id"] = o.id;
+    obstacles.push_back(p);
+  }
+  const Box2& w = sc.workspace;
+  return {{"domain", "car"},
+          {"car_scene", carSceneToJson(sc)},
+          {"drawing",
+           {{"workspace", {w.xmin, w.ymin, w.xmax, w.ymax}},
+            {"obstacles", obstacles},
+            {"car", polygonToJson(carPolygon(sc.car))},
+            {"min_turn_radius", sc.car.minTurnRadius()}}}};
+}
 
 Response pngResponse(const std::vector<uchar>& buf) {
   Response r;
@@ -232,7 +305,8 @@ Response Api::handle(const Request& r) {
     if (e.status == 405) resp.headers["Allow"] = allowedFor(e.why);
     return resp;
   } catch (const InputError& e) {
-    return errorResponse(400, e.what());
+    // bad input names where: the file (a posted scene is "<posted scene>"), the JSON pointer, the reason
+    return jsonResponse(400, {{"error", e.what()}, {"file", e.file}, {"json_path", e.json_path}, {"reason", e.reason}});
   } catch (const json::exception& e) {
     return errorResponse(400, std::string("bad JSON value: ") + e.what());
   } catch (const std::exception& e) {
@@ -267,7 +341,8 @@ Response Api::api(const Request& r, const std::string& rest) {
   }
   if (parts[0] == "scenes" && parts.size() == 1) {
     requireMethod(r, {"GET"});
-    return jsonResponse(200, {{"scenes", listEnvironments()}});
+    // "scenes": the pushing environments (as always); "car_scenes": the car-parking scenes (docs/car.md)
+    return jsonResponse(200, {{"scenes", listEnvironments()}, {"car_scenes", libraryCarScenes()}});
   }
   if (parts[0] == "sessions") {
     if (parts.size() == 1) {
@@ -294,23 +369,29 @@ Response Api::createSession(const Request& r) {
     if (!body["params"].is_object()) fail(400, "\"params\" must be an object {name: value}");
   }
   if (inline_scene) {
-    if (!body["scene"].is_object()) fail(400, "\"scene\" must be a scene object (docs/scene-format.md)");
-    s->setScene(parseScene(body["scene"], "<posted scene>"));
+    if (!body["scene"].is_object())
+      fail(400, "\"scene\" must be a scene object (docs/scene-format.md, or a car scene: docs/car.md)");
+    // a car scene says so by its format; anything else is read as a pushing scene
+    if (isCarSceneObject(body["scene"])) s->setCarScene(parseCarScene(body["scene"], "<posted car scene>"));
+    else s->setScene(parseScene(body["scene"], "<posted scene>"));
   } else {
     if (!body["scene_id"].is_string()) fail(400, "\"scene_id\" must be a string");
     const std::string name = body["scene_id"].get<std::string>();
-    if (!isLibraryScene(name)) fail(404, "unknown scene_id '" + name + "' (available: " + joinNames(listEnvironments()) + ")");
-    s->loadScene(name);
+    if (isLibraryScene(name)) s->loadScene(name);
+    else if (isLibraryCarScene(name)) s->loadCarScene(libraryCarScenePath(name));
+    else fail(404, "unknown scene_id '" + name + "' (" + availableScenes() + ")");
   }
   if (body.contains("params")) s->setParams(body["params"]);
   if (body.contains("task")) {
     if (!body["task"].is_string()) fail(400, "\"task\" must be a string");
+    if (s->snapshot()->domain == "car") fail(400, "\"task\": a car scene has no tasks (its start and goal are the scene's)");
     s->selectTask(body["task"].get<std::string>());
   }
   auto snap = s->snapshot();
   const std::string id = reg_.add(std::move(s));
   if (id.empty()) fail(429, "too many live sessions (" + std::to_string(reg_.capacity()) + "); delete one first");
-  return jsonResponse(201, {{"id", id}, {"scene", snap->scene ? snap->scene->name : ""}, {"task", snap->task_id}});
+  const std::string name = snap->scene ? snap->scene->name : snap->car_scene ? snap->car_scene->name : "";
+  return jsonResponse(201, {{"id", id}, {"domain", snap->domain}, {"scene", name}, {"task", snap->task_id}});
 }
 
 Response Api::sessionRoute(const Request& r, const std::string& id, const std::string& sub) {
@@ -358,8 +439,23 @@ Response Api::sessionRoute(const Request& r, const std::string& id, const std::s
     // Asynchronous: the run goes on the session's worker; follow it in /state or the WebSocket.
     requireMethod(r, {"POST"});
     parseBody(r);
+    requirePushDomain(s, "run");
     if (working(s)) fail(409, "the session is busy (" + s.snapshot()->status + ")");
     s.postRun();
+    return jsonResponse(202, {{"ok", true}, {"queued", true}});
+  }
+  if (sub == "car_run") {
+    // Asynchronous like /run: the car scene is planned and tracked on the session's worker (§4.3);
+    // the figures and the poses arrive in /state's "car_run" (and on the WebSocket).
+    requireMethod(r, {"POST"});
+    const json body = parseBody(r);
+    for (auto it = body.begin(); it != body.end(); ++it)
+      if (it.key() != "params") fail(400, "unknown key \"" + it.key() + "\" (car_run takes an optional \"params\")");
+    if (body.contains("params") && !body["params"].is_object()) fail(400, "\"params\" must be an object {name: value}");
+    requireCarDomain(s, "car_run");
+    if (working(s)) fail(409, "the session is busy (" + s.snapshot()->status + ")");
+    if (body.contains("params")) s.setParams(body["params"]);  // all or none; bad ones are a 400
+    s.postRunCar();
     return jsonResponse(202, {{"ok", true}, {"queued", true}});
   }
   if (sub == "state") {
@@ -371,6 +467,7 @@ Response Api::sessionRoute(const Request& r, const std::string& id, const std::s
   if (sub == "scene") {
     requireMethod(r, {"GET"});
     auto snap = s.snapshot();
+    if (snap->domain == "car" && snap->car_scene) return jsonResponse(200, carSceneDrawing(*snap->car_scene));
     if (!snap->scene) fail(409, "the session has no scene");
     SceneViewOptions vo;
     for (size_t t = 0; t < snap->scene->tasks.size(); ++t)
@@ -388,6 +485,7 @@ Response Api::sessionRoute(const Request& r, const std::string& id, const std::s
     std::string format = queryParam(r.query, "format", &has_format);
     if (!has_format) format = "png";
     if (format != "png" && format != "json") fail(400, "format must be png or json");
+    requirePushDomain(s, "the C-space slice");
     double theta_deg = 0;
     if (has_theta) {
       char* end = nullptr;
@@ -432,6 +530,7 @@ Response Api::sessionRoute(const Request& r, const std::string& id, const std::s
       return d;
     };
     const Pose2 pose{number("x", true), number("y", true), degToRad(number("theta_deg", false))};
+    requirePushDomain(s, "next_segment");
     auto snap = s.snapshot();
     if (!snap->path || !snap->path->found || !snap->occupancy) fail(409, "no nominal path yet: POST /plan first");
     const PlannedPath& path = *snap->path;
@@ -473,6 +572,7 @@ Response Api::sessionRoute(const Request& r, const std::string& id, const std::s
     requireMethod(r, {"GET"});
     bool has_cell = false;
     const std::string cs = queryParam(r.query, "cell", &has_cell);
+    requirePushDomain(s, "the context");
     auto snap = s.snapshot();
     if (has_cell) {
       Cell c;
@@ -489,6 +589,7 @@ Response Api::sessionRoute(const Request& r, const std::string& id, const std::s
   if (sub == "log") {
     // The records published so far: never waits, so it works while a run goes (complete once idle).
     requireMethod(r, {"GET"});
+    requirePushDomain(s, "the run log");
     Response resp;
     resp.content_type = "application/x-ndjson";
     resp.body = toJsonLines(s.runLogSoFar());
@@ -499,6 +600,7 @@ Response Api::sessionRoute(const Request& r, const std::string& id, const std::s
   if (sub == "facets") {
     // The facet mesh of the C-space (cspace.h FacetMesh), θ in degrees as everywhere in the API.
     requireMethod(r, {"GET"});
+    requirePushDomain(s, "the facet mesh");
     if (working(s)) fail(409, "the session is busy (" + s.snapshot()->status + "); pause or cancel it first");
     if (!s.snapshot()->scene) fail(409, "the session has no scene");
     std::shared_ptr<const FacetMesh> m = s.facets();
@@ -550,6 +652,7 @@ Response Api::sessionRoute(const Request& r, const std::string& id, const std::s
     const std::string d = queryParam(r.query, "detect", &has_detect);
     if (has_detect && d != "0" && d != "1" && d != "true" && d != "false") fail(400, "detect must be 0 or 1");
     const bool detect = sub == "camera" && !(has_detect && (d == "0" || d == "false"));
+    requirePushDomain(s, "the camera");
     const CameraView v = s.camera(detect);
     if (sub == "camera") return jsonResponse(200, toJson(v));
     if (!v.frame) fail(409, v.message.empty() ? std::string("no camera frame yet") : v.message);

@@ -292,12 +292,12 @@ CarPlan backchainPlan(const CarCollider& col, const SequenceTable& table, const 
   };
 
   std::vector<Node> nodes;
-  nodes.reserve(4096);
+  nodes.reserve(1 << 16);  // 4 MB of address space, touched only as used: no copies as the search grows
   // one slot per search state (cell × first direction × reversals): -1 = not reached
   StateIndex index(size_t(grid.nx * grid.ny * grid.nt), 3 * rev_slots);
   using Item = std::pair<double, int>;
   std::vector<Item> heap_store;
-  heap_store.reserve(8192);
+  heap_store.reserve(1 << 16);
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open(std::greater<Item>(), std::move(heap_store));
   {
     long i = 0, j = 0, k = 0;
@@ -339,7 +339,18 @@ CarPlan backchainPlan(const CarCollider& col, const SequenceTable& table, const 
       const double cost = length + (opt.backward_factor - 1) * backward + rev_cost * revs;
       if (cost >= best_cost) return;
       ++plan.shots;
+      // most shots hit something: a coarse pass (poses about a car width apart) rejects them
+      // cheaply before the full check at the collider's spacing
+      const double coarse = 0.5 * col.car().width;
       Pose2 q = start;
+      for (const CarPiece& c : pieces) {
+        const double dist = std::abs(c.action.v) * c.time;
+        const int n = std::max(1, int(dist / coarse));
+        for (int i = 1; i <= n; ++i)
+          if (shot_col.collides(integrateArc(q, c.action, col.car().wheelbase, c.time * i / n))) return;
+        q = integrateArc(q, c.action, col.car().wheelbase, c.time);
+      }
+      q = start;
       for (const CarPiece& c : pieces) {
         if (!shot_col.motionFree(q, c.action, c.time)) return;
         q = integrateArc(q, c.action, col.car().wheelbase, c.time);

@@ -3,7 +3,9 @@
 // from the pixels that the path, the pose and the context highlight are drawn and change; drags an
 // obstacle and the goal and checks the server's scene; replays the server's log and a dropped .jsonl
 // with the scrubber; opens the camera panel; draws the arm from a rig-style status; chooses the
-// backend; presses E-STOP during a run. Screenshots go to OUT_DIR.
+// backend; presses E-STOP during a run. The car domain: picks a car scene, presses Plan & track,
+// checks the figures and the drawn path, the holonomic toggle, the scrubber and the way back to a
+// pushing scene. Screenshots go to OUT_DIR. LCNP_BROWSER_ONLY=car runs only the car part.
 //
 // With LCNP_RIG_EXECUTABLE (lcnp-rig, the virtual rig) the arm panel and the E-STOP are also checked
 // against a real rig session: the backend chosen in the page, a run, the arm drawn from its status.
@@ -156,330 +158,441 @@ function fakeRigStatus() {
   };
 }
 
+// ---- the car domain (docs/car.md): the same page drives a car scene through the Session -----------
+async function carSection(browser, url) {
+  console.log('car domain');
+  const lists = await api('GET', '/api/scenes');
+  check(Array.isArray(lists.car_scenes) && lists.car_scenes.includes('parallel-park'), 'GET /api/scenes lists the car scenes', JSON.stringify(lists.car_scenes));
+  const { id } = await api('POST', '/api/sessions', { scene_id: 'peg-in-hole', params: QUICK });
+  const page = await browser.newPage({ viewport: { width: 1300, height: 1100 } });
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(e.message));
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  await page.goto(`${url}/?session=${id}`);
+  await until(() => page.evaluate(() => window.lcnp && window.lcnp.scene && window.lcnp.state), 'the pushing scene');
+  const groups = await page.evaluate(() => [...document.querySelectorAll('#scene optgroup')].map((g) => ({ label: g.label, names: [...g.children].map((o) => o.value) })));
+  const carGroup = groups.find((g) => g.label === 'Car scenes');
+  check(!!carGroup && carGroup.names.includes('parallel-park'), 'the scene picker has a "Car scenes" group', JSON.stringify(groups));
+  check(groups.some((g) => g.label === 'Pushing scenes' && g.names.includes('peg-in-hole')), 'and the pushing scenes beside it');
+
+  await page.selectOption('#scene', 'parallel-park');
+  await page.click('#new');
+  await until(() => page.evaluate(() => window.lcnp.domain === 'car' && window.lcnp.scene && window.lcnp.scene.domain === 'car'), 'the car session', 10000);
+  await sleep(150);
+  check(await page.isVisible('#car-run'), 'the Plan & track button shows in the car domain');
+  check(!(await page.isVisible('#plan')) && !(await page.isVisible('#slice')) && !(await page.isVisible('#arm-panel')) &&
+        !(await page.isVisible('#camera-panel')) && !(await page.isVisible('#replay-server')), 'the pushing-only panels hide');
+  check((await page.textContent('#domain')) === 'car', 'the domain badge says car');
+  const C = await page.evaluate(async () => (await import('/car.js')).CAR_COLOURS);
+  const colours = { obstacle: hexRgb(C.obstacle), start: hexRgb(C.start), goal: hexRgb(C.goal), forward: hexRgb(C.forward),
+                    backward: hexRgb(C.backward), reversal: hexRgb(C.reversal), tracked: hexRgb(C.tracked), plain: hexRgb(C.plain) };
+  const table = page.locator('#table');
+  const c0 = await analyse(page, await shot(table, '10-car-loaded'), colours, 20);
+  check(c0.colours.obstacle.n > 2000, 'car scene: the obstacles are drawn', JSON.stringify(c0.colours.obstacle));
+  check(c0.colours.start.n > 60 && c0.colours.goal.n > 60, 'car scene: the car at the start and at the goal', JSON.stringify([c0.colours.start, c0.colours.goal]));
+  check(c0.colours.forward.n + c0.colours.backward.n < 20, 'no path before Plan & track');
+  const aspect = await page.evaluate(() => { const c = document.getElementById('table'); return c.width / c.height; });
+  check(aspect > 1.5, 'the canvas fits the wide car workspace', String(aspect));
+  check(await page.locator('#car-params input').count() >= 4, 'the car parameters form (car group + seed)');
+
+  await page.click('#car-run');
+  await until(() => page.evaluate(() => document.querySelector('#car-figures tr[data-key="path_length"]')), 'the car figures', 30000);
+  const fig = await page.evaluate(() => Object.fromEntries([...document.querySelectorAll('#car-figures tr')].map((r) => [r.dataset.key, r.cells[1].textContent])));
+  const run = await page.evaluate(() => window.lcnp.carRun);
+  const rmax = await page.evaluate(() => window.lcnp.state.params.car_rmax);
+  check(run && run.found, 'Plan & track found a path', run && run.reason);
+  check(parseFloat(fig.path_length) > 0 && Math.abs(parseFloat(fig.path_length) - run.path_length) < 0.01, 'the figures show the path length', fig.path_length);
+  check(run.reversals <= rmax && fig.reversals.startsWith(String(run.reversals)), 'the figures show the reversals (≤ R_max)', fig.reversals);
+  for (const k of ['success', 'plan_ms', 'track_error', 'k', 'delta_t', 'table_size', 'expanded', 'plain'])
+    check(typeof fig[k] === 'string' && fig[k].length > 0, `figure "${k}" shown`, fig[k]);
+  const cusps = await page.evaluate(async () => (await import('/car.js')).reversalPoints(window.lcnp.carRun.path).length);
+  check(cusps === run.reversals, 'the reversal marks drawn are the path\'s reversals', `${cusps} vs ${run.reversals}`);
+  await sleep(150);
+  const s1 = await shot(table, '11-car-planned');
+  const c1 = await analyse(page, s1, colours, 20);
+  check(c1.colours.forward.n + c1.colours.backward.n > 150, 'the backchained path and car outlines are drawn', JSON.stringify([c1.colours.forward, c1.colours.backward]));
+  // each direction driven for more than a metre shows in its colour
+  const driven = await page.evaluate(async () => (await import('/car.js')).directionLengths(window.lcnp.carRun.path));
+  for (const dir of ['forward', 'backward'])
+    if (driven[dir] > 1) check(c1.colours[dir].n > 40, `the ${dir} parts in their colour (${driven[dir].toFixed(1)} m)`, JSON.stringify(c1.colours[dir]));
+  if (run.reversals > 0) check(c1.colours.reversal.n > 20, 'the reversal points are marked', JSON.stringify(c1.colours.reversal));
+  check(c1.colours.tracked.n > 40, 'the tracked run is drawn', JSON.stringify(c1.colours.tracked));
+  check(c1.colours.plain.n < 10, 'the plain controller is hidden until asked for');
+  await shot(page.locator('main'), '11-car-page');
+
+  await page.check('#car-holonomic');
+  await sleep(100);
+  const c2 = await analyse(page, await shot(table, '12-car-holonomic'), colours, 20);
+  check(!run.holonomic.found || c2.colours.plain.n > 30, 'the toggle shows the plain controller\'s run on the holonomic path', JSON.stringify(c2.colours.plain));
+  await page.uncheck('#car-holonomic');
+
+  // the scrubber along the tracked run
+  await page.focus('#car-scrub');
+  await page.keyboard.press('Home');
+  await until(() => page.evaluate(() => window.lcnp.carAt === 0), 'the scrubber at the first pose');
+  await sleep(100);
+  check((await page.textContent('#car-step')).startsWith(`pose 1/${run.tracked.length}`), 'the scrubbed pose is named', await page.textContent('#car-step'));
+  const s3 = await shot(table, '13-car-scrubbed');
+  check(await differing(page, s1, s3) > 50, 'scrubbing moves the car along the tracked run');
+  await page.keyboard.press('End');
+
+  // a parameter from the form reaches the run
+  await page.fill('#param-car_rmax', '1');
+  await page.click('#car-run');
+  await until(() => page.evaluate(() => window.lcnp.state.params.car_rmax === 1 && window.lcnp.carRun &&
+                                        ['succeeded', 'failed'].includes(window.lcnp.state.status)), 'the run with R_max 1', 30000);
+  const run1 = await page.evaluate(() => window.lcnp.carRun);
+  check(!run1.found || run1.reversals <= 1, 'the run with R_max = 1 keeps to it', `${run1.found} ${run1.reversals}`);
+
+  // a pushing scene loaded into the same session (the page follows its state): the pushing panels return
+  const carId = await page.evaluate(() => window.lcnp.sessionId);
+  await api('POST', `/api/sessions/${carId}/command`, { cmd: 'load', path: 'peg-in-hole' });
+  await until(() => page.evaluate(() => window.lcnp.domain === 'push' && window.lcnp.scene && window.lcnp.scene.drawing.shapes), 'the pushing scene in the same session', 10000);
+  await sleep(100);
+  check(await page.isVisible('#plan') && await page.isVisible('#slice') && !(await page.isVisible('#car-run')), 'a pushing scene brings the pushing panels back');
+  const h = await page.evaluate(() => document.getElementById('table').height);
+  check(h === 640, 'the canvas is square again', String(h));
+  const p0 = await analyse(page, await shot(table, '14-car-then-push'), colours, 20);
+  check(p0.colours.backward.n + p0.colours.tracked.n + p0.colours.reversal.n < 20, 'no car drawing left on the pushing scene', JSON.stringify(p0.colours));
+  // and a car scene back into it
+  await api('POST', `/api/sessions/${carId}/command`, { cmd: 'load', path: 'corner' });
+  await until(() => page.evaluate(() => window.lcnp.domain === 'car' && window.lcnp.scene && window.lcnp.scene.car_scene &&
+                                        window.lcnp.scene.car_scene.name === 'corner'), 'a car scene in the same session', 10000);
+  check(await page.isVisible('#car-run') && !(await page.isVisible('#plan')), 'loading a car scene turns the page to the car panels');
+  check(errors.length === 0, 'no errors in the page console (car)', errors.join(' | '));
+  await page.close();
+}
+
+// ---- the pushing domain --------------------------------------------------------------------------
+async function pushSection(browser, url) {
+  const { id } = await api('POST', '/api/sessions', { scene_id: 'peg-in-hole', params: QUICK });
+  const page = await browser.newPage({ viewport: { width: 1300, height: 1100 } });
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(e.message));
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  await page.goto(`${url}/?session=${id}`);
+  await until(() => page.evaluate(() => window.lcnp && window.lcnp.scene && window.lcnp.state), 'the scene and state');
+  const pal = await page.evaluate(() => window.lcnp.scene.palette);
+  const colours = {
+    path: hexRgb(pal.path), current: hexRgb(pal['current-cell']), pose: hexRgb(pal['true-pose']),
+    replay: hexRgb('#ff5500'), obstacle: hexRgb(pal.obstacle),
+  };
+  const table = page.locator('#table');
+  const s0 = await shot(table, '0-loaded');
+  const a0 = await analyse(page, s0, colours);
+  check(a0.colours.path.n < 5, 'no path drawn before planning', JSON.stringify(a0.colours.path));
+  check(a0.colours.obstacle.n > 200, 'obstacles drawn', JSON.stringify(a0.colours.obstacle));
+  check((await page.textContent('#backend-active')).includes('backend: sim'), 'the active backend is shown (sim)');
+
+  // ---- plan -----------------------------------------------------------------------------------
+  await page.click('#plan');
+  await until(() => page.evaluate(() => window.lcnp.state.path && window.lcnp.state.path.found && window.lcnp.scene.path.length > 0), 'a path');
+  await sleep(150);
+  const s1 = await shot(table, '1-planned');
+  const a1 = await analyse(page, s1, colours);
+  check(a1.colours.path.n > 30, 'the nominal path appears in the canvas pixels', JSON.stringify(a1.colours.path));
+
+  // ---- step -----------------------------------------------------------------------------------
+  const poses = [], cells = [], shots = [], highlights = [];
+  for (let k = 1; k <= 4; ++k) {
+    await page.click('#step');
+    await until(() => page.evaluate((k) => {
+      const s = window.lcnp.state, c = window.lcnp.context;
+      return s.run && s.run.trail.length === k + 1 && c && c.current.cell.join() === s.run.cell.join();
+    }, k), 'step ' + k);
+    await sleep(120);
+    const st = await page.evaluate(() => ({ run: window.lcnp.state.run, status: document.getElementById('status').textContent }));
+    poses.push(st.run.true || st.run.sensed);
+    cells.push(st.run.cell.join(','));
+    check(st.status.includes(`cell [${st.run.cell.join(', ')}]`), `step ${k}: the status text shows the cell`);
+    const s = await shot(table, `2-step${k}`);
+    shots.push(s);
+    const a = await analyse(page, s, colours);
+    highlights.push(a.colours.current);
+    check(a.colours.current.n > 20, `step ${k}: the context highlight colour appears`, JSON.stringify(a.colours.current));
+    check(a.colours.pose.n > 20, `step ${k}: the live pose is drawn`, JSON.stringify(a.colours.pose));
+  }
+  const moved = Math.hypot(poses[3].x - poses[0].x, poses[3].y - poses[0].y) + Math.abs(poses[3].theta_deg - poses[0].theta_deg) * 1e-3;
+  check(moved > 1e-4, 'the pose changed over the steps', JSON.stringify([poses[0], poses[3]]));
+  for (let k = 1; k < shots.length; ++k) {
+    const n = await differing(page, shots[k - 1], shots[k]);
+    check(n > 20, `pixels differ between step ${k} and step ${k + 1}`, String(n));
+  }
+  const cellChanged = new Set(cells).size > 1;
+  check(cellChanged, 'the cell (context) changed over the steps', cells.join(' | '));
+  const h0 = highlights[0], h3 = highlights[3];
+  check(Math.hypot(h0.cx - h3.cx, h0.cy - h3.cy) > 1 || !cellChanged, 'the highlight moved in the pixels', JSON.stringify([h0, h3]));
+
+  // ---- replay from the server's log -----------------------------------------------------------
+  const log = await (await fetch(`${url}/api/sessions/${id}/log`)).text();
+  const records = log.trim().split('\n').map((l) => JSON.parse(l));
+  check(records.length === 4, 'the server log has the four steps', String(records.length));
+  await page.click('#replay-server');
+  await until(() => page.evaluate(() => window.lcnp.replay && window.lcnp.replay.count === 4), 'the replay');
+  check(await page.isVisible('#replay-mark'), 'the REPLAY mark is shown');
+  await page.focus('#scrub');
+  await page.keyboard.press('End');
+  await until(() => page.evaluate(() => window.lcnp.replay.index === 3), 'scrub to the last record');
+  await sleep(150);
+  const r3 = await shot(table, '3-replay-last');
+  await page.keyboard.press('Home');
+  await page.keyboard.press('ArrowRight');
+  await until(() => page.evaluate(() => window.lcnp.replay.index === 1), 'scrub to record 2');
+  await sleep(150);
+  const info = await page.textContent('#replay-info');
+  const rec = records[1], rp = rec.true || rec.sensed;
+  check(info.includes(`x=${rp.x.toFixed(4)}`) && info.includes(`cell [${rec.cell.join(', ')}]`),
+        'the scrubbed record\'s pose and cell are shown', info);
+  const r1 = await shot(table, '3-replay-record2');
+  const ar = await analyse(page, r1, colours);
+  check(ar.colours.replay.n > 500, 'the REPLAY mark is drawn on the canvas', JSON.stringify(ar.colours.replay));
+  check(ar.colours.current.n > 20, 'the recorded context highlight is drawn', JSON.stringify(ar.colours.current));
+  check(await differing(page, r1, r3) > 20, 'scrubbing changes the picture');
+  await page.click('#live');
+  await until(async () => !(await page.isVisible('#replay-mark')), 'back to live');
+  await sleep(100);
+  const al = await analyse(page, await shot(table, '3-back-to-live'), colours);
+  check(al.colours.replay.n < 20, 'back to live: no REPLAY mark', JSON.stringify(al.colours.replay));
+
+  // ---- replay from a dropped / chosen .jsonl file ---------------------------------------------
+  const file = path.join(outDir, 'web-browser-run.jsonl');
+  writeFileSync(file, records.slice(0, 3).map((r) => JSON.stringify(r)).join('\n') + '\n');
+  await page.evaluate((text) => {
+    const dt = new DataTransfer();
+    dt.items.add(new File([text], 'dropped-run.jsonl', { type: 'application/x-ndjson' }));
+    document.getElementById('table').dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+  }, records.slice(0, 3).map((r) => JSON.stringify(r)).join('\n'));
+  await until(() => page.evaluate(() => window.lcnp.replay && window.lcnp.replay.source === 'dropped-run.jsonl'), 'the dropped file replay');
+  check(await page.evaluate(() => window.lcnp.replay.count) === 3, 'a dropped .jsonl replays (3 records)');
+  await page.setInputFiles('#replay-file', file);
+  await until(() => page.evaluate(() => window.lcnp.replay && window.lcnp.replay.source === 'web-browser-run.jsonl'), 'the chosen file replay');
+  await page.focus('#scrub');
+  await page.keyboard.press('End');
+  await until(() => page.evaluate(() => window.lcnp.replay.index === 2), 'scrub the file replay');
+  await sleep(100);
+  await shot(page.locator('main'), '4-file-replay');
+  await page.evaluate(() => {
+    const dt = new DataTransfer();
+    dt.items.add(new File(['{"not": "a record"}\n'], 'bad.jsonl'));
+    document.getElementById('table').dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+  });
+  await until(async () => (await page.textContent('#status')).includes('bad.jsonl: line 1'), 'the bad file error');
+  check(true, 'a malformed .jsonl is reported with its line');
+  await page.click('#live');
+
+  // ---- scene editing by dragging -------------------------------------------------------------
+  await api('POST', `/api/sessions/${id}/reset`);
+  await until(() => page.evaluate(() => !window.lcnp.state.run), 'the reset').catch(async (e) => {
+    const server = await api('GET', `/api/sessions/${id}/state`);
+    const pageState = await page.evaluate(() => ({ v: window.lcnp.state.version, status: window.lcnp.state.status, run: !!window.lcnp.state.run }));
+    throw new Error(e.message + ` (server: v${server.version} ${server.status} run=${!!server.run}; page: ${JSON.stringify(pageState)})`);
+  });
+  const before = (await api('GET', `/api/sessions/${id}/scene`)).scene;
+  const target = await page.evaluate(() => {
+    // a point of an obstacle that a click there picks (nothing editable drawn above it)
+    const sc = window.lcnp.scene;
+    for (const sh of sc.drawing.shapes.filter((s) => s.role === 'obstacle')) {
+      for (const t of sh.triangles || []) {
+        const p = [(t[0][0] + t[1][0] + t[2][0]) / 3, (t[0][1] + t[1][1] + t[2][1]) / 3];
+        const hit = window.lcnp.pick(p[0], p[1]);
+        if (hit && hit.kind === 'obstacle' && hit.id === sh.id) return { id: sh.id, p, px: window.lcnp.toCanvas(p[0], p[1]) };
+      }
+    }
+    return null;
+  });
+  check(!!target, 'an obstacle to drag');
+  const box = await table.boundingBox();
+  const scale = await page.evaluate(() => window.lcnp.toCanvas(1, 0)[0] - window.lcnp.toCanvas(0, 0)[0]);
+  await page.mouse.move(box.x + target.px[0], box.y + target.px[1]);
+  await page.mouse.down();
+  for (let i = 1; i <= 6; ++i) await page.mouse.move(box.x + target.px[0] + 5 * i, box.y + target.px[1] - 2 * i);
+  await shot(table, '5-dragging');
+  await page.mouse.up();
+  const expectDx = 30 / scale, expectDy = 12 / scale;
+  const after = await until(async () => {
+    const sc = (await api('GET', `/api/sessions/${id}/scene`)).scene;
+    return JSON.stringify(sc.obstacles) !== JSON.stringify(before.obstacles) ? sc : null;
+  }, 'the moved obstacle on the server');
+  const firstPoint = (sc) => {
+    const o = sc.obstacles.find((q) => q.id === target.id);
+    const poly = o.polygon || o.wall || o;
+    const flat = JSON.stringify(poly).match(/-?\d+(\.\d+)?(e-?\d+)?/g).map(Number);
+    return [flat[0], flat[1]];
+  };
+  const [bx, by] = firstPoint(before), [ax, ay] = firstPoint(after);
+  check(Math.abs(ax - bx - expectDx) < 0.004 && Math.abs(ay - by - expectDy) < 0.004,
+        `dragging obstacle '${target.id}' moved it on the server by the drag`, `${(ax - bx).toFixed(4)},${(ay - by).toFixed(4)} vs ${expectDx.toFixed(4)},${expectDy.toFixed(4)}`);
+  // the goal ghost: set_goal with the dragged position
+  await until(() => page.evaluate(() => window.lcnp.scene.drawing.shapes.some((s) => s.role === 'goal-ghost')), 'the goal ghost');
+  const goal0 = (await api('GET', `/api/sessions/${id}/state`)).task.goal;
+  const gp = await page.evaluate(() => {
+    const sh = window.lcnp.scene.drawing.shapes.find((s) => s.role === 'goal-ghost');
+    const t = sh.triangles[0];
+    const p = [(t[0][0] + t[1][0] + t[2][0]) / 3, (t[0][1] + t[1][1] + t[2][1]) / 3];
+    return window.lcnp.toCanvas(p[0], p[1]);
+  });
+  await page.mouse.move(box.x + gp[0], box.y + gp[1]);
+  await page.mouse.down();
+  for (let i = 1; i <= 4; ++i) await page.mouse.move(box.x + gp[0] - 4 * i, box.y + gp[1]);
+  await page.mouse.up();
+  const goal1 = await until(async () => {
+    const g = (await api('GET', `/api/sessions/${id}/state`)).task.goal;
+    return g.x !== goal0.x ? g : null;
+  }, 'the moved goal');
+  check(Math.abs(goal1.x - goal0.x + 16 / scale) < 0.003 && Math.abs(goal1.y - goal0.y) < 0.003 && goal1.theta_deg === goal0.theta_deg,
+        'dragging the goal ghost sets the goal', JSON.stringify([goal0, goal1]));
+  await sleep(150);
+  await shot(table, '5-edited');
+
+  // ---- the camera panel -----------------------------------------------------------------------
+  await page.click('#camera-panel summary');
+  await until(() => page.evaluate(() => Number(document.getElementById('camera-panel').dataset.frames || 0) >= 1), 'a camera frame');
+  await sleep(100);
+  const cam = await page.evaluate(() => window.lcnp.camera);
+  const camShot = await shot(page.locator('#camera'), '6-camera');
+  const ac = await analyse(page, camShot, { outline: hexRgb('#00c853'), ambiguous: hexRgb('#ffab00'), calib: hexRgb('#2962ff') }, 40);
+  check(ac.median > 150, 'the camera frame is bright (the table from below)', String(ac.median));
+  check(ac.dark > ac.total * 0.002 && ac.dark < ac.total * 0.4, 'with dark objects on it', `${ac.dark}/${ac.total}`);
+  check(cam.detections.length >= 1, 'the recognizer found the object', JSON.stringify(cam.detections.map((d) => d.model)));
+  check(ac.colours.outline.n + ac.colours.ambiguous.n > 30, 'the detection outlines are drawn', JSON.stringify(ac.colours));
+  check(ac.colours.calib.n > 4, 'the calibration points are drawn', JSON.stringify(ac.colours.calib));
+  const d0 = cam.detections[0];
+  const cbox = await page.locator('#camera').boundingBox();
+  const [cw, ch] = await page.evaluate(() => [document.getElementById('camera').width, document.getElementById('camera').height]);
+  await page.mouse.click(cbox.x + (d0.x_px + 0.5) * cbox.width / cw, cbox.y + (d0.y_px + 0.5) * cbox.height / ch);
+  const clickText = await page.textContent('.camera-click');
+  const m = clickText.match(/x=(-?[\d.]+) m, y=(-?[\d.]+) m/);
+  check(m && Math.abs(Number(m[1]) - d0.x_m) < 0.01 && Math.abs(Number(m[2]) - d0.y_m) < 0.01,
+        'a click on the detection shows its table coordinates', clickText + ` vs (${d0.x_m}, ${d0.y_m})`);
+
+  // ---- the backend selector ---------------------------------------------------------------------
+  const backends = await page.evaluate(() => [...document.getElementById('backend-name').options].map((o) => o.value));
+  check(backends.includes('sim'), 'the backend selector lists the server\'s backends', backends.join(','));
+  if (backends.includes('rig')) {
+    await page.selectOption('#backend-name', 'rig');
+    await page.fill('#backend-address', '127.0.0.1:9');
+    await page.click('#backend-apply');
+    await until(async () => (await page.textContent('#backend-active')).includes('backend: rig'), 'the rig backend shown');
+    check((await api('GET', `/api/sessions/${id}/state`)).backend === 'rig', 'choosing rig reaches the server');
+  }
+  await page.selectOption('#backend-name', 'sim');
+  await page.fill('#backend-address', '');
+  await page.click('#backend-apply');
+  await until(async () => (await page.textContent('#backend-active')).includes('backend: sim'), 'sim shown');
+  check((await page.textContent('#arm-info')).includes('simulation: no arm'), 'with sim the arm panel says "simulation: no arm"');
+
+  // ---- E-STOP during a run --------------------------------------------------------------------
+  // the library scene again (without the edits above), a slow simulation so the run lasts
+  await api('POST', `/api/sessions/${id}/command`, { cmd: 'load', path: 'peg-in-hole' });
+  await api('POST', `/api/sessions/${id}/command`, { cmd: 'set_params', values: { ...QUICK, sim_step: 0.00005 } });
+  await page.click('#plan');
+  await until(() => page.evaluate(() => window.lcnp.state.path && window.lcnp.state.path.found), 'the replanned path', 20000);
+  let stoppedMidRun = false;
+  for (let attempt = 0; attempt < 6 && !stoppedMidRun; ++attempt) {
+    await api('POST', `/api/sessions/${id}/reset`);
+    await page.click('#run');
+    const st = await until(async () => {
+      const s = (await api('GET', `/api/sessions/${id}/state`)).status;
+      return ['running', 'succeeded', 'failed'].includes(s) ? s : null;
+    }, 'the run', 10000);
+    if (st !== 'running') continue;
+    await page.click('#estop');
+    const end = await until(async () => {
+      const s = (await api('GET', `/api/sessions/${id}/state`)).status;
+      return s !== 'running' ? s : null;
+    }, 'the stop', 5000);
+    // a run that ended by itself just then (succeeded or failed) proves nothing: try again
+    stoppedMidRun = end === 'paused';
+    if (!stoppedMidRun) {
+      const last = (await (await fetch(`${url}/api/sessions/${id}/log`)).text()).trim().split('\n').pop();
+      console.log(`  note: the run ended by itself (${end}) as E-STOP was pressed; again. last record: ${last}`);
+    }
+  }
+  check(stoppedMidRun, 'E-STOP pressed while the run was going');
+  check(Number(await page.evaluate(() => document.getElementById('estop').dataset.sent || 0)) >= 1, 'the E-STOP request was answered');
+  await shot(page, '7-page');
+  check(errors.length === 0, 'no errors in the page console', errors.join(' | '));
+
+  // ---- the arm panel with a rig-style status (the WebSocket's state messages rewritten) ----------
+  const page2 = await browser.newPage({ viewport: { width: 1300, height: 1100 } });
+  const errors2 = [];
+  page2.on('pageerror', (e) => errors2.push(e.message));
+  await page2.routeWebSocket(/\/ws/, (wsRoute) => {
+    const server = wsRoute.connectToServer();
+    server.onMessage((msg) => {
+      try {
+        const j = JSON.parse(msg);
+        if (j.type === 'state') { j.state.backend = 'rig'; j.state.backend_status = fakeRigStatus(); }
+        wsRoute.send(JSON.stringify(j));
+      } catch (e) { wsRoute.send(msg); }
+    });
+    wsRoute.onMessage((msg) => server.send(msg));
+  });
+  await page2.goto(`${url}/?session=${id}`);
+  await until(async () => (await page2.textContent('#arm-link')).includes('link: up'), 'the rig status in the arm panel');
+  await sleep(100);
+  const armShot = await shot(page2.locator('#arm'), '8-arm');
+  const aa = await analyse(page2, armShot, { link: hexRgb('#37474f'), tool: hexRgb('#e53935'), waypoint: hexRgb('#1e88e5') });
+  check(aa.colours.link.n > 100, 'the arm links are drawn', JSON.stringify(aa.colours.link));
+  check(aa.colours.tool.n > 20 && aa.colours.waypoint.n > 40, 'the tool and the waypoints are drawn', JSON.stringify(aa.colours));
+  check(aa.colours.link.cx < aa.width / 2 + 40 && aa.colours.link.n > 0, 'both views (side and top)');
+  const armInfo = await page2.textContent('#arm-info');
+  check(armInfo.includes('faults: joint 5 near limit') && armInfo.includes('10.0.0.7:7650'), 'faults and address shown', armInfo);
+  check(Math.abs(await page2.evaluate(() => document.getElementById('arm-progress').value) - 0.4) < 1e-6, 'the trajectory progress shown');
+  check((await page2.textContent('#backend-active')).includes('backend: rig @ 10.0.0.7:7650 — link up'), 'the active backend (rig) shown');
+  await shot(page2, '8-page-rig');
+  check(errors2.length === 0, 'no errors in the rig page', errors2.join(' | '));
+  await page2.close();
+
+  // ---- a real rig session (the virtual rig), when given ----------------------------------------
+  if (rigExe) {
+    const rig = await startRig();
+    try {
+      const { id: rid } = await api('POST', '/api/sessions', { scene_id: 'peg-in-hole', params: QUICK });
+      await page.goto(`${url}/?session=${rid}`);
+      await until(() => page.evaluate((rid) => window.lcnp.sessionId === rid && window.lcnp.state && window.lcnp.state.task_id, rid), 'the rig session', 10000);
+      await page.selectOption('#backend-name', 'rig');
+      await page.fill('#backend-address', rig.address);
+      await page.click('#backend-apply');
+      await until(async () => (await page.textContent('#backend-active')).includes('backend: rig'), 'rig chosen');
+      await page.click('#plan');
+      await until(() => page.evaluate(() => window.lcnp.state.path && window.lcnp.state.path.found), 'the rig session path', 20000);
+      await page.click('#run');
+      await until(async () => (await page.textContent('#arm-link')).includes('link: up'), 'the rig link up in the arm panel', 20000);
+      await until(() => page.evaluate(() => {
+        const bs = window.lcnp.state.backend_status;
+        return bs && bs.arm && bs.arm.waypoints && bs.arm.waypoints.length > 0;
+      }), 'a push with waypoints', 20000);
+      await sleep(200);
+      const rigArm = await shot(page.locator('#arm'), '9-rig-arm');
+      const ra = await analyse(page, rigArm, { link: hexRgb('#37474f'), tool: hexRgb('#e53935') });
+      check(ra.colours.link.n > 100 && ra.colours.tool.n > 10, 'the virtual rig\'s arm is drawn from its live status', JSON.stringify(ra.colours));
+      check((await page.textContent('#backend-active')).includes(`backend: rig @ ${rig.address} — link up`), 'the rig backend and link shown');
+      await page.click('#estop');
+      const stopped = await until(async () => {
+        const b = await api('GET', `/api/sessions/${rid}/backend`);
+        const st = (await api('GET', `/api/sessions/${rid}/state`)).status;
+        return b.status.estop && st !== 'running' ? { b, st } : null;
+      }, 'the rig e-stop', 10000);
+      check(stopped.b.status.estop === true, 'E-STOP reaches the rig (status estop)', JSON.stringify(stopped.b.status.faults));
+      check(['paused', 'failed'].includes(stopped.st), 'the rig run stopped', stopped.st);
+      await until(async () => (await page.textContent('#backend-active')).includes('E-STOP'), 'E-STOP in the badge', 5000);
+      await shot(page, '9-rig-page');
+      check(errors.length === 0, 'no errors in the page console (rig)', errors.join(' | '));
+    } finally {
+      rig.proc.kill('SIGTERM');
+    }
+  }
+}
+
 async function main() {
   const { proc, url } = await startServer();
   base = url;
   console.log('server at ' + url);
   const browser = await chromium.launch({ executablePath: CHROMIUM, headless: true, args: ['--no-sandbox'] });
   try {
-    const { id } = await api('POST', '/api/sessions', { scene_id: 'peg-in-hole', params: QUICK });
-    const page = await browser.newPage({ viewport: { width: 1300, height: 1100 } });
-    const errors = [];
-    page.on('pageerror', (e) => errors.push(e.message));
-    page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
-    await page.goto(`${url}/?session=${id}`);
-    await until(() => page.evaluate(() => window.lcnp && window.lcnp.scene && window.lcnp.state), 'the scene and state');
-    const pal = await page.evaluate(() => window.lcnp.scene.palette);
-    const colours = {
-      path: hexRgb(pal.path), current: hexRgb(pal['current-cell']), pose: hexRgb(pal['true-pose']),
-      replay: hexRgb('#ff5500'), obstacle: hexRgb(pal.obstacle),
-    };
-    const table = page.locator('#table');
-    const s0 = await shot(table, '0-loaded');
-    const a0 = await analyse(page, s0, colours);
-    check(a0.colours.path.n < 5, 'no path drawn before planning', JSON.stringify(a0.colours.path));
-    check(a0.colours.obstacle.n > 200, 'obstacles drawn', JSON.stringify(a0.colours.obstacle));
-    check((await page.textContent('#backend-active')).includes('backend: sim'), 'the active backend is shown (sim)');
-
-    // ---- plan -----------------------------------------------------------------------------------
-    await page.click('#plan');
-    await until(() => page.evaluate(() => window.lcnp.state.path && window.lcnp.state.path.found && window.lcnp.scene.path.length > 0), 'a path');
-    await sleep(150);
-    const s1 = await shot(table, '1-planned');
-    const a1 = await analyse(page, s1, colours);
-    check(a1.colours.path.n > 30, 'the nominal path appears in the canvas pixels', JSON.stringify(a1.colours.path));
-
-    // ---- step -----------------------------------------------------------------------------------
-    const poses = [], cells = [], shots = [], highlights = [];
-    for (let k = 1; k <= 4; ++k) {
-      await page.click('#step');
-      await until(() => page.evaluate((k) => {
-        const s = window.lcnp.state, c = window.lcnp.context;
-        return s.run && s.run.trail.length === k + 1 && c && c.current.cell.join() === s.run.cell.join();
-      }, k), 'step ' + k);
-      await sleep(120);
-      const st = await page.evaluate(() => ({ run: window.lcnp.state.run, status: document.getElementById('status').textContent }));
-      poses.push(st.run.true || st.run.sensed);
-      cells.push(st.run.cell.join(','));
-      check(st.status.includes(`cell [${st.run.cell.join(', ')}]`), `step ${k}: the status text shows the cell`);
-      const s = await shot(table, `2-step${k}`);
-      shots.push(s);
-      const a = await analyse(page, s, colours);
-      highlights.push(a.colours.current);
-      check(a.colours.current.n > 20, `step ${k}: the context highlight colour appears`, JSON.stringify(a.colours.current));
-      check(a.colours.pose.n > 20, `step ${k}: the live pose is drawn`, JSON.stringify(a.colours.pose));
-    }
-    const moved = Math.hypot(poses[3].x - poses[0].x, poses[3].y - poses[0].y) + Math.abs(poses[3].theta_deg - poses[0].theta_deg) * 1e-3;
-    check(moved > 1e-4, 'the pose changed over the steps', JSON.stringify([poses[0], poses[3]]));
-    for (let k = 1; k < shots.length; ++k) {
-      const n = await differing(page, shots[k - 1], shots[k]);
-      check(n > 20, `pixels differ between step ${k} and step ${k + 1}`, String(n));
-    }
-    const cellChanged = new Set(cells).size > 1;
-    check(cellChanged, 'the cell (context) changed over the steps', cells.join(' | '));
-    const h0 = highlights[0], h3 = highlights[3];
-    check(Math.hypot(h0.cx - h3.cx, h0.cy - h3.cy) > 1 || !cellChanged, 'the highlight moved in the pixels', JSON.stringify([h0, h3]));
-
-    // ---- replay from the server's log -----------------------------------------------------------
-    const log = await (await fetch(`${url}/api/sessions/${id}/log`)).text();
-    const records = log.trim().split('\n').map((l) => JSON.parse(l));
-    check(records.length === 4, 'the server log has the four steps', String(records.length));
-    await page.click('#replay-server');
-    await until(() => page.evaluate(() => window.lcnp.replay && window.lcnp.replay.count === 4), 'the replay');
-    check(await page.isVisible('#replay-mark'), 'the REPLAY mark is shown');
-    await page.focus('#scrub');
-    await page.keyboard.press('End');
-    await until(() => page.evaluate(() => window.lcnp.replay.index === 3), 'scrub to the last record');
-    await sleep(150);
-    const r3 = await shot(table, '3-replay-last');
-    await page.keyboard.press('Home');
-    await page.keyboard.press('ArrowRight');
-    await until(() => page.evaluate(() => window.lcnp.replay.index === 1), 'scrub to record 2');
-    await sleep(150);
-    const info = await page.textContent('#replay-info');
-    const rec = records[1], rp = rec.true || rec.sensed;
-    check(info.includes(`x=${rp.x.toFixed(4)}`) && info.includes(`cell [${rec.cell.join(', ')}]`),
-          'the scrubbed record\'s pose and cell are shown', info);
-    const r1 = await shot(table, '3-replay-record2');
-    const ar = await analyse(page, r1, colours);
-    check(ar.colours.replay.n > 500, 'the REPLAY mark is drawn on the canvas', JSON.stringify(ar.colours.replay));
-    check(ar.colours.current.n > 20, 'the recorded context highlight is drawn', JSON.stringify(ar.colours.current));
-    check(await differing(page, r1, r3) > 20, 'scrubbing changes the picture');
-    await page.click('#live');
-    await until(async () => !(await page.isVisible('#replay-mark')), 'back to live');
-    await sleep(100);
-    const al = await analyse(page, await shot(table, '3-back-to-live'), colours);
-    check(al.colours.replay.n < 20, 'back to live: no REPLAY mark', JSON.stringify(al.colours.replay));
-
-    // ---- replay from a dropped / chosen .jsonl file ---------------------------------------------
-    const file = path.join(outDir, 'web-browser-run.jsonl');
-    writeFileSync(file, records.slice(0, 3).map((r) => JSON.stringify(r)).join('\n') + '\n');
-    await page.evaluate((text) => {
-      const dt = new DataTransfer();
-      dt.items.add(new File([text], 'dropped-run.jsonl', { type: 'application/x-ndjson' }));
-      document.getElementById('table').dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
-    }, records.slice(0, 3).map((r) => JSON.stringify(r)).join('\n'));
-    await until(() => page.evaluate(() => window.lcnp.replay && window.lcnp.replay.source === 'dropped-run.jsonl'), 'the dropped file replay');
-    check(await page.evaluate(() => window.lcnp.replay.count) === 3, 'a dropped .jsonl replays (3 records)');
-    await page.setInputFiles('#replay-file', file);
-    await until(() => page.evaluate(() => window.lcnp.replay && window.lcnp.replay.source === 'web-browser-run.jsonl'), 'the chosen file replay');
-    await page.focus('#scrub');
-    await page.keyboard.press('End');
-    await until(() => page.evaluate(() => window.lcnp.replay.index === 2), 'scrub the file replay');
-    await sleep(100);
-    await shot(page.locator('main'), '4-file-replay');
-    await page.evaluate(() => {
-      const dt = new DataTransfer();
-      dt.items.add(new File(['{"not": "a record"}\n'], 'bad.jsonl'));
-      document.getElementById('table').dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
-    });
-    await until(async () => (await page.textContent('#status')).includes('bad.jsonl: line 1'), 'the bad file error');
-    check(true, 'a malformed .jsonl is reported with its line');
-    await page.click('#live');
-
-    // ---- scene editing by dragging -------------------------------------------------------------
-    await api('POST', `/api/sessions/${id}/reset`);
-    await until(() => page.evaluate(() => !window.lcnp.state.run), 'the reset').catch(async (e) => {
-      const server = await api('GET', `/api/sessions/${id}/state`);
-      const pageState = await page.evaluate(() => ({ v: window.lcnp.state.version, status: window.lcnp.state.status, run: !!window.lcnp.state.run }));
-      throw new Error(e.message + ` (server: v${server.version} ${server.status} run=${!!server.run}; page: ${JSON.stringify(pageState)})`);
-    });
-    const before = (await api('GET', `/api/sessions/${id}/scene`)).scene;
-    const target = await page.evaluate(() => {
-      // a point of an obstacle that a click there picks (nothing editable drawn above it)
-      const sc = window.lcnp.scene;
-      for (const sh of sc.drawing.shapes.filter((s) => s.role === 'obstacle')) {
-        for (const t of sh.triangles || []) {
-          const p = [(t[0][0] + t[1][0] + t[2][0]) / 3, (t[0][1] + t[1][1] + t[2][1]) / 3];
-          const hit = window.lcnp.pick(p[0], p[1]);
-          if (hit && hit.kind === 'obstacle' && hit.id === sh.id) return { id: sh.id, p, px: window.lcnp.toCanvas(p[0], p[1]) };
-        }
-      }
-      return null;
-    });
-    check(!!target, 'an obstacle to drag');
-    const box = await table.boundingBox();
-    const scale = await page.evaluate(() => window.lcnp.toCanvas(1, 0)[0] - window.lcnp.toCanvas(0, 0)[0]);
-    await page.mouse.move(box.x + target.px[0], box.y + target.px[1]);
-    await page.mouse.down();
-    for (let i = 1; i <= 6; ++i) await page.mouse.move(box.x + target.px[0] + 5 * i, box.y + target.px[1] - 2 * i);
-    await shot(table, '5-dragging');
-    await page.mouse.up();
-    const expectDx = 30 / scale, expectDy = 12 / scale;
-    const after = await until(async () => {
-      const sc = (await api('GET', `/api/sessions/${id}/scene`)).scene;
-      return JSON.stringify(sc.obstacles) !== JSON.stringify(before.obstacles) ? sc : null;
-    }, 'the moved obstacle on the server');
-    const firstPoint = (sc) => {
-      const o = sc.obstacles.find((q) => q.id === target.id);
-      const poly = o.polygon || o.wall || o;
-      const flat = JSON.stringify(poly).match(/-?\d+(\.\d+)?(e-?\d+)?/g).map(Number);
-      return [flat[0], flat[1]];
-    };
-    const [bx, by] = firstPoint(before), [ax, ay] = firstPoint(after);
-    check(Math.abs(ax - bx - expectDx) < 0.004 && Math.abs(ay - by - expectDy) < 0.004,
-          `dragging obstacle '${target.id}' moved it on the server by the drag`, `${(ax - bx).toFixed(4)},${(ay - by).toFixed(4)} vs ${expectDx.toFixed(4)},${expectDy.toFixed(4)}`);
-    // the goal ghost: set_goal with the dragged position
-    await until(() => page.evaluate(() => window.lcnp.scene.drawing.shapes.some((s) => s.role === 'goal-ghost')), 'the goal ghost');
-    const goal0 = (await api('GET', `/api/sessions/${id}/state`)).task.goal;
-    const gp = await page.evaluate(() => {
-      const sh = window.lcnp.scene.drawing.shapes.find((s) => s.role === 'goal-ghost');
-      const t = sh.triangles[0];
-      const p = [(t[0][0] + t[1][0] + t[2][0]) / 3, (t[0][1] + t[1][1] + t[2][1]) / 3];
-      return window.lcnp.toCanvas(p[0], p[1]);
-    });
-    await page.mouse.move(box.x + gp[0], box.y + gp[1]);
-    await page.mouse.down();
-    for (let i = 1; i <= 4; ++i) await page.mouse.move(box.x + gp[0] - 4 * i, box.y + gp[1]);
-    await page.mouse.up();
-    const goal1 = await until(async () => {
-      const g = (await api('GET', `/api/sessions/${id}/state`)).task.goal;
-      return g.x !== goal0.x ? g : null;
-    }, 'the moved goal');
-    check(Math.abs(goal1.x - goal0.x + 16 / scale) < 0.003 && Math.abs(goal1.y - goal0.y) < 0.003 && goal1.theta_deg === goal0.theta_deg,
-          'dragging the goal ghost sets the goal', JSON.stringify([goal0, goal1]));
-    await sleep(150);
-    await shot(table, '5-edited');
-
-    // ---- the camera panel -----------------------------------------------------------------------
-    await page.click('#camera-panel summary');
-    await until(() => page.evaluate(() => Number(document.getElementById('camera-panel').dataset.frames || 0) >= 1), 'a camera frame');
-    await sleep(100);
-    const cam = await page.evaluate(() => window.lcnp.camera);
-    const camShot = await shot(page.locator('#camera'), '6-camera');
-    const ac = await analyse(page, camShot, { outline: hexRgb('#00c853'), ambiguous: hexRgb('#ffab00'), calib: hexRgb('#2962ff') }, 40);
-    check(ac.median > 150, 'the camera frame is bright (the table from below)', String(ac.median));
-    check(ac.dark > ac.total * 0.002 && ac.dark < ac.total * 0.4, 'with dark objects on it', `${ac.dark}/${ac.total}`);
-    check(cam.detections.length >= 1, 'the recognizer found the object', JSON.stringify(cam.detections.map((d) => d.model)));
-    check(ac.colours.outline.n + ac.colours.ambiguous.n > 30, 'the detection outlines are drawn', JSON.stringify(ac.colours));
-    check(ac.colours.calib.n > 4, 'the calibration points are drawn', JSON.stringify(ac.colours.calib));
-    const d0 = cam.detections[0];
-    const cbox = await page.locator('#camera').boundingBox();
-    const [cw, ch] = await page.evaluate(() => [document.getElementById('camera').width, document.getElementById('camera').height]);
-    await page.mouse.click(cbox.x + (d0.x_px + 0.5) * cbox.width / cw, cbox.y + (d0.y_px + 0.5) * cbox.height / ch);
-    const clickText = await page.textContent('.camera-click');
-    const m = clickText.match(/x=(-?[\d.]+) m, y=(-?[\d.]+) m/);
-    check(m && Math.abs(Number(m[1]) - d0.x_m) < 0.01 && Math.abs(Number(m[2]) - d0.y_m) < 0.01,
-          'a click on the detection shows its table coordinates', clickText + ` vs (${d0.x_m}, ${d0.y_m})`);
-
-    // ---- the backend selector ---------------------------------------------------------------------
-    const backends = await page.evaluate(() => [...document.getElementById('backend-name').options].map((o) => o.value));
-    check(backends.includes('sim'), 'the backend selector lists the server\'s backends', backends.join(','));
-    if (backends.includes('rig')) {
-      await page.selectOption('#backend-name', 'rig');
-      await page.fill('#backend-address', '127.0.0.1:9');
-      await page.click('#backend-apply');
-      await until(async () => (await page.textContent('#backend-active')).includes('backend: rig'), 'the rig backend shown');
-      check((await api('GET', `/api/sessions/${id}/state`)).backend === 'rig', 'choosing rig reaches the server');
-    }
-    await page.selectOption('#backend-name', 'sim');
-    await page.fill('#backend-address', '');
-    await page.click('#backend-apply');
-    await until(async () => (await page.textContent('#backend-active')).includes('backend: sim'), 'sim shown');
-    check((await page.textContent('#arm-info')).includes('simulation: no arm'), 'with sim the arm panel says "simulation: no arm"');
-
-    // ---- E-STOP during a run --------------------------------------------------------------------
-    // the library scene again (without the edits above), a slow simulation so the run lasts
-    await api('POST', `/api/sessions/${id}/command`, { cmd: 'load', path: 'peg-in-hole' });
-    await api('POST', `/api/sessions/${id}/command`, { cmd: 'set_params', values: { ...QUICK, sim_step: 0.00005 } });
-    await page.click('#plan');
-    await until(() => page.evaluate(() => window.lcnp.state.path && window.lcnp.state.path.found), 'the replanned path', 20000);
-    let stoppedMidRun = false;
-    for (let attempt = 0; attempt < 6 && !stoppedMidRun; ++attempt) {
-      await api('POST', `/api/sessions/${id}/reset`);
-      await page.click('#run');
-      const st = await until(async () => {
-        const s = (await api('GET', `/api/sessions/${id}/state`)).status;
-        return ['running', 'succeeded', 'failed'].includes(s) ? s : null;
-      }, 'the run', 10000);
-      if (st !== 'running') continue;
-      await page.click('#estop');
-      const end = await until(async () => {
-        const s = (await api('GET', `/api/sessions/${id}/state`)).status;
-        return s !== 'running' ? s : null;
-      }, 'the stop', 5000);
-      // a run that ended by itself just then (succeeded or failed) proves nothing: try again
-      stoppedMidRun = end === 'paused';
-      if (!stoppedMidRun) {
-        const last = (await (await fetch(`${url}/api/sessions/${id}/log`)).text()).trim().split('\n').pop();
-        console.log(`  note: the run ended by itself (${end}) as E-STOP was pressed; again. last record: ${last}`);
-      }
-    }
-    check(stoppedMidRun, 'E-STOP pressed while the run was going');
-    check(Number(await page.evaluate(() => document.getElementById('estop').dataset.sent || 0)) >= 1, 'the E-STOP request was answered');
-    await shot(page, '7-page');
-    check(errors.length === 0, 'no errors in the page console', errors.join(' | '));
-
-    // ---- the arm panel with a rig-style status (the WebSocket's state messages rewritten) ----------
-    const page2 = await browser.newPage({ viewport: { width: 1300, height: 1100 } });
-    const errors2 = [];
-    page2.on('pageerror', (e) => errors2.push(e.message));
-    await page2.routeWebSocket(/\/ws/, (wsRoute) => {
-      const server = wsRoute.connectToServer();
-      server.onMessage((msg) => {
-        try {
-          const j = JSON.parse(msg);
-          if (j.type === 'state') { j.state.backend = 'rig'; j.state.backend_status = fakeRigStatus(); }
-          wsRoute.send(JSON.stringify(j));
-        } catch (e) { wsRoute.send(msg); }
-      });
-      wsRoute.onMessage((msg) => server.send(msg));
-    });
-    await page2.goto(`${url}/?session=${id}`);
-    await until(async () => (await page2.textContent('#arm-link')).includes('link: up'), 'the rig status in the arm panel');
-    await sleep(100);
-    const armShot = await shot(page2.locator('#arm'), '8-arm');
-    const aa = await analyse(page2, armShot, { link: hexRgb('#37474f'), tool: hexRgb('#e53935'), waypoint: hexRgb('#1e88e5') });
-    check(aa.colours.link.n > 100, 'the arm links are drawn', JSON.stringify(aa.colours.link));
-    check(aa.colours.tool.n > 20 && aa.colours.waypoint.n > 40, 'the tool and the waypoints are drawn', JSON.stringify(aa.colours));
-    check(aa.colours.link.cx < aa.width / 2 + 40 && aa.colours.link.n > 0, 'both views (side and top)');
-    const armInfo = await page2.textContent('#arm-info');
-    check(armInfo.includes('faults: joint 5 near limit') && armInfo.includes('10.0.0.7:7650'), 'faults and address shown', armInfo);
-    check(Math.abs(await page2.evaluate(() => document.getElementById('arm-progress').value) - 0.4) < 1e-6, 'the trajectory progress shown');
-    check((await page2.textContent('#backend-active')).includes('backend: rig @ 10.0.0.7:7650 — link up'), 'the active backend (rig) shown');
-    await shot(page2, '8-page-rig');
-    check(errors2.length === 0, 'no errors in the rig page', errors2.join(' | '));
-    await page2.close();
-
-    // ---- a real rig session (the virtual rig), when given ----------------------------------------
-    if (rigExe) {
-      const rig = await startRig();
-      try {
-        const { id: rid } = await api('POST', '/api/sessions', { scene_id: 'peg-in-hole', params: QUICK });
-        await page.goto(`${url}/?session=${rid}`);
-        await until(() => page.evaluate((rid) => window.lcnp.sessionId === rid && window.lcnp.state && window.lcnp.state.task_id, rid), 'the rig session', 10000);
-        await page.selectOption('#backend-name', 'rig');
-        await page.fill('#backend-address', rig.address);
-        await page.click('#backend-apply');
-        await until(async () => (await page.textContent('#backend-active')).includes('backend: rig'), 'rig chosen');
-        await page.click('#plan');
-        await until(() => page.evaluate(() => window.lcnp.state.path && window.lcnp.state.path.found), 'the rig session path', 20000);
-        await page.click('#run');
-        await until(async () => (await page.textContent('#arm-link')).includes('link: up'), 'the rig link up in the arm panel', 20000);
-        await until(() => page.evaluate(() => {
-          const bs = window.lcnp.state.backend_status;
-          return bs && bs.arm && bs.arm.waypoints && bs.arm.waypoints.length > 0;
-        }), 'a push with waypoints', 20000);
-        await sleep(200);
-        const rigArm = await shot(page.locator('#arm'), '9-rig-arm');
-        const ra = await analyse(page, rigArm, { link: hexRgb('#37474f'), tool: hexRgb('#e53935') });
-        check(ra.colours.link.n > 100 && ra.colours.tool.n > 10, 'the virtual rig\'s arm is drawn from its live status', JSON.stringify(ra.colours));
-        check((await page.textContent('#backend-active')).includes(`backend: rig @ ${rig.address} — link up`), 'the rig backend and link shown');
-        await page.click('#estop');
-        const stopped = await until(async () => {
-          const b = await api('GET', `/api/sessions/${rid}/backend`);
-          const st = (await api('GET', `/api/sessions/${rid}/state`)).status;
-          return b.status.estop && st !== 'running' ? { b, st } : null;
-        }, 'the rig e-stop', 10000);
-        check(stopped.b.status.estop === true, 'E-STOP reaches the rig (status estop)', JSON.stringify(stopped.b.status.faults));
-        check(['paused', 'failed'].includes(stopped.st), 'the rig run stopped', stopped.st);
-        await until(async () => (await page.textContent('#backend-active')).includes('E-STOP'), 'E-STOP in the badge', 5000);
-        await shot(page, '9-rig-page');
-        check(errors.length === 0, 'no errors in the page console (rig)', errors.join(' | '));
-      } finally {
-        rig.proc.kill('SIGTERM');
-      }
-    }
+    await carSection(browser, url);
+    if (process.env.LCNP_BROWSER_ONLY !== 'car') await pushSection(browser, url);
   } finally {
     await browser.close();
     proc.kill('SIGTERM');

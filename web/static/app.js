@@ -1,9 +1,12 @@
 // The browser client: one session at a time (?session=ID, else the server's first, else a new one
 // from the chosen scene), its state streamed over the WebSocket (polled when that fails). Panels:
 // the table (editing by dragging, replay with a scrubber), the C-space slice, the camera, the arm.
+// A car scene (state.domain "car", docs/car.md) shows instead the car panels of car.js: Plan & track,
+// the figures, the car parameters and a scrubber along the tracked run; the pushing panels hide.
 import { call, openStream, withToken } from './api.js';
 import { drawArm, describeStatus, hasArm, ms } from './arm.js';
 import { cameraPanel } from './camera.js';
+import { carCanvasHeight, carFigures, carSummary, carView, drawCarScene } from './car.js';
 import { drawTable, makeView, pickEditable } from './draw.js';
 import { describeRecord, parseRunLog, recordedContext, replayState } from './replay.js';
 
@@ -15,6 +18,9 @@ let drag = null;    // {kind: 'obstacle'|'start'|'goal', id, pose, from: [x, y],
 let replay = null;  // {records, index, source, context} while a recorded run is shown
 let playTimer = null, cameraKey = '', lastCameraAt = 0;
 const cellGeometry = new Map();  // "i,j,k" → GET …/context?cell= (for replayed cells)
+let carAt = null, carRunKey = '', carPlayTimer = null, carSpecs = null;  // the car domain's view
+const PUSH_CANVAS_HEIGHT = canvas.height;
+const isCar = () => !!(state && state.domain === 'car');
 
 function showError(e) {
   $('status').textContent = 'error: ' + e.message;
@@ -23,6 +29,11 @@ function showError(e) {
 
 function redraw() {
   if (!scene) return;
+  if (isCar() || scene.domain === 'car') {
+    // the scene fetched may be of the other domain for a moment after a load: wait for the new one
+    if (isCar() && scene.domain === 'car') drawCarScene(canvas, scene, state.car_run, { holonomic: $('car-holonomic').checked, at: carAt });
+    return;
+  }
   if (replay) {
     const view = replayState(state, replay.records, replay.index);
     drawTable(canvas, scene, view, replay.context, null,
@@ -34,6 +45,8 @@ function redraw() {
 
 async function refreshScene() {
   scene = await call('GET', `/api/sessions/${sessionId}/scene`);
+  const h = scene.domain === 'car' ? carCanvasHeight(canvas.width, scene.drawing.workspace) : PUSH_CANVAS_HEIGHT;
+  if (canvas.height !== h) canvas.height = h;
   redraw();
 }
 
@@ -97,15 +110,163 @@ async function emergencyStop() {
 
 // ---- state -------------------------------------------------------------------------------------
 
+// ---- the car domain -----------------------------------------------------------------------------
+
+function setDomain(car) {
+  document.body.classList.toggle('domain-car', car);
+  $('domain').textContent = car ? 'car' : 'push';
+  $('domain').className = 'badge' + (car ? ' car' : '');
+  if (car && replay) backToLive();
+}
+
+function showCarFigures(s) {
+  const t = $('car-figures');
+  t.textContent = '';
+  if (!s.car_run) {
+    t.insertRow().insertCell().textContent = s.status === 'planning' ? 'planning and tracking…' : 'press Plan & track';
+    return;
+  }
+  for (const [key, label, value] of carFigures(s.car_run, s.params)) {
+    const row = t.insertRow();
+    row.dataset.key = key;
+    if (key === 'success' && !s.car_run.success) row.className = 'bad';
+    row.insertCell().textContent = label;
+    row.insertCell().textContent = value;
+  }
+}
+
+function showCarStep() {
+  const r = state && state.car_run, n = r && r.tracked ? r.tracked.length : 0;
+  const i = carAt == null ? n - 1 : carAt;
+  const p = n ? r.tracked[i] : null;
+  $('car-step').textContent = p ? `pose ${i + 1}/${n}: x=${p[0].toFixed(2)} y=${p[1].toFixed(2)} θ=${p[2].toFixed(1)}°` : '';
+}
+
+function stopCarPlay() {
+  clearInterval(carPlayTimer);
+  carPlayTimer = null;
+  $('car-play').textContent = '▶';
+}
+
+function toggleCarPlay() {
+  const r = state && state.car_run;
+  if (!r || !r.tracked || r.tracked.length < 2) return;
+  if (carPlayTimer) { stopCarPlay(); return; }
+  if (carAt == null || carAt >= r.tracked.length - 1) carAt = 0;
+  $('car-play').textContent = '⏸';
+  carPlayTimer = setInterval(() => {
+    const rr = state && state.car_run;
+    if (!rr || !rr.tracked || carAt >= rr.tracked.length - 1) { carAt = null; stopCarPlay(); }
+    else carAt += 1;
+    $('car-scrub').value = String(carAt == null ? $('car-scrub').max : carAt);
+    showCarStep();
+    redraw();
+  }, 80);
+}
+
+// The car parameters form: the declared specs of group "car" and the seed, filled from the state.
+async function buildCarParams() {
+  if (carSpecs) return;
+  const r = await call('POST', `/api/sessions/${sessionId}/command`, { cmd: 'params' });
+  carSpecs = r.specs.filter((p) => p.group === 'car' || p.name === 'seed');
+  const box = $('car-params');
+  box.textContent = '';
+  for (const p of carSpecs) {
+    const label = document.createElement('label');
+    label.textContent = p.label.replace(/^Car: /, '');
+    label.title = p.help;
+    const input = document.createElement('input');
+    input.id = 'param-' + p.name;
+    input.dataset.name = p.name;
+    input.title = p.help;
+    if (p.kind === 'bool') input.type = 'checkbox';
+    else {
+      input.type = 'number';
+      if (p.min !== undefined) input.min = p.min;
+      if (p.max !== undefined) input.max = p.max;
+      input.step = p.kind === 'int' ? '1' : 'any';
+    }
+    label.htmlFor = input.id;
+    box.append(label, input);
+  }
+}
+
+function fillCarParams(values) {
+  for (const p of carSpecs || []) {
+    const input = $('param-' + p.name);
+    if (!input || document.activeElement === input || input.dataset.dirty) continue;
+    if (p.kind === 'bool') input.checked = !!values[p.name];
+    else input.value = values[p.name];
+  }
+}
+
+function readCarParams() {
+  const out = {};
+  for (const p of carSpecs || []) {
+    const input = $('param-' + p.name);
+    if (!input) continue;
+    if (p.kind === 'bool') out[p.name] = input.checked;
+    else if (input.value !== '') out[p.name] = p.kind === 'int' ? parseInt(input.value, 10) : Number(input.value);
+  }
+  return out;
+}
+
+async function carRun() {
+  if (!sessionId || !isCar()) return;
+  try {
+    stopCarPlay();
+    await call('POST', `/api/sessions/${sessionId}/car_run`, carSpecs ? { params: readCarParams() } : {});
+    for (const input of $('car-params').querySelectorAll('input')) delete input.dataset.dirty;
+    if (!ws || ws.readyState !== WebSocket.OPEN) poll();
+  } catch (e) { showError(e); }
+}
+
+async function onCarState(s) {
+  const name = scene && scene.domain === 'car' ? scene.car_scene.name : '';
+  $('status').textContent = carSummary({ ...s, car_scene_name: name });
+  $('status').classList.toggle('error', s.status === 'error');
+  const cr = s.car_run;
+  const brief = cr ? { ...cr, path: `(${(cr.path || []).length} poses)`, knots: `(${(cr.knots || []).length} knots)`,
+                       tracked: `(${(cr.tracked || []).length} poses)`,
+                       holonomic: { ...cr.holonomic, waypoints: undefined, plain_tracked: undefined } } : null;
+  $('state').textContent = JSON.stringify({ ...s, car_run: brief, params: undefined }, null, 1);
+  $('car-run').disabled = s.status === 'planning';
+  try {
+    const sk = ['car', s.status === 'idle' || s.status === 'empty' ? s.version : ''].join('|');
+    if (sk !== sceneKey || !scene || scene.domain !== 'car') { sceneKey = sk; await refreshScene(); }
+    await buildCarParams();
+  } catch (e) { /* transient (busy, deleted): the next state retries */ }
+  fillCarParams(s.params || {});
+  const rk = cr ? [cr.plan_ms, cr.path_length, (cr.tracked || []).length, cr.track_error].join('|') : '';
+  if (rk !== carRunKey) {
+    carRunKey = rk;
+    stopCarPlay();
+    carAt = null;
+    const n = cr && cr.tracked ? cr.tracked.length : 0;
+    $('car-scrub').max = String(Math.max(0, n - 1));
+    $('car-scrub').value = String(Math.max(0, n - 1));
+    $('car-scrub').disabled = n < 2;
+    $('car-play').disabled = n < 2;
+    showCarStep();
+  }
+  showCarFigures(s);
+}
+
 async function onState(s) {
   state = s;
+  setDomain(s.domain === 'car');
+  if (s.domain === 'car') {
+    await onCarState(s);
+    redraw();
+    return;
+  }
   $('status').textContent = summary(s);
   $('status').classList.toggle('error', s.status === 'error');
   $('state').textContent = JSON.stringify({ ...s, run: s.run ? { ...s.run, trail: `(${s.run.trail.length} poses)`, sensed_trail: undefined } : null, params: undefined }, null, 1);
   showBackend(s);
   try {
-    const sk = [!!s.run, s.path ? s.path.ms : null, s.task_id, s.status === 'idle' ? s.version : ''].join('|');
-    if (sk !== sceneKey) { sceneKey = sk; await refreshScene(); }
+    const sk = ['push', !!s.run, s.path ? s.path.ms : null, s.task_id, s.status === 'idle' ? s.version : ''].join('|');
+    if (sk !== sceneKey || !scene || scene.domain === 'car') { sceneKey = sk; await refreshScene(); }
     const ck = s.run ? s.run.cell.join(',') : '';
     if (ck !== contextKey) {
       contextKey = ck;
@@ -131,7 +292,8 @@ async function poll() {
 
 function follow(id) {
   sessionId = id;
-  sceneKey = contextKey = sliceKey = cameraKey = '';
+  sceneKey = contextKey = sliceKey = cameraKey = carRunKey = '';
+  scene = null;
   cellGeometry.clear();
   $('session').textContent = 'session ' + id;
   const u = new URL(location.href);
@@ -177,7 +339,7 @@ function editCommand(d) {
 
 function setupDragging() {
   canvas.addEventListener('pointerdown', (ev) => {
-    if (!scene || !sessionId || replay) return;
+    if (!scene || !sessionId || replay || isCar() || scene.domain === 'car') return;
     const p = tablePoint(ev);
     const hit = pickEditable(scene, state, p);
     if (!hit) return;
@@ -307,6 +469,7 @@ function setupReplay() {
 let camera = null;
 
 function followCamera(s) {
+  if (s.domain === 'car') return;
   if (!camera || !$('camera-panel').open || !$('camera-auto').checked) return;
   const key = [s.version, s.backend].join('|');
   const now = performance.now();
@@ -333,12 +496,32 @@ async function start() {
   $('backend-apply').onclick = chooseBackend;
   $('new').onclick = () => newSession().catch(showError);
   $('theta').oninput = updateSlice;
+  $('car-run').onclick = carRun;
+  $('car-cancel').onclick = action('cancel');
+  $('car-holonomic').onchange = redraw;
+  $('car-scrub').oninput = () => {
+    stopCarPlay();
+    const i = parseInt($('car-scrub').value, 10);
+    carAt = i >= parseInt($('car-scrub').max, 10) ? null : i;
+    showCarStep();
+    redraw();
+  };
+  $('car-play').onclick = toggleCarPlay;
+  $('car-params').addEventListener('input', (ev) => { if (ev.target.dataset) ev.target.dataset.dirty = '1'; });
   drawArm($('arm'), null);
   try {
     const health = await call('GET', '/api/health');
     for (const b of health.backends || []) $('backend-name').add(new Option(b, b));
-    const names = (await call('GET', '/api/scenes')).scenes;
-    for (const n of names) $('scene').add(new Option(n, n, false, n === 'peg-in-hole'));
+    const lists = await call('GET', '/api/scenes');
+    const group = (label, names, preferred) => {
+      if (!names || !names.length) return;
+      const g = document.createElement('optgroup');
+      g.label = label;
+      for (const n of names) g.append(new Option(n, n, false, n === preferred));
+      $('scene').append(g);
+    };
+    group('Pushing scenes', lists.scenes, 'peg-in-hole');
+    group('Car scenes', lists.car_scenes, null);
     const wanted = new URLSearchParams(location.search).get('session');
     const live = (await call('GET', '/api/sessions')).sessions;
     if (wanted && live.some((s) => s.id === wanted)) follow(wanted);
@@ -353,13 +536,16 @@ window.lcnp = {
   get state() { return state; },
   get scene() { return scene; },
   get context() { return context; },
+  get domain() { return state ? state.domain : null; },
+  get carRun() { return state ? state.car_run : null; },
+  get carAt() { return carAt; },
   get replay() { return replay && { index: replay.index, count: replay.records.length, source: replay.source, record: replay.records[replay.index] }; },
   get camera() { return camera && camera.view; },
   /** What a drag at table point (x, y) would pick up. */
   pick(x, y) { return scene ? pickEditable(scene, state, [x, y]) : null; },
   /** Canvas pixel (CSS px from the canvas' top-left) of table point (x, y). */
   toCanvas(x, y) {
-    const v = makeView(canvas, scene.drawing.workspace);
+    const v = scene.domain === 'car' ? carView(canvas, scene.drawing.workspace) : makeView(canvas, scene.drawing.workspace);
     const [px, py] = v.px(x, y);
     const r = canvas.getBoundingClientRect();
     return [px * r.width / canvas.width, py * r.height / canvas.height];
