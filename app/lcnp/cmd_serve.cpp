@@ -1,11 +1,13 @@
 // lcnp serve: the web server for remote headless sessions and the browser client (docs/web-api.md).
 #ifdef LCNP_HAVE_WEB
 #include "app/lcnp/cli.h"
+#include "core/car/car_scene.h"
 #include "core/scene/scene_io.h"
 #include "core/util/error.h"
 #include "core/util/files.h"
 #include "web/server.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -32,7 +34,9 @@ int run(const cli::Args& a) {
   if (!(o.idle_timeout_s > 0)) throw InputError("", "--idle-timeout", "must be > 0 seconds");
   if (a.has("--scene")) {
     o.default_scene = a.str("--scene");
-    resolveScenePath(o.default_scene);  // fails early with the list of library names
+    // fails early with the list of library names (a car scene is resolved in its own library)
+    if (isCarSceneRef(o.default_scene)) resolveCarScenePath(o.default_scene);
+    else resolveScenePath(o.default_scene);
   }
   web::Server server(o);  // refuses a non-loopback bind without a token (InputError → exit 2)
   try {
@@ -49,10 +53,14 @@ int run(const cli::Args& a) {
     r.method = "POST";
     r.path = "/api/sessions";
     r.authorization = "Bearer " + o.token;
-    const bool library = [&] { for (auto& n : listEnvironments()) if (n == o.default_scene) return true; return false; }();
+    const bool car = isCarSceneRef(o.default_scene);
+    const std::vector<std::string> names = car ? listCarScenes() : listEnvironments();
+    const bool library = std::find(names.begin(), names.end(), o.default_scene) != names.end();
     nlohmann::json body;
     if (library) body["scene_id"] = o.default_scene;
-    else body["scene"] = nlohmann::json::parse(readFile(resolveScenePath(o.default_scene)), nullptr, false);
+    else
+      body["scene"] = nlohmann::json::parse(
+          readFile(car ? resolveCarScenePath(o.default_scene) : resolveScenePath(o.default_scene)), nullptr, false);
     r.body = body.dump();
     web::Response resp = server.api().handle(r);
     if (resp.status != 201) {

@@ -615,7 +615,8 @@ void Session::reset() {
     s.trail.clear();
     s.sensed_trail.clear();
     dropLiveWorld();
-    publish(s.scene ? "idle" : "empty");
+    if (s.domain == "car") s.car_run.reset();  // the car's reset: forget the last run
+    publish(s.scene || s.car_scene ? "idle" : "empty");
   });
 }
 

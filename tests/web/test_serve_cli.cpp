@@ -96,3 +96,27 @@ TEST(ServeCli, NonLoopbackBindWithoutTokenExits2) {
   EXPECT_NE(out.find("--token"), std::string::npos) << out;
   ::close(c.out);
 }
+
+TEST(ServeCli, SceneFlagTakesACarSceneNameAndRefusesAnUnknownOne) {
+  Child c = spawn({"serve", "--port", "0", "--scene", "parallel-park"});
+  ASSERT_GT(c.pid, 0);
+  const std::string out = readUntil(c.out, "/\n", 10);
+  EXPECT_NE(out.find("(parallel-park)"), std::string::npos) << out;
+  const std::string pre = "LCNP Studio web client: http://127.0.0.1:";
+  const size_t at = out.find(pre);
+  ASSERT_NE(at, std::string::npos) << out;
+  webtest::HttpClient h(std::atoi(out.c_str() + at + pre.size()));
+  const auto r = h.request("GET", "/api/sessions");
+  EXPECT_EQ(r.status, 200);
+  EXPECT_NE(r.body.find("\"car\""), std::string::npos) << "the first session is a car-domain one: " << r.body;
+  h.close();
+  ::kill(c.pid, SIGTERM);
+  EXPECT_EQ(waitExit(c.pid, 10), 0);
+  ::close(c.out);
+
+  Child bad = spawn({"serve", "--port", "0", "--scene", "no-such-scene"});
+  const std::string err = readUntil(bad.out, "library", 10);
+  EXPECT_EQ(waitExit(bad.pid, 10), 2);
+  EXPECT_NE(err.find("no-such-scene"), std::string::npos) << err;
+  ::close(bad.out);
+}
