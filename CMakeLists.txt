@@ -44,6 +44,22 @@ find_package(nanoflann 1.4 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d)
 find_package(Threads REQUIRED)
+# OMPL 1.5 (optional): the car planner's Reeds–Shepp words, and the peer of bench_plan / bench_car and
+# the car oracle test. libompl.so carries its own dependencies; Debian lacks some of the listed dev
+# symlinks (libboost_filesystem.so), so only libraries that exist are linked; /usr/include is left
+# out of the include dirs (as a per-source include dir it would break #include_next).
+find_package(ompl QUIET)
+set(LCNP_OMPL_LIBS "")
+set(LCNP_OMPL_INCLUDE_DIRS "")
+if(ompl_FOUND)
+  foreach(_l ${OMPL_LIBRARIES})
+    if(EXISTS "${_l}")
+      list(APPEND LCNP_OMPL_LIBS "${_l}")
+    endif()
+  endforeach()
+  set(LCNP_OMPL_INCLUDE_DIRS ${OMPL_INCLUDE_DIRS})
+  list(REMOVE_ITEM LCNP_OMPL_INCLUDE_DIRS /usr/include)
+endif()
 
 set(LCNP_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 # Where executables find assets/ at run time when not given a path.

@@ -1,7 +1,6 @@
 # Benchmarks against peers: each bench/<name>.cpp builds bench_<name>, prints ours, the peer's figure
 # and their ratio, and ends with one JSON line {"bench": ..., "unit": ..., "ours": ..., "peer": ..., "ratio": ...}.
 find_package(CGAL 5.5 QUIET)
-find_package(ompl QUIET)
 file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 foreach(src ${bench_srcs})
   get_filename_component(name ${src} NAME_WE)
@@ -25,16 +24,8 @@ foreach(src ${bench_srcs})
   endif()
   target_compile_definitions(bench_${name} PRIVATE LCNP_TEST_ASSETS="${LCNP_SOURCE_DIR}/assets")
   if((name STREQUAL "plan" OR name STREQUAL "car") AND ompl_FOUND)
-    target_include_directories(bench_${name} PRIVATE ${OMPL_INCLUDE_DIRS})
-    # libompl.so carries its own dependencies; Debian lacks some of the listed dev symlinks
-    # (libboost_filesystem.so), so only libraries that exist are linked.
-    set(_ompl_libs "")
-    foreach(_l ${OMPL_LIBRARIES})
-      if(EXISTS "${_l}")
-        list(APPEND _ompl_libs "${_l}")
-      endif()
-    endforeach()
-    target_link_libraries(bench_${name} PRIVATE ${_ompl_libs})
+    target_include_directories(bench_${name} PRIVATE ${LCNP_OMPL_INCLUDE_DIRS})
+    target_link_libraries(bench_${name} PRIVATE ${LCNP_OMPL_LIBS})  # found once, top-level CMakeLists.txt
   endif()
   if(name STREQUAL "cspace" AND CGAL_FOUND)
     target_link_libraries(bench_${name} PRIVATE CGAL::CGAL)
