@@ -3,6 +3,7 @@
 
 #include "core/car/reeds_shepp.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <limits>
@@ -339,21 +340,39 @@ CarPlan backchainPlan(const CarCollider& col, const SequenceTable& table, const 
       const double cost = length + (opt.backward_factor - 1) * backward + rev_cost * revs;
       if (cost >= best_cost) return;
       ++plan.shots;
+      // The shot's motion, split where the margin applies: the grown body away from its two ends,
+      // the true body within shot_taper of them (the start and the expanded state are free for the
+      // true body only when they are tight, e.g. a parking spot along a kerb).
+      struct Stretch { CarPiece piece; const CarCollider* c; };
+      std::vector<Stretch> stretches;
+      {
+        const double taper = std::min(opt.shot_taper, 0.5 * length);
+        double s0 = 0;
+        for (const CarPiece& c : pieces) {
+          const double speed = std::abs(c.action.v), len = speed * c.time, s1 = s0 + len;
+          // cut points inside this piece at arc lengths taper and length − taper
+          const double cuts[4] = {s0, std::clamp(taper, s0, s1), std::clamp(length - taper, s0, s1), s1};
+          for (int k = 0; k < 3; ++k)
+            if (cuts[k + 1] - cuts[k] > 1e-9)
+              stretches.push_back({{c.action, (cuts[k + 1] - cuts[k]) / speed}, k == 1 ? &shot_col : &col});
+          s0 = s1;
+        }
+      }
       // most shots hit something: a coarse pass (poses about a car width apart) rejects them
       // cheaply before the full check at the collider's spacing
       const double coarse = 0.5 * col.car().width;
       Pose2 q = start;
-      for (const CarPiece& c : pieces) {
-        const double dist = std::abs(c.action.v) * c.time;
-        const int n = std::max(1, int(dist / coarse));
-        for (int i = 1; i <= n; ++i)
-          if (shot_col.collides(integrateArc(q, c.action, col.car().wheelbase, c.time * i / n))) return;
-        q = integrateArc(q, c.action, col.car().wheelbase, c.time);
+      for (const Stretch& st : stretches) {
+        const double dist = std::abs(st.piece.action.v) * st.piece.time;
+        const int m = std::max(1, int(dist / coarse));
+        for (int i = 1; i <= m; ++i)
+          if (st.c->collides(integrateArc(q, st.piece.action, col.car().wheelbase, st.piece.time * i / m))) return;
+        q = integrateArc(q, st.piece.action, col.car().wheelbase, st.piece.time);
       }
       q = start;
-      for (const CarPiece& c : pieces) {
-        if (!shot_col.motionFree(q, c.action, c.time)) return;
-        q = integrateArc(q, c.action, col.car().wheelbase, c.time);
+      for (const Stretch& st : stretches) {
+        if (!st.c->motionFree(q, st.piece.action, st.piece.time)) return;
+        q = integrateArc(q, st.piece.action, col.car().wheelbase, st.piece.time);
       }
       best_cost = cost;
       best = pieces;

@@ -43,6 +43,9 @@ struct BackchainOptions {
   /// Shots are checked with the body grown by this much on every side: a shortest path hugs the
   /// obstacles, and the local controller tracking it under noise needs the room.
   double shot_margin = 0.1;
+  /// …except within this many metres of the shot's two ends, which are checked with the true body
+  /// (they are free for it, and may be tight: a parking spot along a kerb).
+  double shot_taper = 0.5;
   const std::atomic<bool>* cancel = nullptr;
 };
 
