@@ -140,6 +140,43 @@ TEST(CarBackchain, SolvesEachSceneWithinRmaxReversals) {
   }
 }
 
+TEST(CarBackchain, AnalyticShotsStartThePathAtTheStartAndSaveExpansions) {
+  CarScene sc = libraryScene("open-lot");
+  CarCollider col(sc.car, sc.obstaclePolygons(), sc.workspace);
+  SequenceSpec spec;
+  spec.rmax = 3;
+  SequenceTable table = chooseSequenceTable(sc.car, spec);
+  BackchainOptions with, without;
+  with.rmax = without.rmax = 3;
+  without.shot_every = 0;
+  CarPlan a = backchainPlan(col, table, sc.start, sc.goal, with);
+  CarPlan b = backchainPlan(col, table, sc.start, sc.goal, without);
+  ASSERT_TRUE(a.found) << a.reason;
+  ASSERT_TRUE(b.found) << b.reason;
+  EXPECT_TRUE(b.lead_in.empty()) << "shot_every = 0 is pure backchaining";
+  ASSERT_FALSE(a.lead_in.empty()) << "an open lot: a shot joins the start early";
+  EXPECT_LT(a.expanded, b.expanded);
+  EXPECT_EQ(a.start_gap, 0.0);
+  EXPECT_LE(a.reversals, 3);
+  // the lead-in drives the car's own actions, collision-free, from the start exactly onto knots[0]
+  Pose2 q = sc.start;
+  for (const CarPiece& c : a.lead_in) {
+    EXPECT_NEAR(std::abs(c.action.v), sc.car.v_max, 1e-12);
+    EXPECT_TRUE(c.action.phi == 0 || std::abs(std::abs(c.action.phi) - sc.car.phi_max) < 1e-12);
+    EXPECT_TRUE(col.motionFree(q, c.action, c.time));
+    q = integrateArc(q, c.action, sc.car.wheelbase, c.time);
+  }
+  EXPECT_NEAR(q.x, a.knots[0].x, 1e-6);
+  EXPECT_NEAR(q.y, a.knots[0].y, 1e-6);
+  const std::vector<Pose2> poses = planPoses(table, a);
+  EXPECT_NEAR(poses.front().x, sc.start.x, 1e-6);
+  EXPECT_NEAR(poses.back().x, sc.goal.x, 1e-6);
+  // the tracking knots run along the lead-in before the backchained ones
+  const std::vector<Pose2> knots = trackingKnots(table, a);
+  EXPECT_GT(knots.size(), a.knots.size());
+  EXPECT_NEAR(knots.back().x, sc.goal.x, 1e-6);
+}
+
 TEST(CarBackchain, ZeroReversalsCannotTurnAroundInTheDeadEnd) {
   CarScene sc = libraryScene("dead-end-turn");
   CarOptions opt;
