@@ -39,8 +39,9 @@ CarCollider::CarCollider(const CarParams& car, std::vector<Polygon> obstacles, c
 bool CarCollider::collides(const Pose2& q) const {
   ++checks_;
   const double c = std::cos(q.theta), s = std::sin(q.theta);
-  Polygon placed;
-  placed.outer.reserve(body_.outer.size());
+  thread_local Polygon placed;  // reused: called thousands of times per plan, by ours and by OMPL
+  placed.outer.clear();
+  placed.holes.clear();
   Box2 b{1e300, 1e300, -1e300, -1e300};
   for (Vec2 v : body_.outer) {
     Vec2 w = Vec2{q.x, q.y} + rotate(v, c, s);
