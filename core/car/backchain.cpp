@@ -25,6 +25,7 @@ struct Node {
   int seq = -1;     // sequence from this node's pose to the parent's pose
   int dir = 2;      // sign of v of the first action of the suffix path: 0 forwards, 1 backwards, 2 none yet
   int rev = 0;      // reversals along the suffix path
+  double hd = 0;    // the heuristic's estimate (unweighted) from the start to this pose
   bool closed = false;
   uint32_t cell = 0;  // cell index in the grid
   uint8_t slot = 0;   // direction × reversal slot within the cell
@@ -289,8 +290,9 @@ CarPlan backchainPlan(const CarCollider& col, const SequenceTable& table, const 
     double d = std::max(std::sqrt(dx * dx + dy * dy), rmin * std::abs(dth));
     d = std::max(d, field.at(p));
     if (free_cost) d = std::max(d, free_cost->at(Pose2{cs * dx + sn * dy, -sn * dx + cs * dy, dth}));
-    return opt.heuristic_weight * d;
+    return d;
   };
+  double weight = opt.heuristic_weight;  // grows to greedy_weight when the search runs long
 
   std::vector<Node> nodes;
   nodes.reserve(1 << 16);  // 4 MB of address space, touched only as used: no copies as the search grows
@@ -303,9 +305,9 @@ CarPlan backchainPlan(const CarCollider& col, const SequenceTable& table, const 
   {
     long i = 0, j = 0, k = 0;
     grid.cellOf(goal, i, j, k);
-    nodes.push_back(Node{goal, 0, -1, -1, 2, 0, false, cellIndex(i, j, k), slotOf(2, 0)});
+    nodes.push_back(Node{goal, 0, -1, -1, 2, 0, h(goal), false, cellIndex(i, j, k), slotOf(2, 0)});
     index.at(nodes[0].cell, nodes[0].slot) = 0;
-    open.push({h(goal), 0});
+    open.push({weight * nodes[0].hd, 0});
   }
   // Per sequence, computed once: the inverse motion, the cost of driving it, its directions.
   struct SeqInfo { Pose2 inv; double cost; int first, last; };
@@ -330,7 +332,7 @@ CarPlan backchainPlan(const CarCollider& col, const SequenceTable& table, const 
   grown.rear_overhang += opt.shot_margin;
   const CarCollider shot_col(grown, col.obstacles(), col.workspace(), col.checkStep());
   auto tryShot = [&](const Node& n, double& best_cost) -> std::optional<std::vector<CarPiece>> {
-    const double bound = opt.shot_slack * h(n.pose) / opt.heuristic_weight + opt.cell_xy;
+    const double bound = opt.shot_slack * n.hd + opt.cell_xy;
     std::optional<std::vector<CarPiece>> best;
     auto consider = [&](const std::vector<CarPiece>& pieces, double length, double backward, int cusps) {
       if (pieces.empty() || length > bound) return;
@@ -435,6 +437,19 @@ CarPlan backchainPlan(const CarCollider& col, const SequenceTable& table, const 
         shot_total = nodes[ni].g + c;
       }
     }
+    if (opt.greedy_after > 0 && plan.expanded == opt.greedy_after && opt.greedy_weight > weight) {
+      // a long search: the way through is tight, and the weighted heuristic fills the space before
+      // it; from here on the search is greedier (the fringe is keyed anew)
+      weight = opt.greedy_weight;
+      std::vector<Item> items;
+      items.reserve(open.size());
+      while (!open.empty()) {
+        const int id = open.top().second;
+        open.pop();
+        if (!nodes[size_t(id)].closed) items.push_back({nodes[size_t(id)].g + weight * nodes[size_t(id)].hd, id});
+      }
+      open = decltype(open)(std::greater<Item>(), std::move(items));
+    }
     if (plan.expanded > opt.max_expansions) {
       plan.reason = "gave up after " + std::to_string(opt.max_expansions) + " expansions";
       return finish(plan);
@@ -467,7 +482,7 @@ CarPlan backchainPlan(const CarCollider& col, const SequenceTable& table, const 
       ++plan.generated;
       // lazy collision checking: only the predecessor pose now; the motion when the node is expanded
       if (col.collides(p)) continue;
-      Node n{p, g, ni, int(s), dir, rev, false, cell, slot};
+      Node n{p, g, ni, int(s), dir, rev, h(p), false, cell, slot};
       int idx = at;
       if (idx < 0) {
         idx = int(nodes.size());
@@ -476,7 +491,7 @@ CarPlan backchainPlan(const CarCollider& col, const SequenceTable& table, const 
       } else {
         nodes[size_t(idx)] = n;
       }
-      open.push({g + h(p), idx});
+      open.push({g + weight * n.hd, idx});
     }
   }
   if (shot_node >= 0) {

@@ -23,6 +23,10 @@ struct BackchainOptions {
   double reversal_cost = -1;    // metres added per reversal; < 0 = the car's length
   double backward_factor = 1.2; // cost multiplier of metres driven backwards
   double heuristic_weight = 1.6;  // weighted best-first: f = g + w·h (w = 1 is A*)
+  /// After this many expansions without a path the weight becomes greedy_weight (0 = never): where
+  /// the way is tight the weighted search fills the space first, the greedy one finds it sooner.
+  size_t greedy_after = 500;
+  double greedy_weight = 3.0;
   size_t max_expansions = 400000;
   /// Add the table's free-space cost-to-go (obstacles left out) to the heuristic. It is built once per
   /// table and cell size and then kept for later plans (heuristic_ms says what the first plan paid).

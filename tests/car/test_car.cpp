@@ -177,6 +177,26 @@ TEST(CarBackchain, AnalyticShotsStartThePathAtTheStartAndSaveExpansions) {
   EXPECT_NEAR(knots.back().x, sc.goal.x, 1e-6);
 }
 
+TEST(CarBackchain, ALongSearchTurnsGreedyAndStillKeepsWithinRmax) {
+  // the dead end's turn is tight: the weighted search fills the corridor before it finds the way
+  CarScene sc = libraryScene("dead-end-turn");
+  CarCollider col(sc.car, sc.obstaclePolygons(), sc.workspace);
+  SequenceSpec spec;
+  spec.rmax = 3;
+  SequenceTable table = chooseSequenceTable(sc.car, spec);
+  BackchainOptions adaptive, fixed;
+  adaptive.rmax = fixed.rmax = 3;
+  fixed.greedy_after = 0;
+  CarPlan a = backchainPlan(col, table, sc.start, sc.goal, adaptive);
+  CarPlan b = backchainPlan(col, table, sc.start, sc.goal, fixed);
+  ASSERT_TRUE(a.found) << a.reason;
+  ASSERT_TRUE(b.found) << b.reason;
+  EXPECT_GT(b.expanded, adaptive.greedy_after) << "the scene does need a long search";
+  EXPECT_LT(a.expanded, b.expanded);
+  EXPECT_LE(a.reversals, 3);
+  EXPECT_LE(a.length, 1.3 * b.length) << "greedier, not much longer";
+}
+
 TEST(CarBackchain, ZeroReversalsCannotTurnAroundInTheDeadEnd) {
   CarScene sc = libraryScene("dead-end-turn");
   CarOptions opt;
