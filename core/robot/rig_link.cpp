@@ -254,6 +254,12 @@ void RigLink::close(const std::string& why) {
   open_ = false;
   sock_.shutdown();
   cv_.notify_all();
+  drained_.notify_all();
+}
+
+bool RigLink::flush(int timeout_ms) {
+  std::unique_lock<std::mutex> l(mu_);
+  return drained_.wait_for(l, std::chrono::milliseconds(timeout_ms), [&] { return !open_ || (out_.empty() && !sending_); });
 }
 
 double RigLink::msSinceReceive() const { return (nowNs() - last_rx_ns_.load()) / 1e6; }
@@ -301,9 +307,12 @@ void RigLink::writeLoop() {
     if (!out_.empty() && out_.front().first <= now) {
       std::string line = std::move(out_.front().second);
       out_.pop_front();
+      sending_ = true;
       l.unlock();
       bool ok = sock_.sendLine(line, opt_.send_timeout_ms);
       l.lock();
+      sending_ = false;
+      drained_.notify_all();
       if (!ok) {
         l.unlock();
         close("send failed (the peer is gone or not reading)");

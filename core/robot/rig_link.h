@@ -95,6 +95,9 @@ class RigLink {
   /// Closes the link now: the close callback runs once, with `why`, then open() turns false (so
   /// whoever sees it closed can find the reason).
   void close(const std::string& why);
+  /// Waits until every queued message has been written (or the link closed, or timeout_ms passed);
+  /// false on the timeout.
+  bool flush(int timeout_ms);
   bool open() const { return open_; }
   /// Wall milliseconds since the last line arrived.
   double msSinceReceive() const;
@@ -113,7 +116,8 @@ class RigLink {
   std::atomic<int64_t> last_rx_ns_{0};
   std::atomic<int64_t> malformed_{0};
   std::mutex mu_;
-  std::condition_variable cv_;
+  std::condition_variable cv_, drained_;
+  bool sending_ = false;  // a line is being written (taken off out_, not yet on the socket)
   std::deque<std::pair<std::chrono::steady_clock::time_point, std::string>> out_;
   std::thread reader_, writer_;
 };

@@ -477,7 +477,17 @@ void VirtualRig::tickOnce(double t) {
     if (!out.empty()) out.push_back(statusLocked());
   }
   for (const RigMessage& m : out) sendToClient(m);
-  if (drop) dropLink("injected fault: link dropped in the middle of push " + std::to_string(pushes_.load()));
+  if (drop) {
+    // what the rig said before the tip moved (the push's acceptance) has reached the client, as it
+    // would have on a real link: the loss is in the middle of the push, not before it
+    std::shared_ptr<RigLink> l;
+    {
+      std::lock_guard<std::mutex> g(client_mu_);
+      l = client_;
+    }
+    if (l) l->flush(200);
+    dropLink("injected fault: link dropped in the middle of push " + std::to_string(pushes_.load()));
+  }
 }
 
 void VirtualRig::simLoop() {
