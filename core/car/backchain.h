@@ -41,7 +41,7 @@ struct BackchainOptions {
   /// `shot_slack` × the heuristic's lower bound (+ one cell) ends the search. 0 = off.
   /// A shot found, the search goes on while the fringe's best key × shot_accept is below the shot
   /// path's cost (1 = only while a cheaper path can still come out).
-  int shot_every = 4;
+  int shot_every = 2;
   double shot_slack = 1.6;
   double shot_accept = 1.0;
   /// Shots are checked with the body grown by this much on every side: a shortest path hugs the
