@@ -509,7 +509,10 @@ async function pushSection(browser, url) {
     }
   }
   check(stoppedMidRun, 'E-STOP pressed while the run was going');
-  check(Number(await page.evaluate(() => document.getElementById('estop').dataset.sent || 0)) >= 1, 'the E-STOP request was answered');
+  // the run can be seen stopped before the page has the E-STOP request's answer: wait for it (bounded)
+  const answered = await until(() => page.evaluate(() => Number(document.getElementById('estop').dataset.sent || 0) >= 1),
+                               'the E-STOP answer', 5000).catch(() => false);
+  check(answered, 'the E-STOP request was answered');
   await shot(page, '7-page');
   check(errors.length === 0, 'no errors in the page console', errors.join(' | '));
 
