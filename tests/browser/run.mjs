@@ -531,6 +531,15 @@ async function pushSection(browser, url) {
     });
     wsRoute.onMessage((msg) => server.send(msg));
   });
+  // the page also reads the state over HTTP (when it opens): rewrite that the same way, or an answer
+  // arriving after the first WebSocket message would put the simulation's status back
+  await page2.route(/\/api\/sessions\/[^/]+\/state/, async (route) => {
+    const resp = await route.fetch();
+    const j = await resp.json();
+    j.backend = 'rig';
+    j.backend_status = fakeRigStatus();
+    await route.fulfill({ response: resp, json: j });
+  });
   await page2.goto(`${url}/?session=${id}`);
   await until(async () => (await page2.textContent('#arm-link')).includes('link: up'), 'the rig status in the arm panel');
   await sleep(100);
