@@ -236,6 +236,9 @@ async function onCarState(s) {
     if (sk !== sceneKey || !scene || scene.domain !== 'car') { sceneKey = sk; await refreshScene(); }
     await buildCarParams();
   } catch (e) { /* transient (busy, deleted): the next state retries */ }
+  // a newer state came in while this one waited for the scene or the specs: that one shows, not this
+  // (else an early "planning" state finishing last would hide the run's figures for good)
+  if (state !== s) return;
   fillCarParams(s.params || {});
   const rk = cr ? [cr.plan_ms, cr.path_length, (cr.tracked || []).length, cr.track_error].join('|') : '';
   if (rk !== carRunKey) {
