@@ -269,7 +269,11 @@ async function pushSection(browser, url) {
   const page = await browser.newPage({ viewport: { width: 1300, height: 1100 } });
   const errors = [];
   page.on('pageerror', (e) => errors.push(e.message));
-  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  // a 409 is the server's documented answer while a run is going or before there is a run (the
+  // E-STOP retries below reset and rerun); Chromium logs each as a failed resource, not a script error
+  page.on('console', (m) => {
+    if (m.type() === 'error' && !/status of 409 \(Conflict\)/.test(m.text())) errors.push(m.text());
+  });
   await page.goto(`${url}/?session=${id}`);
   await until(() => page.evaluate(() => window.lcnp && window.lcnp.scene && window.lcnp.state), 'the scene and state');
   const pal = await page.evaluate(() => window.lcnp.scene.palette);
