@@ -326,11 +326,7 @@ CarPlan backchainPlan(const CarCollider& col, const SequenceTable& table, const 
   // An analytic shot from the start to node n: the cheapest free one among the Reeds–Shepp path (it
   // may reverse) and the Dubins paths of either driving direction, within the reversal budget and
   // no longer than shot_slack × the lower bound h / w (+ one cell); reversals cost as in the search.
-  CarParams grown = col.car();
-  grown.length += 2 * opt.shot_margin;
-  grown.width += 2 * opt.shot_margin;
-  grown.rear_overhang += opt.shot_margin;
-  const CarCollider shot_col(grown, col.obstacles(), col.workspace(), col.checkStep());
+  const CarCollider shot_col(grownCar(col.car(), opt.shot_margin), col.obstacles(), col.workspace(), col.checkStep());
   auto tryShot = [&](const Node& n, double& best_cost) -> std::optional<std::vector<CarPiece>> {
     const double bound = opt.shot_slack * n.hd + opt.cell_xy;
     std::optional<std::vector<CarPiece>> best;
@@ -516,7 +512,7 @@ CarPlan backchainPlan(const CarCollider& col, const SequenceTable& table, const 
     dirs.push_back(c.action.v);
   }
   for (int a : planActions(table, plan)) dirs.push_back(table.actions[size_t(a)].v);
-  for (size_t i = 1; i < dirs.size(); ++i) plan.reversals += (dirs[i] > 0) != (dirs[i - 1] > 0);
+  plan.reversals = countReversals(dirs);
   const Pose2 first = plan.lead_in.empty() ? plan.knots[0] : start;
   plan.start_gap = std::hypot(first.x - start.x, first.y - start.y);
   plan.start_gap_theta = std::abs(wrapPi(first.theta - start.theta));
@@ -581,14 +577,16 @@ std::vector<int> planActions(const SequenceTable& table, const CarPlan& plan) {
   return out;
 }
 
-int countReversals(const SequenceTable& table, const std::vector<int>& actions) {
-  int n = 0, last = 0;
-  for (int a : actions) {
-    const int d = table.actions[a].v > 0 ? 1 : -1;
-    if (last != 0 && d != last) ++n;
-    last = d;
-  }
+int countReversals(const std::vector<double>& speeds) {
+  int n = 0;
+  for (size_t i = 1; i < speeds.size(); ++i) n += (speeds[i] > 0) != (speeds[i - 1] > 0);
   return n;
+}
+
+int countReversals(const SequenceTable& table, const std::vector<int>& actions) {
+  std::vector<double> speeds;
+  for (int a : actions) speeds.push_back(table.actions[size_t(a)].v);
+  return countReversals(speeds);
 }
 
 } // namespace lcnp

@@ -86,5 +86,7 @@ std::vector<Pose2> trackingKnots(const SequenceTable& table, const CarPlan& plan
 std::vector<int> planActions(const SequenceTable& table, const CarPlan& plan);
 /// Sign changes of v along a list of action indices.
 int countReversals(const SequenceTable& table, const std::vector<int>& actions);
+/// Sign changes along a list of signed speeds.
+int countReversals(const std::vector<double>& speeds);
 
 } // namespace lcnp

@@ -83,11 +83,7 @@ TrackResult trackPlan(const CarCollider& col, const SequenceTable& table, const 
   TrackResult r;
   r.poses.push_back(start);
   uint64_t rng = opt.seed * 0x2545F4914F6CDD1Dull + 1;
-  CarParams grown = col.car();
-  grown.length += 2 * opt.margin;
-  grown.width += 2 * opt.margin;
-  grown.rear_overhang += opt.margin;
-  const CarCollider careful(grown, col.obstacles(), col.workspace(), col.checkStep());
+  const CarCollider careful(grownCar(col.car(), opt.margin), col.obstacles(), col.workspace(), col.checkStep());
   // near the goal the table's moves are too coarse to settle into the goal set: the final approach
   // inverts a table of the same actions held a third as long
   const SequenceTable fine = buildSequenceTable(table.car, table.k + 1, table.delta_t / 3, std::max(1, table.rmax),

@@ -25,6 +25,14 @@ Pose2 integrateArc(const Pose2& q, const CarAction& a, double wheelbase, double 
   return {q.x + (std::sin(th) - std::sin(q.theta)) / kappa, q.y - (std::cos(th) - std::cos(q.theta)) / kappa, th};
 }
 
+CarParams grownCar(const CarParams& car, double margin) {
+  CarParams g = car;
+  g.length += 2 * margin;
+  g.width += 2 * margin;
+  g.rear_overhang += margin;
+  return g;
+}
+
 Polygon carPolygon(const CarParams& car) {
   const double x0 = -car.rear_overhang, x1 = car.length - car.rear_overhang, h = 0.5 * car.width;
   return Polygon{{{x0, -h}, {x1, -h}, {x1, h}, {x0, h}}, {}};

@@ -34,6 +34,9 @@ std::vector<CarAction> carActions(const CarParams& car);
 /// when φ = 0, else a circular arc of radius L / tan φ).
 Pose2 integrateArc(const Pose2& q, const CarAction& a, double wheelbase, double t);
 
+/// The same car with its body grown by `margin` on every side (for clearance checks).
+CarParams grownCar(const CarParams& car, double margin);
+
 /// The body rectangle in the car frame (x forwards, reference point at the rear axle), CCW.
 Polygon carPolygon(const CarParams& car);
 

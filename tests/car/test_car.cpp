@@ -140,12 +140,25 @@ TEST(CarBackchain, SolvesEachSceneWithinRmaxReversals) {
   }
 }
 
+// A library scene ready to plan on: its collider and the R_max = 3 sequence table.
+struct Planning {
+  CarScene sc;
+  CarCollider col;
+  SequenceTable table;
+  explicit Planning(const std::string& name)
+      : sc(libraryScene(name)), col(sc.car, sc.obstaclePolygons(), sc.workspace), table(tableFor(sc.car)) {}
+  static SequenceTable tableFor(const CarParams& car) {
+    SequenceSpec spec;
+    spec.rmax = 3;
+    return chooseSequenceTable(car, spec);
+  }
+};
+
 TEST(CarBackchain, AnalyticShotsStartThePathAtTheStartAndSaveExpansions) {
-  CarScene sc = libraryScene("open-lot");
-  CarCollider col(sc.car, sc.obstaclePolygons(), sc.workspace);
-  SequenceSpec spec;
-  spec.rmax = 3;
-  SequenceTable table = chooseSequenceTable(sc.car, spec);
+  Planning P("open-lot");
+  const CarScene& sc = P.sc;
+  const CarCollider& col = P.col;
+  const SequenceTable& table = P.table;
   BackchainOptions with, without;
   with.rmax = without.rmax = 3;
   without.shot_every = 0;
@@ -179,11 +192,10 @@ TEST(CarBackchain, AnalyticShotsStartThePathAtTheStartAndSaveExpansions) {
 
 TEST(CarBackchain, ALongSearchTurnsGreedyAndStillKeepsWithinRmax) {
   // the dead end's turn is tight: the weighted search fills the corridor before it finds the way
-  CarScene sc = libraryScene("dead-end-turn");
-  CarCollider col(sc.car, sc.obstaclePolygons(), sc.workspace);
-  SequenceSpec spec;
-  spec.rmax = 3;
-  SequenceTable table = chooseSequenceTable(sc.car, spec);
+  Planning P("dead-end-turn");
+  const CarScene& sc = P.sc;
+  const CarCollider& col = P.col;
+  const SequenceTable& table = P.table;
   BackchainOptions adaptive, fixed;
   adaptive.rmax = fixed.rmax = 3;
   fixed.greedy_after = 0;
