@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <memory>
@@ -56,6 +57,23 @@ class StateIndex {
   std::vector<int> slots_;
 };
 
+/// A fringe entry in one integer: the key's float bits above the node's index. Keys are ≥ 0, and the
+/// bits of non-negative floats order as the floats do, so the heap compares one 64-bit word.
+using FringeItem = uint64_t;
+FringeItem fringeItem(double key, int node) {
+  const float k = float(std::max(0.0, key));
+  uint32_t bits = 0;
+  std::memcpy(&bits, &k, sizeof bits);
+  return (uint64_t(bits) << 32) | uint32_t(node);
+}
+double fringeKey(FringeItem it) {
+  const uint32_t bits = uint32_t(it >> 32);
+  float k = 0;
+  std::memcpy(&k, &bits, sizeof k);
+  return double(k);
+}
+int fringeNode(FringeItem it) { return int(uint32_t(it)); }
+
 struct CellGrid {
   Box2 ws;
   double cxy, ct;
@@ -86,6 +104,40 @@ struct HolonomicField {
   }
 };
 
+double segmentDistance2(Vec2 p, Vec2 a, Vec2 b) {
+  const Vec2 ab = b - a, ap = p - a;
+  const double l2 = dot(ab, ab);
+  const double t = l2 > 0 ? std::clamp(dot(ap, ab) / l2, 0.0, 1.0) : 0.0;
+  const Vec2 d{ap.x - t * ab.x, ap.y - t * ab.y};
+  return dot(d, d);
+}
+
+// Even–odd crossing test (p is not on the boundary here: the caller has ruled out points near it).
+bool crossingInside(const Loop& l, Vec2 p) {
+  bool in = false;
+  for (size_t i = 0, j = l.size() - 1; i < l.size(); j = i++)
+    if ((l[i].y > p.y) != (l[j].y > p.y) && p.x < l[j].x + (p.y - l[j].y) * (l[i].x - l[j].x) / (l[i].y - l[j].y))
+      in = !in;
+  return in;
+}
+
+// Is p inside polygon o or closer than √r2 to its boundary? Squared distances: this runs for every
+// cell near an obstacle on every plan.
+bool nearOrInside(const Polygon& o, Vec2 p, double r2) {
+  auto near = [&](const Loop& l) {
+    for (size_t e = 0; e < l.size(); ++e)
+      if (segmentDistance2(p, l[e], l[(e + 1) % l.size()]) < r2) return true;
+    return false;
+  };
+  if (near(o.outer)) return true;
+  for (const Loop& h : o.holes)
+    if (near(h)) return true;
+  if (!crossingInside(o.outer, p)) return false;
+  for (const Loop& h : o.holes)
+    if (crossingInside(h, p)) return false;
+  return true;
+}
+
 HolonomicField holonomicField(const CarCollider& col, const Pose2& start, double cell) {
   HolonomicField f;
   f.ws = col.workspace();
@@ -106,19 +158,8 @@ HolonomicField holonomicField(const CarCollider& col, const Pose2& start, double
       for (long i = 0; i < f.nx; ++i) {
         Vec2 p{f.ws.xmin + (i + 0.5) * cell, f.ws.ymin + (j + 0.5) * cell};
         bool b = p.x - f.ws.xmin < r || f.ws.xmax - p.x < r || p.y - f.ws.ymin < r || f.ws.ymax - p.y < r;
-        for (size_t oi = 0; oi < col.obstacles().size(); ++oi) {
-          if (b) break;
-          if (!near_boxes[oi].contains(p)) continue;
-          const Polygon& o = col.obstacles()[oi];
-          if (pointInPolygon(o, p)) { b = true; break; }
-          auto near = [&](const Loop& l) {
-            for (size_t e = 0; e < l.size(); ++e)
-              if (pointSegmentDistance(p, l[e], l[(e + 1) % l.size()]) < r) return true;
-            return false;
-          };
-          b = near(o.outer);
-          for (const Loop& hl : o.holes) b = b || near(hl);
-        }
+        for (size_t oi = 0; oi < col.obstacles().size() && !b; ++oi)
+          b = near_boxes[oi].contains(p) && nearOrInside(col.obstacles()[oi], p, r * r);
         blocked[size_t(j * f.nx + i)] = b;
       }
   }
@@ -298,7 +339,7 @@ CarPlan backchainPlan(const CarCollider& col, const SequenceTable& table, const 
   nodes.reserve(1 << 16);  // 4 MB of address space, touched only as used: no copies as the search grows
   // one slot per search state (cell × first direction × reversals): -1 = not reached
   StateIndex index(size_t(grid.nx * grid.ny * grid.nt), 3 * rev_slots);
-  using Item = std::pair<double, int>;
+  using Item = FringeItem;
   std::vector<Item> heap_store;
   heap_store.reserve(1 << 16);
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open(std::greater<Item>(), std::move(heap_store));
@@ -307,10 +348,10 @@ CarPlan backchainPlan(const CarCollider& col, const SequenceTable& table, const 
     grid.cellOf(goal, i, j, k);
     nodes.push_back(Node{goal, 0, -1, -1, 2, 0, h(goal), false, cellIndex(i, j, k), slotOf(2, 0)});
     index.at(nodes[0].cell, nodes[0].slot) = 0;
-    open.push({weight * nodes[0].hd, 0});
+    open.push(fringeItem(weight * nodes[0].hd, 0));
   }
   // Per sequence, computed once: the inverse motion, the cost of driving it, its directions.
-  struct SeqInfo { Pose2 inv; double cost; int first, last; };
+  struct SeqInfo { Pose2 inv; double cost; int first, last; double c, s; };  // c, s: of inv.theta
   std::vector<SeqInfo> info(table.seqs.size());
   for (size_t s = 0; s < table.seqs.size(); ++s) {
     const ActionSequence& seq = table.seqs[s];
@@ -319,7 +360,8 @@ CarPlan backchainPlan(const CarCollider& col, const SequenceTable& table, const 
       const CarAction& a = table.actions[ai];
       step += std::abs(a.v) * table.delta_t * (a.v < 0 ? opt.backward_factor : 1.0);
     }
-    info[s] = {inverse(seq.delta), step, seq.first_dir > 0 ? 0 : 1, seq.last_dir > 0 ? 0 : 1};
+    const Pose2 inv = inverse(seq.delta);
+    info[s] = {inv, step, seq.first_dir > 0 ? 0 : 1, seq.last_dir > 0 ? 0 : 1, std::cos(inv.theta), std::sin(inv.theta)};
   }
   const double dt = table.delta_t;
 
@@ -363,8 +405,11 @@ CarPlan backchainPlan(const CarCollider& col, const SequenceTable& table, const 
       for (const Stretch& st : stretches) {
         const double dist = std::abs(st.piece.action.v) * st.piece.time;
         const int m = std::max(1, int(dist / coarse));
-        for (int i = 1; i <= m; ++i)
-          if (st.c->collides(integrateArc(q, st.piece.action, col.car().wheelbase, st.piece.time * i / m))) return;
+        ArcStepper arc(q, st.piece.action, col.car().wheelbase, st.piece.time / m);
+        for (int i = 1; i <= m; ++i) {
+          arc.step();
+          if (st.c->collides(arc.pose, arc.c, arc.s)) return;
+        }
         q = integrateArc(q, st.piece.action, col.car().wheelbase, st.piece.time);
       }
       q = start;
@@ -377,17 +422,18 @@ CarPlan backchainPlan(const CarCollider& col, const SequenceTable& table, const 
     };
     if (auto rs = reedsSheppPath(col.car(), start, n.pose)) consider(rs->pieces, rs->length, rs->backward_length, rs->cusps);
     for (bool backwards : {false, true}) {
-      std::vector<DubinsPath> paths = dubinsPaths(col.car(), start, n.pose, backwards);
-      if (paths.empty()) continue;
+      const std::optional<DubinsPath> path = dubinsShortest(col.car(), start, n.pose, backwards);
+      if (!path) continue;
       std::vector<CarPiece> pieces;
-      for (const CarPiece& c : paths.front().pieces)
+      for (const CarPiece& c : path->pieces)
         if (c.time > 1e-9) pieces.push_back(c);
-      consider(pieces, paths.front().length, backwards ? paths.front().length : 0.0, 0);
+      consider(pieces, path->length, backwards ? path->length : 0.0, 0);
     }
     return best;
   };
 
   int found = -1;
+  size_t next_shot = 1, failed_shots = 0;
   int shot_node = -1;  // the cheapest shot so far ends at this node
   std::vector<CarPiece> shot_pieces;
   double shot_total = std::numeric_limits<double>::infinity();
@@ -396,7 +442,8 @@ CarPlan backchainPlan(const CarCollider& col, const SequenceTable& table, const 
       plan.reason = "cancelled";
       return finish(plan);
     }
-    auto [f, ni] = open.top();
+    const double f = fringeKey(open.top());
+    const int ni = fringeNode(open.top());
     // with a shot in hand, search on only while a cheaper path may still come out of the fringe
     if (shot_node >= 0 && f * opt.shot_accept >= shot_total) break;
     open.pop();
@@ -425,13 +472,19 @@ CarPlan backchainPlan(const CarCollider& col, const SequenceTable& table, const 
       shot_node = -1;
       break;
     }
-    if (opt.shot_every > 0 && (plan.expanded - 1) % size_t(opt.shot_every) == 0) {
+    if (opt.shot_every > 0 && plan.expanded >= next_shot) {
+      ++plan.shot_tries;
       double c = shot_total - nodes[ni].g;
       if (auto shot = tryShot(nodes[ni], c)) {
         shot_pieces = std::move(*shot);
         shot_node = ni;
         shot_total = nodes[ni].g + c;
+      } else {
+        ++failed_shots;
       }
+      size_t gap = size_t(opt.shot_every);
+      if (opt.shot_backoff > 0) gap += failed_shots / size_t(opt.shot_backoff);
+      next_shot = plan.expanded + std::min(gap, size_t(std::max(opt.shot_every, opt.shot_every_max)));
     }
     if (opt.greedy_after > 0 && plan.expanded == opt.greedy_after && opt.greedy_weight > weight) {
       // a long search: the way through is tight, and the weighted heuristic fills the space before
@@ -440,9 +493,9 @@ CarPlan backchainPlan(const CarCollider& col, const SequenceTable& table, const 
       std::vector<Item> items;
       items.reserve(open.size());
       while (!open.empty()) {
-        const int id = open.top().second;
+        const int id = fringeNode(open.top());
         open.pop();
-        if (!nodes[size_t(id)].closed) items.push_back({nodes[size_t(id)].g + weight * nodes[size_t(id)].hd, id});
+        if (!nodes[size_t(id)].closed) items.push_back(fringeItem(nodes[size_t(id)].g + weight * nodes[size_t(id)].hd, id));
       }
       open = decltype(open)(std::greater<Item>(), std::move(items));
     }
@@ -477,7 +530,7 @@ CarPlan backchainPlan(const CarCollider& col, const SequenceTable& table, const 
       if (dominated) continue;
       ++plan.generated;
       // lazy collision checking: only the predecessor pose now; the motion when the node is expanded
-      if (col.collides(p)) continue;
+      if (col.collides(p, cc * si_.c - cn * si_.s, cn * si_.c + cc * si_.s)) continue;
       Node n{p, g, ni, int(s), dir, rev, h(p), false, cell, slot};
       int idx = at;
       if (idx < 0) {
@@ -487,7 +540,7 @@ CarPlan backchainPlan(const CarCollider& col, const SequenceTable& table, const 
       } else {
         nodes[size_t(idx)] = n;
       }
-      open.push({g + weight * n.hd, idx});
+      open.push(fringeItem(g + weight * n.hd, idx));
     }
   }
   if (shot_node >= 0) {

@@ -42,6 +42,10 @@ struct BackchainOptions {
   /// A shot found, the search goes on while the fringe's best key × shot_accept is below the shot
   /// path's cost (1 = only while a cheaper path can still come out).
   int shot_every = 2;
+  /// Where shots keep hitting obstacles the start lies behind them, and most shots are wasted: the
+  /// gap grows by one expansion per `shot_backoff` failed shots, up to `shot_every_max` (0 = fixed).
+  int shot_backoff = 8;
+  int shot_every_max = 8;
   double shot_slack = 1.6;
   double shot_accept = 1.0;
   /// Shots are checked with the body grown by this much on every side: a shortest path hugs the
@@ -66,6 +70,7 @@ struct CarPlan {
   size_t expanded = 0;        // states taken off the fringe
   size_t generated = 0;       // predecessor states tried
   size_t rejected = 0;        // expanded states whose motion turned out to collide (checked lazily)
+  size_t shot_tries = 0;      // expanded states a shot was tried to
   size_t shots = 0;           // analytic shots collision-checked
   double ms = 0;              // wall time of the search (including heuristic_ms)
   double heuristic_ms = 0;    // time spent building the free-space cost (0 when it was kept from before)

@@ -25,6 +25,31 @@ Pose2 integrateArc(const Pose2& q, const CarAction& a, double wheelbase, double 
   return {q.x + (std::sin(th) - std::sin(q.theta)) / kappa, q.y - (std::cos(th) - std::cos(q.theta)) / kappa, th};
 }
 
+ArcStepper::ArcStepper(const Pose2& q, const CarAction& a, double wheelbase, double dt)
+    : pose(q), c(std::cos(q.theta)), s(std::sin(q.theta)) {
+  const double len = a.v * dt, kappa = std::tan(a.phi) / wheelbase;
+  dth_ = kappa * len;
+  cd_ = std::cos(dth_);
+  sd_ = std::sin(dth_);
+  if (std::abs(dth_) < 1e-9) {
+    fx_ = len;
+    fy_ = 0.5 * len * dth_;
+  } else {
+    const double h = std::sin(0.5 * dth_);
+    fx_ = sd_ / kappa;
+    fy_ = 2 * h * h / kappa;  // (1 − cos dθ) / κ without the cancellation
+  }
+}
+
+void ArcStepper::step() {
+  pose.x += c * fx_ - s * fy_;
+  pose.y += s * fx_ + c * fy_;
+  pose.theta += dth_;
+  const double c2 = c * cd_ - s * sd_;
+  s = s * cd_ + c * sd_;
+  c = c2;
+}
+
 CarParams grownCar(const CarParams& car, double margin) {
   CarParams g = car;
   g.length += 2 * margin;
@@ -44,9 +69,10 @@ CarCollider::CarCollider(const CarParams& car, std::vector<Polygon> obstacles, c
   reach_ = maxRadius(body_);
 }
 
-bool CarCollider::collides(const Pose2& q) const {
+bool CarCollider::collides(const Pose2& q) const { return collides(q, std::cos(q.theta), std::sin(q.theta)); }
+
+bool CarCollider::collides(const Pose2& q, double c, double s) const {
   ++checks_;
-  const double c = std::cos(q.theta), s = std::sin(q.theta);
   thread_local Polygon placed;  // reused: called thousands of times per plan, by ours and by OMPL
   placed.outer.clear();
   placed.holes.clear();
@@ -107,8 +133,9 @@ bool CarCollider::motionFree(const Pose2& q, const CarAction& a, double t) const
   const int n = samplesFor(a, t);
   // the end first: most colliding motions are caught by it alone
   if (collides(integrateArc(q, a, car_.wheelbase, t))) return false;
-  for (int i = 0; i < n; ++i)
-    if (collides(integrateArc(q, a, car_.wheelbase, t * i / n))) return false;
+  ArcStepper st(q, a, car_.wheelbase, t / n);
+  for (int i = 0; i < n; ++i, st.step())
+    if (collides(st.pose, st.c, st.s)) return false;
   return true;
 }
 

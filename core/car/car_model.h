@@ -34,6 +34,20 @@ std::vector<CarAction> carActions(const CarParams& car);
 /// when φ = 0, else a circular arc of radius L / tan φ).
 Pose2 integrateArc(const Pose2& q, const CarAction& a, double wheelbase, double t);
 
+/// Poses along one action at equal time steps from q, with each pose's cos θ and sin θ, stepped by a
+/// rotation recurrence: one step turns the heading by the same angle and moves the reference point by
+/// the same chord in the car's frame, so no pose needs trigonometry (collision checks sample motions
+/// densely). Equal to integrateArc up to rounding.
+struct ArcStepper {
+  ArcStepper(const Pose2& q, const CarAction& a, double wheelbase, double dt);
+  void step();
+  Pose2 pose;
+  double c = 1, s = 0;  // cos and sin of pose.theta
+
+ private:
+  double dth_ = 0, cd_ = 1, sd_ = 0, fx_ = 0, fy_ = 0;
+};
+
 /// The same car with its body grown by `margin` on every side (for clearance checks).
 CarParams grownCar(const CarParams& car, double margin);
 
@@ -56,6 +70,8 @@ class CarCollider {
 
   /// Does the car at q overlap an obstacle or leave the workspace?
   bool collides(const Pose2& q) const;
+  /// The same with cos θ and sin θ of q already known.
+  bool collides(const Pose2& q, double cos_theta, double sin_theta) const;
   /// Drives action a for time t from q, checking the swept motion every check_step metres of the
   /// fastest-moving body corner; on a collision it stops at the last free pose (refined by
   /// bisection) and reports collided = true. A start pose in collision does not move at all.

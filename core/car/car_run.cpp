@@ -65,7 +65,8 @@ CarRunResult runCarScene(const CarScene& scene, const CarOptions& opt) {
   spec.rmax = opt.rmax;
   spec.kmax = opt.kmax;
   spec.delta_t = opt.delta_t;
-  SequenceTable table = chooseSequenceTable(scene.car, spec);
+  const std::shared_ptr<const SequenceTable> shared_table = sharedSequenceTable(scene.car, spec);
+  const SequenceTable& table = *shared_table;
   r.table_ms = msSince(t0);
   r.k = table.k;
   r.delta_t = table.delta_t;

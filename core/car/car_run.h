@@ -37,7 +37,7 @@ struct CarRunResult {
   // the figures of `lcnp car`
   double path_length = 0;      // metres, of the backchained path
   int reversals = 0;           // of the backchained path
-  double plan_ms = 0;          // table build + backchaining
+  double plan_ms = 0;          // table (built on the first plan for a car and spec, then kept) + backchaining
   double track_error = 0;      // largest distance of the tracked run from the path, metres
   // how the table came out
   int k = 0;

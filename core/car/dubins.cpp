@@ -81,7 +81,9 @@ Pose2 drivePieces(const CarParams& car, const Pose2& q, const std::vector<CarPie
   return p;
 }
 
-std::vector<DubinsPath> dubinsPaths(const CarParams& car, const Pose2& a, const Pose2& b, bool backwards) {
+namespace {
+// Every word's path from a to b, unchecked, shortest first.
+std::vector<DubinsPath> candidates(const CarParams& car, const Pose2& a, const Pose2& b, bool backwards) {
   // Driving backwards from a to b is, read in reverse time, driving forwards from b to a along the
   // same curve with the same steering: solve the forward problem b → a and reverse the pieces.
   const Pose2 from = backwards ? b : a, to = backwards ? a : b;
@@ -102,11 +104,29 @@ std::vector<DubinsPath> dubinsPaths(const CarParams& car, const Pose2& a, const 
       path.pieces[size_t(i)] = {CarAction{v, kWords[w].turns[k] * car.phi_max}, (*len)[size_t(k)] * r / car.v_max};
       path.length += (*len)[size_t(k)] * r;
     }
-    const Pose2 end = drivePieces(car, a, {path.pieces.begin(), path.pieces.end()});
-    if (samePose(end, b, 1e-6 * std::max(1.0, r))) out.push_back(path);
+    out.push_back(path);
   }
   std::sort(out.begin(), out.end(), [](const DubinsPath& p, const DubinsPath& q) { return p.length < q.length; });
   return out;
+}
+
+bool landsOn(const CarParams& car, const Pose2& a, const Pose2& b, const DubinsPath& path) {
+  const Pose2 end = drivePieces(car, a, {path.pieces.begin(), path.pieces.end()});
+  return samePose(end, b, 1e-6 * std::max(1.0, car.minTurnRadius()));
+}
+} // namespace
+
+std::vector<DubinsPath> dubinsPaths(const CarParams& car, const Pose2& a, const Pose2& b, bool backwards) {
+  std::vector<DubinsPath> out;
+  for (const DubinsPath& p : candidates(car, a, b, backwards))
+    if (landsOn(car, a, b, p)) out.push_back(p);
+  return out;
+}
+
+std::optional<DubinsPath> dubinsShortest(const CarParams& car, const Pose2& a, const Pose2& b, bool backwards) {
+  for (const DubinsPath& p : candidates(car, a, b, backwards))
+    if (landsOn(car, a, b, p)) return p;
+  return std::nullopt;
 }
 
 } // namespace lcnp

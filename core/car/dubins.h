@@ -7,6 +7,7 @@
 #include "core/car/car_model.h"
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,8 @@ struct DubinsPath {
 /// `backwards`, backwards all the way (v = −v_max). Turns use ±φ_max (radius L / tan φ_max). Each
 /// path returned ends on b (checked by integrating its pieces with integrateArc).
 std::vector<DubinsPath> dubinsPaths(const CarParams& car, const Pose2& a, const Pose2& b, bool backwards = false);
+/// The first of them (the shortest), checking only as many words as it takes.
+std::optional<DubinsPath> dubinsShortest(const CarParams& car, const Pose2& a, const Pose2& b, bool backwards = false);
 
 /// The pose after driving the pieces from q.
 Pose2 drivePieces(const CarParams& car, const Pose2& q, const std::vector<CarPiece>& pieces);

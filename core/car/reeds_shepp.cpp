@@ -2,6 +2,7 @@
 #include "core/car/reeds_shepp.h"
 
 #include <cmath>
+#include <memory>
 
 #ifdef LCNP_HAVE_OMPL
 #include <ompl/base/ScopedState.h>
@@ -27,12 +28,17 @@ std::optional<ReedsSheppPath> reedsSheppPath(const CarParams& car, const Pose2& 
     space->setBounds(bounds);
     space_r = r;
   }
-  ob::ScopedState<ob::SE2StateSpace> s1(space), s2(space);
-  s1->setXY(a.x, a.y);
-  s1->setYaw(wrapPi(a.theta));
-  s2->setXY(b.x, b.y);
-  s2->setYaw(wrapPi(b.theta));
-  const ob::ReedsSheppStateSpace::ReedsSheppPath w = space->reedsShepp(s1.get(), s2.get());
+  // two states per thread, kept with the space: planners ask for hundreds of shots per plan
+  thread_local std::unique_ptr<ob::ScopedState<ob::SE2StateSpace>> s1, s2;
+  if (!s1 || s1->getSpace() != space) {
+    s1 = std::make_unique<ob::ScopedState<ob::SE2StateSpace>>(space);
+    s2 = std::make_unique<ob::ScopedState<ob::SE2StateSpace>>(space);
+  }
+  (*s1)->setXY(a.x, a.y);
+  (*s1)->setYaw(wrapPi(a.theta));
+  (*s2)->setXY(b.x, b.y);
+  (*s2)->setYaw(wrapPi(b.theta));
+  const ob::ReedsSheppStateSpace::ReedsSheppPath w = space->reedsShepp(s1->get(), s2->get());
   ReedsSheppPath out;
   int last = 0;
   for (int i = 0; i < 5; ++i) {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <mutex>
 #include <numeric>
 #include <tuple>
 
@@ -131,6 +132,21 @@ SequenceTable plainActionTable(const CarParams& car, double delta_t) {
   }
   t.raw_count = t.seqs.size();
   t.forward->finalize();
+  return t;
+}
+
+std::shared_ptr<const SequenceTable> sharedSequenceTable(const CarParams& car, const SequenceSpec& spec) {
+  using Key = std::array<double, 11>;
+  const Key key{car.length,    car.width,      car.wheelbase,  car.rear_overhang, car.v_max,  car.phi_max,
+                spec.cell_xy,  spec.cell_theta, double(spec.rmax), double(spec.kmax), spec.delta_t};
+  static std::mutex mu;
+  static std::map<Key, std::shared_ptr<const SequenceTable>> cache;
+  std::lock_guard<std::mutex> lock(mu);  // held while building: two sessions asking at once build it once
+  auto it = cache.find(key);
+  if (it != cache.end()) return it->second;
+  if (cache.size() >= 32) cache.clear();  // a bound on memory for sessions that try many cars
+  auto t = std::make_shared<const SequenceTable>(chooseSequenceTable(car, spec));
+  cache[key] = t;
   return t;
 }
 

@@ -64,6 +64,11 @@ int neighbourCoverage(const std::vector<ActionSequence>& seqs, double cell_xy, d
 /// stays small; with more, k grows until the parallel moves appear).
 SequenceTable chooseSequenceTable(const CarParams& car, const SequenceSpec& spec);
 
+/// chooseSequenceTable, kept for later calls with the same car and spec: a table depends on nothing
+/// else (the thesis builds it once, off line), so later plans do not pay for it again. Thread-safe;
+/// the table returned is shared and must not be changed.
+std::shared_ptr<const SequenceTable> sharedSequenceTable(const CarParams& car, const SequenceSpec& spec);
+
 /// The k = 1 table: the six plain actions (the "simple-minded" controller of Fig. 4-38).
 SequenceTable plainActionTable(const CarParams& car, double delta_t);
 

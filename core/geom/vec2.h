@@ -33,6 +33,7 @@ inline Vec2 normalized(Vec2 a) { double n = norm(a); return n > 0 ? Vec2{a.x / n
 
 /// Wraps an angle to [0, 2π).
 inline double wrapTwoPi(double a) {
+  if (a >= 0 && a < kTwoPi) return a;  // the common case, without fmod (the same result)
   a = std::fmod(a, kTwoPi);
   if (a < 0) a += kTwoPi;
   if (a >= kTwoPi) a -= kTwoPi;
@@ -40,7 +41,9 @@ inline double wrapTwoPi(double a) {
 }
 /// Wraps an angle to (-π, π].
 inline double wrapPi(double a) {
-  a = std::fmod(a + kPi, kTwoPi);
+  a += kPi;
+  if (a > 0 && a < kTwoPi) return a - kPi;  // the common case, without fmod (the same result)
+  a = std::fmod(a, kTwoPi);
   if (a <= 0) a += kTwoPi;
   return a - kPi;
 }

@@ -65,6 +65,24 @@ TEST(CarModel, ArcIntegrationMatchesFineNumericIntegration) {
   EXPECT_NEAR(back.y, q0.y, 1e-9);
 }
 
+TEST(CarModel, ArcStepperLandsOnTheExactArcAtEveryStep) {
+  CarParams car;
+  const Pose2 q0{1.0, -2.0, 2.9};
+  for (const CarAction& a : carActions(car)) {
+    for (double dt : {1e-4, 0.05, 0.7}) {
+      ArcStepper st(q0, a, car.wheelbase, dt);
+      for (int i = 0; i <= 200; ++i, st.step()) {
+        const Pose2 exact = integrateArc(q0, a, car.wheelbase, dt * i);
+        ASSERT_NEAR(st.pose.x, exact.x, 1e-9) << "step " << i;
+        ASSERT_NEAR(st.pose.y, exact.y, 1e-9) << "step " << i;
+        ASSERT_NEAR(st.pose.theta, exact.theta, 1e-9) << "step " << i;
+        ASSERT_NEAR(st.c, std::cos(exact.theta), 1e-12);
+        ASSERT_NEAR(st.s, std::sin(exact.theta), 1e-12);
+      }
+    }
+  }
+}
+
 TEST(CarModel, CollisionStopsTheCarAtTheObstacle) {
   CarParams car;
   Polygon wall{{{10, -5}, {11, -5}, {11, 5}, {10, 5}}, {}};
@@ -120,6 +138,22 @@ TEST(CarSequences, MoreReversalsAllowedReachMoreNeighbouringCells) {
   SequenceTable a = chooseSequenceTable(car, none), b = chooseSequenceTable(car, two);
   EXPECT_GT(b.coverage, a.coverage);
   for (const ActionSequence& s : a.seqs) EXPECT_EQ(s.reversals, 0);
+}
+
+TEST(CarSequences, ASharedTableIsBuiltOncePerCarAndSpec) {
+  CarParams car;
+  SequenceSpec spec;
+  spec.rmax = 2;
+  auto a = sharedSequenceTable(car, spec), b = sharedSequenceTable(car, spec);
+  EXPECT_EQ(a.get(), b.get()) << "the same car and spec: the table kept from the first call";
+  const SequenceTable fresh = chooseSequenceTable(car, spec);
+  ASSERT_EQ(a->seqs.size(), fresh.seqs.size());
+  EXPECT_EQ(a->k, fresh.k);
+  spec.rmax = 1;
+  EXPECT_NE(sharedSequenceTable(car, spec).get(), a.get()) << "another spec, another table";
+  car.wheelbase = 2.7;
+  spec.rmax = 2;
+  EXPECT_NE(sharedSequenceTable(car, spec).get(), a.get()) << "another car, another table";
 }
 
 TEST(CarBackchain, SolvesEachSceneWithinRmaxReversals) {
@@ -207,6 +241,24 @@ TEST(CarBackchain, ALongSearchTurnsGreedyAndStillKeepsWithinRmax) {
   EXPECT_LT(a.expanded, b.expanded);
   EXPECT_LE(a.reversals, 3);
   EXPECT_LE(a.length, 1.3 * b.length) << "greedier, not much longer";
+}
+
+TEST(CarBackchain, ShotsThatKeepFailingAreTriedLessOften) {
+  // in the dead end the walls stand between the start and most expanded states
+  Planning P("dead-end-turn");
+  BackchainOptions backoff, fixed;
+  backoff.rmax = fixed.rmax = 3;
+  fixed.shot_backoff = 0;
+  CarPlan a = backchainPlan(P.col, P.table, P.sc.start, P.sc.goal, backoff);
+  CarPlan b = backchainPlan(P.col, P.table, P.sc.start, P.sc.goal, fixed);
+  ASSERT_TRUE(a.found) << a.reason;
+  ASSERT_TRUE(b.found) << b.reason;
+  EXPECT_GT(b.shot_tries, size_t(backoff.shot_backoff) * 4) << "the scene does waste shots";
+  EXPECT_LT(a.shot_tries, b.shot_tries);
+  EXPECT_GE(b.shot_tries + 1, b.expanded / size_t(fixed.shot_every)) << "fixed: every shot_every-th state";
+  // never more than shot_every_max expansions between two tries
+  EXPECT_GE(a.shot_tries + 1, a.expanded / size_t(backoff.shot_every_max));
+  EXPECT_LE(a.reversals, 3);
 }
 
 TEST(CarBackchain, ZeroReversalsCannotTurnAroundInTheDeadEnd) {
