@@ -1,5 +1,5 @@
-// bench_car: our car planner (k–δ sequence tables + backchaining, §3.3.2, §4.3.1) against OMPL 1.5
-// ReedsSheppStateSpace + RRTConnect on every scene of assets/car/, with the same collision test
+// bench_car [RUNS] [SCENE...]: our car planner (k–δ sequence tables + backchaining, §3.3.2, §4.3.1) against OMPL 1.5
+// ReedsSheppStateSpace + RRTConnect on every scene of assets/car/ (or the scenes named), with the same collision test
 // (CarCollider: the car polygon against the obstacles and the workspace, checked at the same spacing).
 // OMPL runs several times per scene (median time to solution; its path is then simplified, which
 // is not timed, and its length and reversals are medians too). Ends with one JSON line: ours and peer
@@ -110,8 +110,18 @@ int main(int argc, char** argv) {
   int solved_ours = 0, solved_peer = 0, length_ok = 0, reversals_ok = 0, faster = 0, scenes = 0;
   std::printf("%-15s | %-7s %9s %8s %4s | %-6s %9s %8s %4s | %6s\n", "scene", "ours", "plan_ms", "length", "rev",
               "ompl", "ms(med)", "length", "rev", "ratio");
-  for (const std::string& name : listCarScenes()) {
-    CarScene sc = loadCarScene(resolveCarScenePath(name));
+  // further arguments: scene names or files to run instead of the library's
+  std::vector<std::string> names;
+  for (int i = 2; i < argc; ++i) names.push_back(argv[i]);
+  if (names.empty()) names = listCarScenes();
+  for (const std::string& name : names) {
+    CarScene sc;
+    try {
+      sc = loadCarScene(resolveCarScenePath(name));
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "bench_car: %s\n", e.what());
+      return 2;
+    }
     ++scenes;
     CarOptions opt;
     opt.track = false;
@@ -147,7 +157,7 @@ int main(int argc, char** argv) {
       ours_ms.push_back(our_ms);
       peer_ms.push_back(peer);
     }
-    std::printf("%-15s | %-7s %9.2f %8.2f %4d | %2d/%-3d %9.2f %8.2f %4.1f | %6.2f\n", name.c_str(),
+    std::printf("%-15s | %-7s %9.2f %8.2f %4d | %2d/%-3d %9.2f %8.2f %4.1f | %6.2f\n", sc.name.c_str(),
                 found ? "solved" : "FAILED", our_ms, ours.path_length, ours.reversals, ok, runs, peer, peer_len, peer_rev,
                 peer / our_ms);
   }

@@ -74,6 +74,7 @@ CarDrawing drawCarScene(const CarScene& scene, const CarRunResult* run, double s
   }
   d.knots = points(run->plan.knots);
   d.track = points(run->track.poses);
+  for (const std::vector<Pose2>& p : run->track.replanned) d.replanned.push_back(points(p));
   d.holonomic = points(run->holonomic_waypoints);
   d.plain = points(run->plain.poses);
   return d;

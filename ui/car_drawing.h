@@ -35,6 +35,7 @@ struct CarDrawing {
   std::vector<Vec2> reversals;        // where v changes sign
   std::vector<Vec2> knots;            // the plan's knots (a sequence ends at each)
   std::vector<Vec2> track;            // the tracked run under noise
+  std::vector<std::vector<Vec2>> replanned;  // paths planned anew where tracking stalled
   std::vector<Vec2> holonomic;        // the 2+1D grid path (ignores the car's constraint)
   std::vector<Vec2> plain;            // Fig. 4-38's plain controller on the holonomic path
 };

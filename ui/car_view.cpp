@@ -292,7 +292,7 @@ void Studio::carPanel() {
         row("table size", "%zu of %zu (%d/26 cells)", r->table_size, r->raw_sequences, r->coverage);
         row("expansions", "%zu", r->plan.expanded);
         row("start gap", "%.2f m, %.1f°", r->plan.start_gap, radToDeg(r->plan.start_gap_theta));
-        row("tracked", "%d steps, %d reversals, %s", r->track.steps, r->track.reversals,
+        row("tracked", "%d steps, %d reversals, %d re-plans, %s", r->track.steps, r->track.reversals, r->track.replans,
             r->track.success ? "in the goal set" : (r->track.collided ? "collided" : "missed the goal"));
         row("final error", "%.2f m, %.1f°", r->track.final_position_error, radToDeg(r->track.final_theta_error));
         row("holonomic path", "%s, %zu cells", r->holonomic.found ? "found" : "none", r->holonomic.cells.size());
@@ -458,6 +458,8 @@ void Studio::carView() {
       for (Vec2 k : d.knots) dl->AddCircleFilled(v.toScreen(k), 2.0f, IM_COL32(235, 235, 235, 200));
     }
     // the tracked run, thin over the path it follows, and the car on it at the scrubber's pose
+    if (car_layers_.track)
+      for (const std::vector<Vec2>& p : d.replanned) polyline(dl, v, p, pack(carpal::kReplanned), 1.5f);
     if (car_layers_.track) polyline(dl, v, d.track, pack(carpal::kTrack), 1.5f);
     if (car_layers_.track && !run->track.poses.empty()) {
       const Pose2& q = run->track.poses[size_t(carScrub())];

@@ -46,9 +46,11 @@ int run(const cli::Args& a) {
     std::printf("path: %.2f m, %d reversals, %zu sequences, %zu expanded, %.1f ms (start gap %.3f m, %.1f deg)\n",
                 r.path_length, r.reversals, r.plan.seqs.size(), r.plan.expanded, r.plan_ms, r.plan.start_gap,
                 radToDeg(r.plan.start_gap_theta));
-    std::printf("tracked under noise: %s, %d sequences, %d reversals, %.2f m, track error %.3f m, final error %.3f m %.1f deg\n",
+    std::printf("tracked under noise: %s, %d sequences, %d reversals, %d re-plans, %.2f m, track error %.3f m, final error "
+                "%.3f m %.1f deg\n",
                 r.track.success ? "reached the goal" : r.track.reason.c_str(), r.track.steps, r.track.reversals,
-                r.track.length, r.track_error, r.track.final_position_error, radToDeg(r.track.final_theta_error));
+                r.track.replans, r.track.length, r.track_error, r.track.final_position_error,
+                radToDeg(r.track.final_theta_error));
   }
   if (r.holonomic.found)
     std::printf("holonomic path: %zu cells; plain controller: %s (%d actions, %d reversals)\n",

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace lcnp {
 
@@ -24,7 +25,8 @@ double metric(const CarParams& car, const Pose2& a, const Pose2& b) {
                    r * r * wrapPi(a.theta - b.theta) * wrapPi(a.theta - b.theta));
 }
 
-void finishResult(TrackResult& r, const SequenceTable& table, const std::vector<Pose2>& nominal, const Pose2& goal) {
+void finishResult(TrackResult& r, const SequenceTable& table, const std::vector<std::vector<Pose2>>& nominal,
+                  const Pose2& goal) {
   r.reversals = 0;
   int last = 0;
   for (int a : r.actions) {
@@ -35,7 +37,8 @@ void finishResult(TrackResult& r, const SequenceTable& table, const std::vector<
   double sum = 0;
   r.track_error = 0;
   for (const Pose2& p : r.poses) {
-    const double e = distanceToPath(nominal, {p.x, p.y});
+    double e = std::numeric_limits<double>::infinity();
+    for (const std::vector<Pose2>& path : nominal) e = std::min(e, distanceToPath(path, {p.x, p.y}));
     r.track_error = std::max(r.track_error, e);
     sum += e;
   }
@@ -45,12 +48,38 @@ void finishResult(TrackResult& r, const SequenceTable& table, const std::vector<
   r.final_theta_error = std::abs(wrapPi(q.theta - goal.theta));
 }
 
+// Is action a free from q whatever the noise does to it? The motions at the two extreme steering
+// errors and the longest duration bound the ones in between (the arcs of one start fan out
+// monotonically with the steering angle).
+bool freeUnderNoise(const CarCollider& col, const CarAction& a, double dt, const ControlNoise& noise, const Pose2& q) {
+  const double t = dt * (1.0 + noise.distance);
+  for (double e : {-noise.steer, 0.0, noise.steer}) {
+    CarAction n = a;
+    n.phi = std::clamp(a.phi + e, -degToRad(89.0), degToRad(89.0));
+    if (!col.motionFree(q, n, t)) return false;
+  }
+  return true;
+}
+
 bool sequenceFree(const CarCollider& col, const SequenceTable& t, const ActionSequence& s, Pose2 q) {
   for (uint8_t ai : s.actions) {
     if (!col.motionFree(q, t.actions[ai], t.delta_t)) return false;
     q = integrateArc(q, t.actions[ai], t.car.wheelbase, t.delta_t);
   }
   return true;
+}
+
+// Knots where the path's direction of travel changes: the motion into the knot and the motion out of
+// it go opposite ways along the car's heading.
+std::vector<bool> cuspKnots(const std::vector<Pose2>& knots) {
+  std::vector<bool> cusp(knots.size(), false);
+  auto forwards = [&](size_t i) {  // the motion from knot i to knot i + 1 drives forwards
+    const Pose2& a = knots[i];
+    const Pose2& b = knots[i + 1];
+    return (b.x - a.x) * std::cos(a.theta) + (b.y - a.y) * std::sin(a.theta) >= 0;
+  };
+  for (size_t i = 1; i + 1 < knots.size(); ++i) cusp[i] = forwards(i - 1) != forwards(i);
+  return cusp;
 }
 
 } // namespace
@@ -77,7 +106,7 @@ CarMotion executeNoisy(const CarCollider& col, const CarAction& a, double dt, co
   return m;
 }
 
-TrackResult trackPlan(const CarCollider& col, const SequenceTable& table, const std::vector<Pose2>& knots,
+TrackResult trackPlan(const CarCollider& col, const SequenceTable& table, const std::vector<Pose2>& first_knots,
                       const std::vector<Pose2>& dense, const Pose2& start, const Pose2& goal, const GoalTolerance& tol,
                       const TrackOptions& opt) {
   TrackResult r;
@@ -89,8 +118,31 @@ TrackResult trackPlan(const CarCollider& col, const SequenceTable& table, const 
   const SequenceTable fine = buildSequenceTable(table.car, table.k + 1, table.delta_t / 3, std::max(1, table.rmax),
                                                 tol.position / 2, tol.theta / 2);
   Pose2 q = start;
-  const size_t n = knots.size();
+  std::vector<Pose2> knots = first_knots;
+  std::vector<std::vector<Pose2>> followed{dense.empty() ? knots : dense};  // for the tracking error
+  size_t n = knots.size();
   size_t target = n > 1 ? 1 : 0;
+  std::vector<bool> cusp = cuspKnots(knots);
+  // stall detection: sequences since the car last reached a knot or came nearer the one it aims at
+  int stalled = 0;
+  size_t best_target = target;
+  double best_distance = std::numeric_limits<double>::infinity();
+  auto replan = [&]() {
+    if (!opt.replan || r.replans >= opt.max_replans) return false;
+    std::vector<Pose2> k, d;
+    if (!opt.replan(q, k, d) || k.empty()) return false;
+    ++r.replans;
+    knots = std::move(k);
+    followed.push_back(d.empty() ? knots : d);
+    r.replanned.push_back(followed.back());
+    n = knots.size();
+    target = n > 1 ? 1 : 0;
+    cusp = cuspKnots(knots);
+    stalled = 0;
+    best_target = target;
+    best_distance = std::numeric_limits<double>::infinity();
+    return true;
+  };
   while (true) {
     if (tol.contains(goal, q)) {
       r.success = true;
@@ -100,11 +152,25 @@ TrackResult trackPlan(const CarCollider& col, const SequenceTable& table, const 
       r.reason = "the goal set was not reached within " + std::to_string(opt.max_steps) + " sequences";
       break;
     }
-    // the knot to aim at: skip those already reached, or overtaken by a later one nearer the car
+    // the knot to aim at: skip those already reached, or overtaken by a later one nearer the car;
+    // a cusp is never overtaken (past it the path doubles back, so a later knot can be nearer the
+    // car while the manoeuvre that the cusp starts is still ahead)
     while (target + 1 < n && (metric(table.car, q, knots[target]) <= opt.advance_distance ||
-                              metric(table.car, q, knots[target + 1]) < metric(table.car, q, knots[target])))
+                              (!cusp[target] && metric(table.car, q, knots[target + 1]) < metric(table.car, q, knots[target]))))
       ++target;
     const Pose2& aim = target + 1 < n ? knots[target] : goal;
+    if (target != best_target) {
+      best_target = target;
+      best_distance = std::numeric_limits<double>::infinity();
+      stalled = 0;
+    }
+    const double distance = metric(table.car, q, aim);
+    if (distance < best_distance - 0.01) {
+      best_distance = distance;
+      stalled = 0;
+    } else if (++stalled >= opt.stall_steps && replan()) {
+      continue;
+    }
     const Pose2 desired = relative(q, aim);
     const bool settling = target + 1 >= n && metric(table.car, q, goal) < 2.0 * norm(Vec2{table.seqs[0].delta.x, table.seqs[0].delta.y});
     const SequenceTable& tab = settling ? fine : table;
@@ -113,32 +179,43 @@ TrackResult trackPlan(const CarCollider& col, const SequenceTable& table, const 
     // goal a free sequence that does not improve may still be taken (the step budget bounds it)
     // the nominal motion is first checked with a body grown by a margin, so that the noise of the
     // execution has room; where nothing passes with the margin, the true body decides
+    // where nothing passes with the margin, the true body decides, its first action free under any
+    // noise if one such exists (a collision would end the run)
     int chosen = -1;
     const bool last = target + 1 >= n;
     const std::vector<int> order = tab.ranked(desired);
-    for (const CarCollider* c : {&careful, &col}) {
+    for (int pass = 0; pass < 3 && chosen < 0; ++pass) {
+      const CarCollider& c = pass == 0 ? careful : col;
       for (int s : order) {
         if (!last && tab.forward->distance(desired, tab.seqs[s].delta, InversionMetric::Euclidean) >= null_cost) break;
-        if (sequenceFree(*c, tab, tab.seqs[s], q)) {
+        const ActionSequence& seq = tab.seqs[s];
+        if (pass < 2 && !freeUnderNoise(col, tab.actions[seq.actions[0]], tab.delta_t, opt.noise, q)) continue;
+        if (sequenceFree(c, tab, seq, q)) {
           chosen = s;
           break;
         }
       }
-      if (chosen >= 0) break;
     }
     if (chosen < 0 && !last) {
-      ++target;  // nothing moves the car nearer this knot: aim at the next one
+      // nothing moves the car nearer this knot: plan anew from here, or else aim at the next one
+      if (!replan()) ++target;
       continue;
     }
+    if (chosen < 0 && replan()) continue;
     if (chosen < 0) {
       r.reason = "no sequence in the table brings the car nearer the path";
       break;
     }
     ++r.steps;
-    for (uint8_t ai : tab.seqs[chosen].actions) {
-      // the rest of the sequence was chosen from the pose before the noise: if this action would now
-      // hit something, stop the sequence and invert again from where the car is
-      if (!col.motionFree(q, tab.actions[ai], tab.delta_t)) break;
+    const std::vector<uint8_t>& acts = tab.seqs[chosen].actions;
+    for (size_t k = 0; k < acts.size(); ++k) {
+      const uint8_t ai = acts[k];
+      // the rest of the sequence was chosen from the pose before the noise: if this action could now
+      // hit something, stop the sequence and invert again from where the car is (the first action
+      // goes ahead when it is free nominally: it was chosen knowing the risk)
+      const bool go = k == 0 ? col.motionFree(q, tab.actions[ai], tab.delta_t)
+                             : freeUnderNoise(col, tab.actions[ai], tab.delta_t, opt.noise, q);
+      if (!go) break;
       CarMotion m = executeNoisy(col, tab.actions[ai], tab.delta_t, opt.noise, rng, q);
       r.length += std::abs(tab.actions[ai].v) * m.time;
       q = m.end;
@@ -156,7 +233,7 @@ TrackResult trackPlan(const CarCollider& col, const SequenceTable& table, const 
     }
     if (target + 1 < n && metric(table.car, q, knots[target]) <= opt.advance_distance) ++target;
   }
-  finishResult(r, table, dense.empty() ? knots : dense, goal);
+  finishResult(r, table, followed, goal);
   return r;
 }
 
@@ -197,7 +274,7 @@ TrackResult runPlainController(const CarCollider& col, const SequenceTable& plai
       break;
     }
   }
-  finishResult(r, plain, waypoints, goal);
+  finishResult(r, plain, {waypoints}, goal);
   return r;
 }
 

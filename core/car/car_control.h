@@ -8,6 +8,7 @@
 #include "core/car/sequences.h"
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,13 @@ struct TrackOptions {
   int max_steps = 200;  // sequences (trackPlan) or actions (runPlainController) before giving up
   double advance_distance = 0.6;  // metric distance (m, θ scaled by R_min) within which a knot counts as reached
   double margin = 0.05;           // trackPlan: clearance asked of the nominal motion of a chosen sequence, metres
+  /// trackPlan: plans a new nominal path from the pose where tracking stalled (its tracking knots,
+  /// back() = the goal, and its dense poses); false = no path. Unset: no re-planning.
+  std::function<bool(const Pose2& from, std::vector<Pose2>& knots, std::vector<Pose2>& dense)> replan;
+  int max_replans = 3;
+  /// Tracking has stalled when this many sequences in a row neither reach a knot nor bring the car
+  /// nearer the one it aims at (or when no sequence brings it nearer at all).
+  int stall_steps = 12;
 };
 
 struct TrackResult {
@@ -34,6 +42,8 @@ struct TrackResult {
   std::vector<Pose2> poses;     // start, then the pose after every executed action
   std::vector<int> actions;     // executed action indices (into table.actions)
   int steps = 0;                // table inversions made
+  int replans = 0;              // new nominal paths planned where tracking stalled
+  std::vector<std::vector<Pose2>> replanned;  // their dense poses, in the order they were planned
   int reversals = 0;            // sign changes of v along the executed actions
   double length = 0;            // metres driven
   bool collided = false;        // a collision stopped the car
@@ -47,7 +57,10 @@ CarMotion executeNoisy(const CarCollider& col, const CarAction& a, double dt, co
                        const Pose2& q);
 
 /// Tracks a nominal path given by its knots (knots.back() = the goal) with the sequence table;
-/// `dense` is the nominal path for measuring the tracking error (e.g. planPoses()).
+/// `dense` is the nominal path for measuring the tracking error (e.g. planPoses()). Where tracking
+/// stalls (the noise has pushed the car where the path's next manoeuvre no longer fits) it asks
+/// opt.replan for a new path from where the car is, up to opt.max_replans times; the tracking error
+/// is then measured against the nearest of the paths followed.
 TrackResult trackPlan(const CarCollider& col, const SequenceTable& table, const std::vector<Pose2>& knots,
                       const std::vector<Pose2>& dense, const Pose2& start, const Pose2& goal, const GoalTolerance& tol,
                       const TrackOptions& opt = {});

@@ -94,6 +94,15 @@ CarRunResult runCarScene(const CarScene& scene, const CarOptions& opt) {
     to.noise = opt.noise;
     to.seed = opt.seed;
     to.max_steps = opt.track_steps;
+    // where the noise has pushed the car off a manoeuvre, backchain again from where it stands
+    to.replan = [&](const Pose2& from, std::vector<Pose2>& knots, std::vector<Pose2>& dense) {
+      if (cancelled()) return false;
+      const CarPlan p = backchainPlan(col, table, from, scene.goal, bo);
+      if (!p.found) return false;
+      knots = trackingKnots(table, p);
+      dense = planPoses(table, p);
+      return true;
+    };
     r.track = trackPlan(col, table, trackingKnots(table, r.plan), r.path, scene.start, scene.goal, scene.tolerance, to);
     r.track_error = r.track.track_error;
     r.success = r.track.success;
@@ -126,6 +135,7 @@ nlohmann::json carRunToJson(const CarRunResult& r, bool with_paths) {
             {"track",
              {{"success", r.track.success},
               {"steps", r.track.steps},
+              {"replans", r.track.replans},
               {"reversals", r.track.reversals},
               {"length", r.track.length},
               {"collided", r.track.collided},
@@ -143,6 +153,8 @@ nlohmann::json carRunToJson(const CarRunResult& r, bool with_paths) {
     j["path"] = posesJson(r.path);
     j["knots"] = posesJson(r.plan.knots);
     j["tracked"] = posesJson(r.track.poses);
+    j["replanned"] = json::array();
+    for (const std::vector<Pose2>& p : r.track.replanned) j["replanned"].push_back(posesJson(p));
     j["holonomic"]["waypoints"] = posesJson(r.holonomic_waypoints);
     j["holonomic"]["plain_tracked"] = posesJson(r.plain.poses);
   }

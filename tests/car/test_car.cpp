@@ -324,6 +324,45 @@ TEST(CarControl, TrackingUnderNoiseReachesTheGoalOnEveryScene) {
   EXPECT_GE(reached, total * 8 / 10);
 }
 
+TEST(CarControl, StalledTrackingPlansAgainFromWhereTheCarIs) {
+  // a nominal path straight through the open lot's island: tracking it stalls at the island
+  Planning P("open-lot");
+  const CarScene& sc = P.sc;
+  std::vector<Pose2> knots;
+  for (int i = 1; i <= 20; ++i) {
+    const double u = i / 20.0;
+    knots.push_back({sc.start.x + u * (sc.goal.x - sc.start.x), sc.start.y + u * (sc.goal.y - sc.start.y),
+                     i < 20 ? std::atan2(sc.goal.y - sc.start.y, sc.goal.x - sc.start.x) : sc.goal.theta});
+  }
+  ASSERT_TRUE(P.col.collides(knots[9])) << "the straight line does cross the island";
+  TrackOptions plain;
+  const TrackResult stuck = trackPlan(P.col, P.table, knots, {}, sc.start, sc.goal, sc.tolerance, plain);
+  EXPECT_FALSE(stuck.success) << "without re-planning the island is in the way";
+  EXPECT_EQ(stuck.replans, 0);
+
+  TrackOptions again;
+  std::vector<Pose2> asked_from;
+  again.replan = [&](const Pose2& from, std::vector<Pose2>& k, std::vector<Pose2>& dense) {
+    asked_from.push_back(from);
+    const CarPlan p = backchainPlan(P.col, P.table, from, sc.goal);
+    if (!p.found) return false;
+    k = trackingKnots(P.table, p);
+    dense = planPoses(P.table, p);
+    return true;
+  };
+  const TrackResult t = trackPlan(P.col, P.table, knots, {}, sc.start, sc.goal, sc.tolerance, again);
+  ASSERT_TRUE(t.success) << t.reason;
+  EXPECT_FALSE(t.collided);
+  EXPECT_GE(t.replans, 1);
+  EXPECT_LE(t.replans, again.max_replans);
+  ASSERT_EQ(asked_from.size(), size_t(t.replans));
+  // asked from where the car stood, which is on the executed run
+  bool on_run = false;
+  for (const Pose2& q : t.poses) on_run = on_run || std::hypot(q.x - asked_from[0].x, q.y - asked_from[0].y) < 1e-9;
+  EXPECT_TRUE(on_run);
+  EXPECT_TRUE(sc.tolerance.contains(sc.goal, t.poses.back()));
+}
+
 TEST(CarControl, WithoutNoiseTheTrackedRunFollowsThePlan) {
   CarScene sc = libraryScene("corner");
   CarOptions opt;

@@ -8,7 +8,7 @@
 export const CAR_COLOURS = {
   table: '#fbfbf7', border: '#555555', grid: '#e4e4dc', obstacle: '#5b6b7c', obstacleEdge: '#2f3b48',
   start: '#1565c0', goal: '#2e7d32', forward: '#ef6c00', backward: '#7b1fa2', reversal: '#ffd600',
-  tracked: '#00897b', holonomic: '#607d8b', plain: '#e53935', legend: '#333333',
+  tracked: '#00897b', replanned: '#7cb342', holonomic: '#607d8b', plain: '#e53935', legend: '#333333',
 };
 
 const LEGEND_H = 26;  // px strip under the workspace for the legend
@@ -233,6 +233,9 @@ export function drawCarScene(canvas, scene, run, opts = {}) {
       if (driven.backward > 0) legend.push(['backwards', C.backward]);
       if (dirs.some((x, i) => i && x !== dirs[i - 1])) legend.push(['reversal', C.reversal, 'dot']);
     }
+    const replanned = run.replanned || [];
+    for (const p of replanned) polyline(ctx, v, p, C.replanned, 1.5);
+    if (replanned.length) legend.push(['re-planned path', C.replanned]);
     const tracked = run.tracked || [];
     if (tracked.length > 1) {
       const at = opts.at == null ? tracked.length - 1 : Math.max(0, Math.min(tracked.length - 1, opts.at));
@@ -263,7 +266,7 @@ export function carFigures(r, params) {
     ['table_size', 'table size', `${r.table_size} sequences (of ${r.raw_sequences}), reaching ${r.coverage}/26 cells`],
     ['expanded', 'expansions', String(r.expanded)],
     ['start_gap', 'start gap', fmt(r.start_gap, 3) + ' m'],
-    ['track', 'tracked run', `${t.steps} steps, ${t.reversals} reversals, ${fmt(t.length)} m, final error ${fmt(t.final_position_error, 3)} m / ${fmt(t.final_theta_error_deg, 1)}°${t.collided ? ', collided' : ''}`],
+    ['track', 'tracked run', `${t.steps} steps, ${t.reversals} reversals, ${t.replans || 0} re-plans, ${fmt(t.length)} m, final error ${fmt(t.final_position_error, 3)} m / ${fmt(t.final_theta_error_deg, 1)}°${t.collided ? ', collided' : ''}`],
     ['plain', 'plain controller (holonomic path)', h.found ? `${h.plain_steps} steps, ${h.plain_reversals} reversals, ${h.plain_success ? 'reached the goal' : 'did not reach the goal'}` : 'no holonomic path'],
   ];
 }
