@@ -11,7 +11,7 @@ inline constexpr Rgba kBackward{1.00f, 0.55f, 0.12f, 1};    // path driven backw
 inline constexpr Rgba kReversal{0.95f, 0.25f, 0.85f, 1};    // where v changes sign
 inline constexpr Rgba kTrack{1.00f, 0.90f, 0.20f, 1};       // the tracked run under noise
 inline constexpr Rgba kTrackedCar{1.00f, 0.90f, 0.20f, 0.50f};
-inline constexpr Rgba kReplanned{0.55f, 0.90f, 0.55f, 0.80f};  // paths planned anew where tracking stalled
+inline constexpr Rgba kReplanned{0.20f, 0.95f, 0.55f, 0.90f};  // paths planned anew where tracking stalled
 inline constexpr Rgba kHolonomic{0.85f, 0.85f, 0.90f, 0.75f};
 inline constexpr Rgba kPlain{0.95f, 0.30f, 0.30f, 0.55f};   // the plain controller's thrashing
 inline constexpr Rgba kTolerance{0.95f, 0.95f, 0.95f, 0.8f}; // the goal set

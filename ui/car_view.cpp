@@ -459,7 +459,7 @@ void Studio::carView() {
     }
     // the tracked run, thin over the path it follows, and the car on it at the scrubber's pose
     if (car_layers_.track)
-      for (const std::vector<Vec2>& p : d.replanned) polyline(dl, v, p, pack(carpal::kReplanned), 1.5f);
+      for (const std::vector<Vec2>& p : d.replanned) polyline(dl, v, p, pack(carpal::kReplanned), 4.0f);
     if (car_layers_.track) polyline(dl, v, d.track, pack(carpal::kTrack), 1.5f);
     if (car_layers_.track && !run->track.poses.empty()) {
       const Pose2& q = run->track.poses[size_t(carScrub())];
@@ -519,7 +519,8 @@ void Studio::carView() {
     const Item items[] = {{"obstacle", roleColour(Role::Obstacle)}, {"start", roleColour(Role::StartGhost)},
                           {"goal", roleColour(Role::GoalGhost)},    {"forwards", carpal::kForward},
                           {"backwards", carpal::kBackward},         {"reversal", carpal::kReversal},
-                          {"tracked run", carpal::kTrack},          {"holonomic path", carpal::kHolonomic},
+                          {"tracked run", carpal::kTrack},          {"re-planned", carpal::kReplanned},
+                          {"holonomic path", carpal::kHolonomic},
                           {"plain controller", carpal::kPlain}};
     float x = at.x + 8;
     for (const Item& it : items) {

@@ -288,40 +288,34 @@ TEST(CarControl, PlainControllerOnTheHolonomicPathThrashes) {
 }
 
 TEST(CarControl, TrackingUnderNoiseReachesTheGoalOnEveryScene) {
-  // the path is planned once per scene, then tracked under five noise seeds
+  // the whole run of `lcnp car` (plan, then track under noise, planning again where it stalls) on
+  // every library scene under five noise seeds
   int total = 0, reached = 0;
   for (const std::string& name : listCarScenes()) {
     SCOPED_TRACE(name);
     CarScene sc = libraryScene(name);
-    CarOptions opt;
-    opt.holonomic = false;
-    opt.track = false;
-    CarRunResult r = runCarScene(sc, opt);
-    ASSERT_TRUE(r.plan.found);
-    SequenceSpec spec;
-    spec.rmax = opt.rmax;
-    spec.kmax = opt.kmax;
-    SequenceTable table = chooseSequenceTable(sc.car, spec);
-    CarCollider col(sc.car, sc.obstaclePolygons(), sc.workspace);
     int ok = 0;
     for (uint64_t seed = 1; seed <= 5; ++seed) {
-      TrackOptions to;
-      to.seed = seed;
-      TrackResult t = trackPlan(col, table, trackingKnots(table, r.plan), r.path, sc.start, sc.goal, sc.tolerance, to);
-      if (t.success) {
+      CarOptions opt;
+      opt.holonomic = false;
+      opt.seed = seed;
+      CarRunResult r = runCarScene(sc, opt);
+      ASSERT_TRUE(r.plan.found) << r.plan.reason;
+      if (r.success) {
         ++ok;
-        EXPECT_TRUE(sc.tolerance.contains(sc.goal, t.poses.back()));
-        EXPECT_FALSE(t.collided);
-        EXPECT_GT(t.track_error, 0.0);  // the noise did move it off the nominal path
-        EXPECT_LT(t.track_error, 1.0);
+        EXPECT_TRUE(sc.tolerance.contains(sc.goal, r.track.poses.back()));
+        EXPECT_FALSE(r.track.collided);
+        EXPECT_GT(r.track_error, 0.0);  // the noise did move it off the nominal path
+        EXPECT_LT(r.track_error, 1.0);
+        EXPECT_EQ(size_t(r.track.replans), r.track.replanned.size());
       }
     }
-    std::printf("%-14s reached the goal set on %d of 5 noise seeds\n", name.c_str(), ok);
-    EXPECT_GE(ok, 3);
+    std::printf("%-18s reached the goal set on %d of 5 noise seeds\n", name.c_str(), ok);
+    EXPECT_GE(ok, 4);
     total += 5;
     reached += ok;
   }
-  EXPECT_GE(reached, total * 8 / 10);
+  EXPECT_GE(reached, total * 95 / 100);
 }
 
 TEST(CarControl, StalledTrackingPlansAgainFromWhereTheCarIs) {

@@ -307,3 +307,47 @@ TEST(StudioCar, OpenDialogListsCarScenesAndBadInputIsRefused) {
   EXPECT_EQ(l.code, 2) << l.out;
   EXPECT_NE(l.out.find("this is a car scene"), std::string::npos) << l.out;
 }
+
+TEST(StudioCar, PathsPlannedAnewWhereTrackingStalledAreDrawnWithTheTrackedRun) {
+  if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed";
+  fs::path d = outDir();
+  // this seed's noise pushes the car off the manoeuvre into the bay: tracking plans again
+  nlohmann::json script = nlohmann::json::array({
+      {{"action", "param"}, {"name", "seed"}, {"value", 10}},
+      {{"action", "car_run"}, {"timeout_s", 120}},
+      {{"action", "screenshot"}, {"file", (d / "car-replanned.png").string()}},
+      {{"action", "show"}, {"what", "car_track"}, {"on", false}},
+      {{"action", "screenshot"}, {"file", (d / "car-replanned-hidden.png").string()}},
+  });
+  RunResult r = run(std::string(LCNP_TEST_ASSETS) + "/car/perpendicular-bay.json --frames 1 --script " +
+                    writeScript("car-replanned.json", script));
+  ASSERT_EQ(r.code, 0) << r.out;
+  nlohmann::json g = loadJson((d / "car-replanned.png.json").string());
+  ASSERT_TRUE(g["car"].contains("run")) << g["car"].dump();
+  const nlohmann::json& run = g["car"]["run"];
+  const int replans = run["track"]["replans"];
+  ASSERT_GE(replans, 1) << "seed 10 on perpendicular-bay re-plans (the noise is seeded)";
+  ASSERT_EQ(run["replanned"].size(), size_t(replans));
+  ViewMap m(g["car"]["view"]);
+  // the tracked car at the end of the run is drawn over the paths' ends
+  const Polygon car_at_end = carBody(g["car"]["scene"]["car"], poseOf(run["tracked"].back()));
+  // points along each new path: the 4 px line in its colour (best pixel of a 5×5 neighbourhood, the
+  // 1.5 px tracked run may lie on top of it)
+  auto shown = [&](const Image& im) {
+    int n = 0, ok = 0;
+    for (const auto& path : run["replanned"])
+      for (size_t i = 0; i < path.size(); i += 3) {
+        const Pose2 q = poseOf(path[i]);
+        if (pointInPolygon(car_at_end, {q.x, q.y})) continue;
+        ++n;
+        bool hit = false;
+        for (int dx = -2; dx <= 2 && !hit; ++dx)
+          for (int dy = -2; dy <= 2 && !hit; ++dy) hit = near(im.at(m.px(q.x) + dx, m.py(q.y) + dy), carpal::kReplanned, 40);
+        ok += hit;
+      }
+    EXPECT_GT(n, 5);
+    return n ? double(ok) / n : 0.0;
+  };
+  EXPECT_GE(shown(loadPng((d / "car-replanned.png").string())), 0.8);
+  EXPECT_LT(shown(loadPng((d / "car-replanned-hidden.png").string())), 0.2) << "hidden with the tracked run";
+}
