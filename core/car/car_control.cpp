@@ -123,6 +123,7 @@ TrackResult trackPlan(const CarCollider& col, const SequenceTable& table, const 
   size_t n = knots.size();
   size_t target = n > 1 ? 1 : 0;
   std::vector<bool> cusp = cuspKnots(knots);
+  double first_reach = opt.advance_distance;  // distance within which knots[0] counts as reached
   // stall detection: sequences since the car last reached a knot or came nearer the one it aims at
   int stalled = 0;
   size_t best_target = target;
@@ -136,7 +137,10 @@ TrackResult trackPlan(const CarCollider& col, const SequenceTable& table, const 
     followed.push_back(d.empty() ? knots : d);
     r.replanned.push_back(followed.back());
     n = knots.size();
-    target = n > 1 ? 1 : 0;
+    // the new path starts at a pose of the car's cell, not at the car: go there first (where the car
+    // stalled, the way on may only be open from it)
+    target = 0;
+    first_reach = 0.25 * opt.advance_distance;
     cusp = cuspKnots(knots);
     stalled = 0;
     best_target = target;
@@ -155,7 +159,7 @@ TrackResult trackPlan(const CarCollider& col, const SequenceTable& table, const 
     // the knot to aim at: skip those already reached, or overtaken by a later one nearer the car;
     // a cusp is never overtaken (past it the path doubles back, so a later knot can be nearer the
     // car while the manoeuvre that the cusp starts is still ahead)
-    while (target + 1 < n && (metric(table.car, q, knots[target]) <= opt.advance_distance ||
+    while (target + 1 < n && (metric(table.car, q, knots[target]) <= (target == 0 ? first_reach : opt.advance_distance) ||
                               (!cusp[target] && metric(table.car, q, knots[target + 1]) < metric(table.car, q, knots[target]))))
       ++target;
     const Pose2& aim = target + 1 < n ? knots[target] : goal;
