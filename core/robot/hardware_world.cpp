@@ -260,7 +260,7 @@ PushResult HardwareWorld::act(const PushAction& push) {
   }
   if (auto r = std::get_if<RigReject>(&m)) {
     clearPlan();
-    fault("the rig rejected the push: " + r->reason);
+    fault(estop_ ? "e-stop engaged before the push started" : "the rig rejected the push: " + r->reason);
   }
   const double duration = std::get<RigAck>(m).duration;
   const int wait_ms = int((duration / ts + cfg_.motion_margin_s) * 1000.0);
@@ -277,11 +277,15 @@ PushResult HardwareWorld::act(const PushAction& push) {
     client_->send(RigEStop{});
     fault("the push did not finish within " + std::to_string(wait_ms) + " ms; the arm was stopped");
   }
-  if (auto f = std::get_if<RigFault>(&m)) fault("rig fault during the push: " + f->fault + ": " + f->detail);
+  // our own e-stop (estop_ is set before it is sent) can make the rig's abort or fault arrive before
+  // the wait is interrupted: the reason is then the e-stop
+  if (auto f = std::get_if<RigFault>(&m))
+    fault(estop_ ? "e-stop engaged: the push was stopped" : "rig fault during the push: " + f->fault + ": " + f->detail);
   const RigDone done = std::get<RigDone>(m);
   if (done.aborted) {
     std::string why;
     for (const RigFault& f : client_->takeFaults()) why += (why.empty() ? "" : "; ") + f.fault + ": " + f.detail;
+    if (estop_) fault("e-stop engaged: the push was stopped" + (why.empty() ? std::string() : " (" + why + ")"));
     fault("the rig aborted the push" + (why.empty() ? std::string() : " (" + why + ")"));
   }
   motion_end_t_ = done.t;
