@@ -546,9 +546,15 @@ async function pushSection(browser, url) {
   });
   await page2.goto(`${url}/?session=${id}`);
   await until(async () => (await page2.textContent('#arm-link')).includes('link: up'), 'the rig status in the arm panel');
-  await sleep(100);
-  const armShot = await shot(page2.locator('#arm'), '8-arm');
-  const aa = await analyse(page2, armShot, { link: hexRgb('#37474f'), tool: hexRgb('#e53935'), waypoint: hexRgb('#1e88e5') });
+  // the panel shows once the status has an arm, and the page reflows: an element screenshot taken
+  // during the reflow can catch its neighbour, so shoot again (bounded) until the layout has settled
+  const armColours = { link: hexRgb('#37474f'), tool: hexRgb('#e53935'), waypoint: hexRgb('#1e88e5') };
+  let aa = null;
+  for (let attempt = 0; attempt < 20; ++attempt) {
+    await sleep(100);
+    aa = await analyse(page2, await shot(page2.locator('#arm'), '8-arm'), armColours);
+    if (aa.colours.link.n > 100 && aa.colours.waypoint.n > 40) break;
+  }
   check(aa.colours.link.n > 100, 'the arm links are drawn', JSON.stringify(aa.colours.link));
   check(aa.colours.tool.n > 20 && aa.colours.waypoint.n > 40, 'the tool and the waypoints are drawn', JSON.stringify(aa.colours));
   check(aa.colours.link.cx < aa.width / 2 + 40 && aa.colours.link.n > 0, 'both views (side and top)');
@@ -579,9 +585,12 @@ async function pushSection(browser, url) {
         const bs = window.lcnp.state.backend_status;
         return bs && bs.arm && bs.arm.waypoints && bs.arm.waypoints.length > 0;
       }), 'a push with waypoints', 20000);
-      await sleep(200);
-      const rigArm = await shot(page.locator('#arm'), '9-rig-arm');
-      const ra = await analyse(page, rigArm, { link: hexRgb('#37474f'), tool: hexRgb('#e53935') });
+      let ra = null;  // shot again (bounded) while the page may still reflow, as for the faked status
+      for (let attempt = 0; attempt < 20; ++attempt) {
+        await sleep(attempt ? 100 : 200);
+        ra = await analyse(page, await shot(page.locator('#arm'), '9-rig-arm'), { link: hexRgb('#37474f'), tool: hexRgb('#e53935') });
+        if (ra.colours.link.n > 100 && ra.colours.tool.n > 10) break;
+      }
       check(ra.colours.link.n > 100 && ra.colours.tool.n > 10, 'the virtual rig\'s arm is drawn from its live status', JSON.stringify(ra.colours));
       check((await page.textContent('#backend-active')).includes(`backend: rig @ ${rig.address} — link up`), 'the rig backend and link shown');
       await page.click('#estop');

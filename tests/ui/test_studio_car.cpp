@@ -336,8 +336,8 @@ TEST(StudioCar, PathsPlannedAnewWhereTrackingStalledAreDrawnWithTheTrackedRun) {
   auto shown = [&](const Image& im) {
     int n = 0, ok = 0;
     for (const auto& path : run["replanned"])
-      for (size_t i = 0; i < path.size(); i += 3) {
-        const Pose2 q = poseOf(path[i]);
+      for (const auto& pose : path) {
+        const Pose2 q = poseOf(pose);
         if (pointInPolygon(car_at_end, {q.x, q.y})) continue;
         ++n;
         bool hit = false;
