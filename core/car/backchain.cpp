@@ -104,14 +104,6 @@ struct HolonomicField {
   }
 };
 
-double segmentDistance2(Vec2 p, Vec2 a, Vec2 b) {
-  const Vec2 ab = b - a, ap = p - a;
-  const double l2 = dot(ab, ab);
-  const double t = l2 > 0 ? std::clamp(dot(ap, ab) / l2, 0.0, 1.0) : 0.0;
-  const Vec2 d{ap.x - t * ab.x, ap.y - t * ab.y};
-  return dot(d, d);
-}
-
 // Even–odd crossing test (p is not on the boundary here: the caller has ruled out points near it).
 bool crossingInside(const Loop& l, Vec2 p) {
   bool in = false;
@@ -126,7 +118,7 @@ bool crossingInside(const Loop& l, Vec2 p) {
 bool nearOrInside(const Polygon& o, Vec2 p, double r2) {
   auto near = [&](const Loop& l) {
     for (size_t e = 0; e < l.size(); ++e)
-      if (segmentDistance2(p, l[e], l[(e + 1) % l.size()]) < r2) return true;
+      if (pointSegmentDistanceSquared(p, l[e], l[(e + 1) % l.size()]) < r2) return true;
     return false;
   };
   if (near(o.outer)) return true;

@@ -48,16 +48,20 @@ void finishResult(TrackResult& r, const SequenceTable& table, const std::vector<
   r.final_theta_error = std::abs(wrapPi(q.theta - goal.theta));
 }
 
+// The action as executed with steering error e (the wheels stop short of a right angle).
+CarAction steeredBy(const CarAction& a, double e) {
+  CarAction n = a;
+  n.phi = std::clamp(a.phi + e, -degToRad(89.0), degToRad(89.0));
+  return n;
+}
+
 // Is action a free from q whatever the noise does to it? The motions at the two extreme steering
 // errors and the longest duration bound the ones in between (the arcs of one start fan out
 // monotonically with the steering angle).
 bool freeUnderNoise(const CarCollider& col, const CarAction& a, double dt, const ControlNoise& noise, const Pose2& q) {
   const double t = dt * (1.0 + noise.distance);
-  for (double e : {-noise.steer, 0.0, noise.steer}) {
-    CarAction n = a;
-    n.phi = std::clamp(a.phi + e, -degToRad(89.0), degToRad(89.0));
-    if (!col.motionFree(q, n, t)) return false;
-  }
+  for (double e : {-noise.steer, 0.0, noise.steer})
+    if (!col.motionFree(q, steeredBy(a, e), t)) return false;
   return true;
 }
 
@@ -94,8 +98,7 @@ double distanceToPath(const std::vector<Pose2>& path, Vec2 p) {
 
 CarMotion executeNoisy(const CarCollider& col, const CarAction& a, double dt, const ControlNoise& noise, uint64_t& rng,
                        const Pose2& q) {
-  CarAction n = a;
-  n.phi = std::clamp(a.phi + uniform(rng, noise.steer), -degToRad(89.0), degToRad(89.0));
+  const CarAction n = steeredBy(a, uniform(rng, noise.steer));
   const double t = std::max(0.0, dt * (1.0 + uniform(rng, noise.distance)));
   CarMotion m = col.move(q, n, t);
   if (!m.collided) {
@@ -119,11 +122,9 @@ TrackResult trackPlan(const CarCollider& col, const SequenceTable& table, const 
                                                 tol.position / 2, tol.theta / 2);
   Pose2 q = start;
   std::vector<Pose2> knots = first_knots;
-  std::vector<std::vector<Pose2>> followed{dense.empty() ? knots : dense};  // for the tracking error
   size_t n = knots.size();
   size_t target = n > 1 ? 1 : 0;
   std::vector<bool> cusp = cuspKnots(knots);
-  double first_reach = opt.advance_distance;  // distance within which knots[0] counts as reached
   // stall detection: sequences since the car last reached a knot or came nearer the one it aims at
   int stalled = 0;
   size_t best_target = target;
@@ -134,13 +135,9 @@ TrackResult trackPlan(const CarCollider& col, const SequenceTable& table, const 
     if (!opt.replan(q, k, d) || k.empty()) return false;
     ++r.replans;
     knots = std::move(k);
-    followed.push_back(d.empty() ? knots : d);
-    r.replanned.push_back(followed.back());
+    r.replanned.push_back(d.empty() ? knots : d);
     n = knots.size();
-    // the new path starts at a pose of the car's cell, not at the car: go there first (where the car
-    // stalled, the way on may only be open from it)
-    target = 0;
-    first_reach = 0.25 * opt.advance_distance;
+    target = 0;  // see first_reach below
     cusp = cuspKnots(knots);
     stalled = 0;
     best_target = target;
@@ -158,7 +155,10 @@ TrackResult trackPlan(const CarCollider& col, const SequenceTable& table, const 
     }
     // the knot to aim at: skip those already reached, or overtaken by a later one nearer the car;
     // a cusp is never overtaken (past it the path doubles back, so a later knot can be nearer the
-    // car while the manoeuvre that the cusp starts is still ahead)
+    // car while the manoeuvre that the cusp starts is still ahead). A re-planned path starts at a
+    // pose of the car's cell, not at the car: its first knot is reached only close by (where the car
+    // stalled, the way on may be open only from there).
+    const double first_reach = r.replans > 0 ? 0.25 * opt.advance_distance : opt.advance_distance;
     while (target + 1 < n && (metric(table.car, q, knots[target]) <= (target == 0 ? first_reach : opt.advance_distance) ||
                               (!cusp[target] && metric(table.car, q, knots[target + 1]) < metric(table.car, q, knots[target]))))
       ++target;
@@ -182,18 +182,24 @@ TrackResult trackPlan(const CarCollider& col, const SequenceTable& table, const 
     // min-norm inversion (eq. 3.4) among the sequences whose nominal motion from here is free; at the
     // goal a free sequence that does not improve may still be taken (the step budget bounds it)
     // the nominal motion is first checked with a body grown by a margin, so that the noise of the
-    // execution has room; where nothing passes with the margin, the true body decides
-    // where nothing passes with the margin, the true body decides, its first action free under any
-    // noise if one such exists (a collision would end the run)
+    // execution has room; where nothing passes with the margin, the true body decides, its first
+    // action free under any noise if one such exists (a collision would end the run)
     int chosen = -1;
     const bool last = target + 1 >= n;
     const std::vector<int> order = tab.ranked(desired);
+    // the sequences share their first actions (r = 6): each is checked under noise once per step
+    std::vector<int8_t> robust(tab.actions.size(), -1);
+    auto robustFirst = [&](const ActionSequence& seq) {
+      int8_t& v = robust[seq.actions[0]];
+      if (v < 0) v = freeUnderNoise(col, tab.actions[seq.actions[0]], tab.delta_t, opt.noise, q);
+      return v > 0;
+    };
     for (int pass = 0; pass < 3 && chosen < 0; ++pass) {
       const CarCollider& c = pass == 0 ? careful : col;
       for (int s : order) {
         if (!last && tab.forward->distance(desired, tab.seqs[s].delta, InversionMetric::Euclidean) >= null_cost) break;
         const ActionSequence& seq = tab.seqs[s];
-        if (pass < 2 && !freeUnderNoise(col, tab.actions[seq.actions[0]], tab.delta_t, opt.noise, q)) continue;
+        if (pass < 2 && !robustFirst(seq)) continue;
         if (sequenceFree(c, tab, seq, q)) {
           chosen = s;
           break;
@@ -237,6 +243,8 @@ TrackResult trackPlan(const CarCollider& col, const SequenceTable& table, const 
     }
     if (target + 1 < n && metric(table.car, q, knots[target]) <= opt.advance_distance) ++target;
   }
+  std::vector<std::vector<Pose2>> followed{dense.empty() ? first_knots : dense};  // for the tracking error
+  followed.insert(followed.end(), r.replanned.begin(), r.replanned.end());
   finishResult(r, table, followed, goal);
   return r;
 }

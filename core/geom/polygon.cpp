@@ -140,12 +140,18 @@ bool segmentsIntersect(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
   return false;
 }
 
-double pointSegmentDistance(Vec2 p, Vec2 a, Vec2 b) {
+namespace {
+Vec2 closestOnSegment(Vec2 p, Vec2 a, Vec2 b) {
   Vec2 ab = b - a;
   double l2 = norm2(ab);
   double t = l2 > 0 ? std::clamp(dot(p - a, ab) / l2, 0.0, 1.0) : 0.0;
-  return norm(p - (a + t * ab));
+  return a + t * ab;
 }
+} // namespace
+
+double pointSegmentDistance(Vec2 p, Vec2 a, Vec2 b) { return norm(p - closestOnSegment(p, a, b)); }
+
+double pointSegmentDistanceSquared(Vec2 p, Vec2 a, Vec2 b) { return norm2(p - closestOnSegment(p, a, b)); }
 
 std::optional<std::string> loopProblem(const Loop& loop) {
   const size_t n = loop.size();

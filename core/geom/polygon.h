@@ -50,6 +50,8 @@ bool pointInPolygon(const Polygon& poly, Vec2 p);
 bool segmentsIntersect(Vec2 a, Vec2 b, Vec2 c, Vec2 d);
 /// Distance from p to segment ab.
 double pointSegmentDistance(Vec2 p, Vec2 a, Vec2 b);
+/// Its square, without the square root (for tests against a radius in inner loops).
+double pointSegmentDistanceSquared(Vec2 p, Vec2 a, Vec2 b);
 
 /// A loop is simple when no two non-adjacent edges meet and no edge is degenerate.
 /// Returns a reason when it is not (e.g. "edges 1 and 3 cross").

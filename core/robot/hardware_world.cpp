@@ -253,14 +253,19 @@ PushResult HardwareWorld::act(const PushAction& push) {
       cfg_.reply_timeout_ms, &m);
   if (w != RigClient::Wait::Got) clearPlan();
   if (w == RigClient::Wait::LinkDown) fault("rig link lost before the push was accepted: " + client_->downReason());
-  if (w == RigClient::Wait::Interrupted) fault("e-stop engaged before the push started");
+  // our own e-stop sets estop_ before it is sent, so the rig's answer to it (a reject, a fault, an
+  // aborted completion) can come before the wait is interrupted: either way the reason is the e-stop
+  if (w == RigClient::Wait::Interrupted || estop_) {
+    clearPlan();
+    fault("e-stop engaged before the push started");
+  }
   if (w == RigClient::Wait::Timeout) {
     client_->send(RigEStop{});
     fault("the rig did not accept the push within " + std::to_string(cfg_.reply_timeout_ms) + " ms; the arm was stopped");
   }
   if (auto r = std::get_if<RigReject>(&m)) {
     clearPlan();
-    fault(estop_ ? "e-stop engaged before the push started" : "the rig rejected the push: " + r->reason);
+    fault("the rig rejected the push: " + r->reason);
   }
   const double duration = std::get<RigAck>(m).duration;
   const int wait_ms = int((duration / ts + cfg_.motion_margin_s) * 1000.0);
@@ -272,20 +277,16 @@ PushResult HardwareWorld::act(const PushAction& push) {
       wait_ms, &m);
   clearPlan();
   if (w == RigClient::Wait::LinkDown) fault("rig link lost mid-push: " + client_->downReason());
-  if (w == RigClient::Wait::Interrupted) fault("e-stop engaged: the push was stopped");
+  if (w == RigClient::Wait::Interrupted || estop_) fault("e-stop engaged: the push was stopped");
   if (w == RigClient::Wait::Timeout) {
     client_->send(RigEStop{});
     fault("the push did not finish within " + std::to_string(wait_ms) + " ms; the arm was stopped");
   }
-  // our own e-stop (estop_ is set before it is sent) can make the rig's abort or fault arrive before
-  // the wait is interrupted: the reason is then the e-stop
-  if (auto f = std::get_if<RigFault>(&m))
-    fault(estop_ ? "e-stop engaged: the push was stopped" : "rig fault during the push: " + f->fault + ": " + f->detail);
+  if (auto f = std::get_if<RigFault>(&m)) fault("rig fault during the push: " + f->fault + ": " + f->detail);
   const RigDone done = std::get<RigDone>(m);
   if (done.aborted) {
     std::string why;
     for (const RigFault& f : client_->takeFaults()) why += (why.empty() ? "" : "; ") + f.fault + ": " + f.detail;
-    if (estop_) fault("e-stop engaged: the push was stopped" + (why.empty() ? std::string() : " (" + why + ")"));
     fault("the rig aborted the push" + (why.empty() ? std::string() : " (" + why + ")"));
   }
   motion_end_t_ = done.t;

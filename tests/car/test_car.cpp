@@ -186,6 +186,8 @@ struct Planning {
     spec.rmax = 3;
     return chooseSequenceTable(car, spec);
   }
+  // backchains from the scene's start to its goal
+  CarPlan plan(const BackchainOptions& opt) const { return backchainPlan(col, table, sc.start, sc.goal, opt); }
 };
 
 TEST(CarBackchain, AnalyticShotsStartThePathAtTheStartAndSaveExpansions) {
@@ -196,8 +198,7 @@ TEST(CarBackchain, AnalyticShotsStartThePathAtTheStartAndSaveExpansions) {
   BackchainOptions with, without;
   with.rmax = without.rmax = 3;
   without.shot_every = 0;
-  CarPlan a = backchainPlan(col, table, sc.start, sc.goal, with);
-  CarPlan b = backchainPlan(col, table, sc.start, sc.goal, without);
+  CarPlan a = P.plan(with), b = P.plan(without);
   ASSERT_TRUE(a.found) << a.reason;
   ASSERT_TRUE(b.found) << b.reason;
   EXPECT_TRUE(b.lead_in.empty()) << "shot_every = 0 is pure backchaining";
@@ -227,14 +228,10 @@ TEST(CarBackchain, AnalyticShotsStartThePathAtTheStartAndSaveExpansions) {
 TEST(CarBackchain, ALongSearchTurnsGreedyAndStillKeepsWithinRmax) {
   // the dead end's turn is tight: the weighted search fills the corridor before it finds the way
   Planning P("dead-end-turn");
-  const CarScene& sc = P.sc;
-  const CarCollider& col = P.col;
-  const SequenceTable& table = P.table;
   BackchainOptions adaptive, fixed;
   adaptive.rmax = fixed.rmax = 3;
   fixed.greedy_after = 0;
-  CarPlan a = backchainPlan(col, table, sc.start, sc.goal, adaptive);
-  CarPlan b = backchainPlan(col, table, sc.start, sc.goal, fixed);
+  CarPlan a = P.plan(adaptive), b = P.plan(fixed);
   ASSERT_TRUE(a.found) << a.reason;
   ASSERT_TRUE(b.found) << b.reason;
   EXPECT_GT(b.expanded, adaptive.greedy_after) << "the scene does need a long search";
@@ -249,8 +246,7 @@ TEST(CarBackchain, ShotsThatKeepFailingAreTriedLessOften) {
   BackchainOptions backoff, fixed;
   backoff.rmax = fixed.rmax = 3;
   fixed.shot_backoff = 0;
-  CarPlan a = backchainPlan(P.col, P.table, P.sc.start, P.sc.goal, backoff);
-  CarPlan b = backchainPlan(P.col, P.table, P.sc.start, P.sc.goal, fixed);
+  CarPlan a = P.plan(backoff), b = P.plan(fixed);
   ASSERT_TRUE(a.found) << a.reason;
   ASSERT_TRUE(b.found) << b.reason;
   EXPECT_GT(b.shot_tries, size_t(backoff.shot_backoff) * 4) << "the scene does waste shots";
