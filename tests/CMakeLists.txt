@@ -96,7 +96,8 @@ if(TARGET lcnp_web)
   if(LCNP_WEB_FUZZ_ASAN AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
     file(GLOB scene_srcs CONFIGURE_DEPENDS ${LCNP_SOURCE_DIR}/core/scene/*.cpp)
     add_executable(test_web_fuzz_asan ${CMAKE_CURRENT_SOURCE_DIR}/web/test_fuzz.cpp
-      ${LCNP_SOURCE_DIR}/web/api.cpp ${LCNP_SOURCE_DIR}/web/sessions.cpp ${scene_srcs})
+      ${LCNP_SOURCE_DIR}/web/api.cpp ${LCNP_SOURCE_DIR}/web/sessions.cpp
+      ${LCNP_SOURCE_DIR}/web/csprng.cpp ${scene_srcs})
     target_include_directories(test_web_fuzz_asan PRIVATE ${LCNP_SOURCE_DIR})
     target_compile_options(test_web_fuzz_asan PRIVATE -O1 -g1 -fno-omit-frame-pointer
       -fsanitize=address,undefined -fno-sanitize-recover=undefined)

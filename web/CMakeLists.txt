@@ -3,6 +3,8 @@ find_package(civetweb 1.15 CONFIG REQUIRED)
 
 add_library(lcnp_web STATIC
   ${CMAKE_CURRENT_SOURCE_DIR}/api.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/csprng.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/gate.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/sessions.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/server.cpp)
 target_include_directories(lcnp_web PUBLIC ${LCNP_SOURCE_DIR})

@@ -5,6 +5,7 @@
 #include "web/sessions.h"
 
 #include <string>
+#include <vector>
 
 namespace lcnp::web {
 
@@ -17,7 +18,12 @@ struct ServerOptions {
   size_t max_sessions = 16;
   double idle_timeout_s = 30 * 60;
   size_t max_body = 1 << 20;          // bytes
-  int threads = 8;                    // civetweb worker threads
+  // The request gate (web/gate.h, docs/web-api.md "Security") and the worker budget.
+  std::vector<std::string> allow_hosts;    // Host names accepted besides the bound address and localhost
+  std::vector<std::string> allow_origins;  // cross-origin pages allowed to call the API
+  int threads = 256;                  // civetweb worker threads (each connection holds one while open)
+  int max_ws_clients = 32;            // open WebSockets at most (each holds a worker); more get 503
+  int request_timeout_ms = 10000;     // a request's headers and body must arrive within this
   int max_steps_per_request = 10000;  // bound of POST .../step {"n"}
 };
 

@@ -1,8 +1,11 @@
 #include "web/server.h"
 
 #include "core/util/error.h"
+#include "web/gate.h"
 
 #include <arpa/inet.h>
+#include <ifaddrs.h>
+#include <net/if.h>
 #include <civetweb.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
@@ -14,8 +17,10 @@
 #include <cstring>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <thread>
+#include <vector>
 
 namespace lcnp::web {
 
@@ -28,6 +33,7 @@ const char* reasonPhrase(int s) {
     case 200: return "OK";
     case 201: return "Created";
     case 202: return "Accepted";
+    case 204: return "No Content";
     case 400: return "Bad Request";
     case 401: return "Unauthorized";
     case 403: return "Forbidden";
@@ -35,7 +41,9 @@ const char* reasonPhrase(int s) {
     case 405: return "Method Not Allowed";
     case 409: return "Conflict";
     case 413: return "Payload Too Large";
+    case 415: return "Unsupported Media Type";
     case 429: return "Too Many Requests";
+    case 503: return "Service Unavailable";
     default: return s >= 500 ? "Internal Server Error" : "";
   }
 }
@@ -60,10 +68,86 @@ std::string wsSessionId(const std::string& path) {
   return id.find('/') == std::string::npos ? id : "";
 }
 
+std::optional<std::string> header(const mg_connection* c, const char* name) {
+  const char* v = mg_get_header(c, name);
+  return v ? std::optional<std::string>(v) : std::nullopt;
+}
+
+// What the gate looks at, from civetweb's parse of the request line and headers.
+GateRequest gateRequest(const mg_connection* c, bool websocket) {
+  const mg_request_info* ri = mg_get_request_info(c);
+  GateRequest g;
+  g.method = ri->request_method ? ri->request_method : "";
+  g.path = ri->local_uri_raw ? ri->local_uri_raw : (ri->local_uri ? ri->local_uri : "/");
+  g.query = ri->query_string ? ri->query_string : "";
+  g.websocket = websocket;
+  const std::optional<std::string> te = header(c, "Transfer-Encoding");
+  g.has_body = ri->content_length > 0 || (te && te->find("chunked") != std::string::npos);
+  g.host = header(c, "Host");
+  g.origin = header(c, "Origin");
+  g.content_type = header(c, "Content-Type");
+  g.authorization = header(c, "Authorization");
+  g.lcnp_token = header(c, "X-LCNP-Token");
+  g.preflight_method = header(c, "Access-Control-Request-Method");
+  return g;
+}
+
+// One write of the status line, headers and body (a split header/body meets Nagle + delayed ACK).
+void writeResponse(mg_connection* c, const Response& resp, bool head_only, bool close_after) {
+  std::string head = "HTTP/1.1 " + std::to_string(resp.status) + " " + reasonPhrase(resp.status) + "\r\n";
+  if (resp.status != 204) {
+    head += "Content-Type: " + resp.content_type + "\r\n";
+    head += "Content-Length: " + std::to_string(resp.body.size()) + "\r\n";
+  }
+  for (const auto& [k, v] : resp.headers) head += k + ": " + v + "\r\n";
+  head += close_after ? "Connection: close\r\n" : "Connection: keep-alive\r\n";
+  head += "\r\n";
+  if (!head_only && resp.status != 204) head += resp.body;
+  mg_write(c, head.data(), head.size());
+}
+
+// The gate's answer (a refusal, or a preflight's) as a response.
+Response verdictResponse(const GateVerdict& v) {
+  Response resp = v.why.empty() ? Response{} : errorResponse(v.status, v.why);
+  resp.status = v.status;
+  for (const auto& [k, val] : v.headers) resp.headers[k] = val;
+  return resp;
+}
+
+// The names a Host header may carry: the bound address (every interface's for a wildcard bind),
+// localhost, and --allow-host names.
+std::vector<std::string> allowedHosts(const ServerOptions& opt) {
+  std::vector<std::string> hosts = {"localhost"};
+  std::string bind = opt.bind;
+  if (bind.size() > 2 && bind.front() == '[' && bind.back() == ']') bind = bind.substr(1, bind.size() - 2);
+  if (bind == "localhost") hosts.push_back("127.0.0.1");
+  if (bind == "0.0.0.0" || bind == "::") {
+    ifaddrs* list = nullptr;
+    if (::getifaddrs(&list) == 0) {
+      for (ifaddrs* a = list; a; a = a->ifa_next) {
+        if (!a->ifa_addr) continue;
+        char buf[INET6_ADDRSTRLEN] = "";
+        if (a->ifa_addr->sa_family == AF_INET)
+          ::inet_ntop(AF_INET, &reinterpret_cast<sockaddr_in*>(a->ifa_addr)->sin_addr, buf, sizeof buf);
+        else if (a->ifa_addr->sa_family == AF_INET6)
+          ::inet_ntop(AF_INET6, &reinterpret_cast<sockaddr_in6*>(a->ifa_addr)->sin6_addr, buf, sizeof buf);
+        if (*buf) hosts.push_back(buf);
+      }
+      ::freeifaddrs(list);
+    }
+  } else if (auto n = hostName(bind)) {
+    hosts.push_back(*n);
+  }
+  for (const std::string& h : opt.allow_hosts)
+    if (auto n = hostName(h)) hosts.push_back(*n);
+  return hosts;
+}
+
 } // namespace
 
 struct Server::Impl {
   Server* self = nullptr;
+  GateOptions gate;
   std::mutex ws_mu;
   std::map<const mg_connection*, WsClient> clients;  // guarded by ws_mu
   std::mutex tick_mu;
@@ -126,11 +210,19 @@ struct Server::Impl {
     auto* impl = static_cast<Impl*>(cb);
     const ServerOptions& opt = impl->self->api_->options();
     const mg_request_info* ri = mg_get_request_info(c);
+    const GateRequest g = gateRequest(c, false);
+    const GateVerdict v = checkRequest(impl->gate, g);
+    if (!v.pass()) {  // refused (or a preflight answered) before the body is read: the connection closes
+      const Response resp = verdictResponse(v);
+      writeResponse(c, resp, g.method == "HEAD", v.status != 204);
+      return resp.status;
+    }
     Request r;
-    r.method = ri->request_method ? ri->request_method : "";
-    r.path = ri->local_uri_raw ? ri->local_uri_raw : (ri->local_uri ? ri->local_uri : "/");
-    r.query = ri->query_string ? ri->query_string : "";
-    if (const char* a = mg_get_header(c, "Authorization")) r.authorization = a;
+    r.method = g.method;
+    r.path = g.path;
+    r.query = g.query;
+    // The gate checked the token (header or X-LCNP-Token); the Api sees it in its one form.
+    r.authorization = opt.token.empty() ? g.authorization.value_or("") : "Bearer " + opt.token;
     bool close_after = false;
     if (ri->content_length > static_cast<long long>(opt.max_body)) {
       r.body_too_large = true;
@@ -149,31 +241,32 @@ struct Server::Impl {
         }
       }
     }
-    const Response resp = impl->self->api_->handle(r);
-    std::string head = "HTTP/1.1 " + std::to_string(resp.status) + " " + reasonPhrase(resp.status) + "\r\n";
-    head += "Content-Type: " + resp.content_type + "\r\n";
-    head += "Content-Length: " + std::to_string(resp.body.size()) + "\r\n";
-    for (const auto& [k, v] : resp.headers) head += k + ": " + v + "\r\n";
-    head += close_after ? "Connection: close\r\n" : "Connection: keep-alive\r\n";
-    head += "\r\n";
-    if (r.method != "HEAD") head += resp.body;  // one write: a split header/body meets Nagle + delayed ACK
-    mg_write(c, head.data(), head.size());
+    Response resp = impl->self->api_->handle(r);
+    for (const auto& [k, val] : v.headers) resp.headers[k] = val;  // CORS for a listed origin
+    writeResponse(c, resp, r.method == "HEAD", close_after);
     return resp.status;
+  }
+
+  // Refuses the upgrade with an HTTP answer the client can read (civetweb only drops it).
+  static int refuseWs(const mg_connection* c, const Response& resp) {
+    writeResponse(const_cast<mg_connection*>(c), resp, false, true);
+    return 1;
   }
 
   static int wsConnect(const mg_connection* c, void* cb) {
     auto* impl = static_cast<Impl*>(cb);
-    const mg_request_info* ri = mg_get_request_info(c);
-    Request r;
-    r.method = "GET";
-    r.path = ri->local_uri_raw ? ri->local_uri_raw : "";
-    r.query = ri->query_string ? ri->query_string : "";
-    if (const char* a = mg_get_header(c, "Authorization")) r.authorization = a;
-    if (!impl->self->api_->authorized(r)) return 1;  // refused
-    const std::string id = wsSessionId(r.path);
+    const GateRequest g = gateRequest(c, true);
+    const GateVerdict v = checkRequest(impl->gate, g);
+    if (!v.pass()) return refuseWs(c, verdictResponse(v));
+    const std::string id = wsSessionId(g.path);
     auto entry = impl->self->api_->sessions().get(id);
-    if (id.empty() || !entry) return 1;
-    std::lock_guard<std::mutex> g(impl->ws_mu);
+    if (id.empty() || !entry) return refuseWs(c, errorResponse(404, "unknown session '" + id + "'"));
+    std::lock_guard<std::mutex> lock(impl->ws_mu);
+    // Each open WebSocket holds a worker thread: a cap keeps workers free for HTTP (the E-STOP above all).
+    const size_t cap = size_t(std::max(1, impl->self->api_->options().max_ws_clients));
+    if (impl->clients.size() >= cap)
+      return refuseWs(c, errorResponse(503, "too many WebSocket clients (" + std::to_string(cap) +
+                                                "); close one, or poll GET .../state"));
     WsClient cl;
     cl.session_id = id;
     cl.entry = entry;
@@ -239,6 +332,9 @@ Server::Server(ServerOptions opt) : opt_(std::move(opt)) {
   api_ = std::make_unique<Api>(opt_);
   impl_ = std::make_unique<Impl>();
   impl_->self = this;
+  impl_->gate.hosts = allowedHosts(opt_);
+  impl_->gate.origins = opt_.allow_origins;
+  impl_->gate.token = opt_.token;
 }
 
 Server::~Server() { stop(); }
@@ -248,10 +344,17 @@ void Server::start() {
   const bool v6 = opt_.bind.find(':') != std::string::npos && opt_.bind.front() != '[';
   const std::string host = v6 ? "[" + opt_.bind + "]" : (opt_.bind == "localhost" ? "127.0.0.1" : opt_.bind);
   const std::string ports = host + ":" + std::to_string(opt_.port);
-  const std::string threads = std::to_string(std::max(2, opt_.threads));
+  // Workers: every open WebSocket holds one (at most max_ws_clients), the rest serve HTTP; at least
+  // 32 stay for HTTP so the E-STOP and state requests never wait behind the streams.
+  const std::string threads = std::to_string(std::max(opt_.threads, std::max(1, opt_.max_ws_clients) + 32));
+  const std::string timeout = std::to_string(std::max(100, opt_.request_timeout_ms));
+  // civetweb answers CORS preflights itself with "Access-Control-Allow-Origin: *" unless these are
+  // empty; the gate answers them instead (no wildcard, only for allowed origins).
   const char* options[] = {"listening_ports", ports.c_str(), "num_threads", threads.c_str(),
-                           "enable_keep_alive", "yes", "request_timeout_ms", "30000",
-                           "websocket_timeout_ms", "3600000", nullptr};
+                           "enable_keep_alive", "yes", "request_timeout_ms", timeout.c_str(),
+                           "websocket_timeout_ms", "3600000",
+                           "access_control_allow_origin", "", "access_control_allow_methods", "",
+                           "access_control_allow_headers", "", nullptr};
   mg_callbacks cbs;
   std::memset(&cbs, 0, sizeof cbs);
   cbs.log_message = [](const mg_connection*, const char*) { return 1; };  // quiet; errors go to the client

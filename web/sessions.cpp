@@ -1,6 +1,6 @@
 #include "web/sessions.h"
 
-#include <random>
+#include "web/csprng.h"
 
 namespace lcnp::web {
 
@@ -17,14 +17,9 @@ SessionRegistry::~SessionRegistry() {
     if (e->session) e->session->cancel();
 }
 
-// Unguessable ids: a session id is a capability when several clients share a server.
-std::string SessionRegistry::newId() {
-  static thread_local std::mt19937_64 rng{std::random_device{}()};
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%016llx%04llx", static_cast<unsigned long long>(rng()),
-                static_cast<unsigned long long>(++counter_ & 0xffff));
-  return buf;
-}
+// Unguessable ids: a session id is a capability when several clients share a server, so it is 128
+// bits from the kernel's CSPRNG (no counter, no seeded PRNG whose state a few ids would reveal).
+std::string SessionRegistry::newId() { return randomHex(16); }
 
 std::string SessionRegistry::add(std::unique_ptr<Session> s) {
   expire();

@@ -43,7 +43,6 @@ class SessionRegistry {
   double idle_s_;
   std::mutex mu_;
   std::map<std::string, std::shared_ptr<SessionEntry>> map_;
-  uint64_t counter_ = 0;
 };
 
 } // namespace lcnp::web

@@ -68,16 +68,21 @@ function startServer() {
     const timer = setTimeout(() => reject(new Error('lcnp serve printed no URL: ' + out)), 15000);
     proc.stdout.on('data', (d) => {
       out += d;
-      const m = out.match(/LCNP Studio web client: (http:\/\/\S+)/);
-      if (m) { clearTimeout(timer); resolve({ proc, url: m[1].replace(/\/$/, '') }); }
+      const m = out.match(/LCNP Studio web client: (http:\/\/\S+)\/\?token=([0-9a-f]{32})\n/);
+      if (m) { clearTimeout(timer); resolve({ proc, url: m[1], token: m[2] }); }
     });
     proc.on('exit', (code) => reject(new Error('lcnp serve exited with ' + code + ': ' + out)));
   });
 }
 
 let base = '';
+let token = '';  // from the URL lcnp serve printed; every /api request carries it
+const auth = () => ({ Authorization: 'Bearer ' + token });
+// The page's address: the token in its query, as in the printed URL (the page moves it to sessionStorage).
+const pageUrl = (query = '') => `${base}/?token=${token}${query ? '&' + query : ''}`;
 async function api(method, p, body) {
-  const r = await fetch(base + p, { method, headers: body ? { 'Content-Type': 'application/json' } : {}, body: body ? JSON.stringify(body) : undefined });
+  const headers = { ...auth(), ...(body ? { 'Content-Type': 'application/json' } : {}) };
+  const r = await fetch(base + p, { method, headers, body: body ? JSON.stringify(body) : undefined });
   const text = await r.text();
   let j = null;
   try { j = JSON.parse(text); } catch (e) { j = text; }
@@ -168,7 +173,7 @@ async function carSection(browser, url) {
   const errors = [];
   page.on('pageerror', (e) => errors.push(e.message));
   page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
-  await page.goto(`${url}/?session=${id}`);
+  await page.goto(pageUrl(`session=${id}`));
   await until(() => page.evaluate(() => window.lcnp && window.lcnp.scene && window.lcnp.state), 'the pushing scene');
   const groups = await page.evaluate(() => [...document.querySelectorAll('#scene optgroup')].map((g) => ({ label: g.label, names: [...g.children].map((o) => o.value) })));
   const carGroup = groups.find((g) => g.label === 'Car scenes');
@@ -274,7 +279,7 @@ async function pushSection(browser, url) {
   page.on('console', (m) => {
     if (m.type() === 'error' && !/status of 409 \(Conflict\)/.test(m.text())) errors.push(m.text());
   });
-  await page.goto(`${url}/?session=${id}`);
+  await page.goto(pageUrl(`session=${id}`));
   await until(() => page.evaluate(() => window.lcnp && window.lcnp.scene && window.lcnp.state), 'the scene and state');
   const pal = await page.evaluate(() => window.lcnp.scene.palette);
   const colours = {
@@ -328,7 +333,7 @@ async function pushSection(browser, url) {
   check(Math.hypot(h0.cx - h3.cx, h0.cy - h3.cy) > 1 || !cellChanged, 'the highlight moved in the pixels', JSON.stringify([h0, h3]));
 
   // ---- replay from the server's log -----------------------------------------------------------
-  const log = await (await fetch(`${url}/api/sessions/${id}/log`)).text();
+  const log = await (await fetch(`${url}/api/sessions/${id}/log`, { headers: auth() })).text();
   const records = log.trim().split('\n').map((l) => JSON.parse(l));
   check(records.length === 4, 'the server log has the four steps', String(records.length));
   await page.click('#replay-server');
@@ -508,7 +513,7 @@ async function pushSection(browser, url) {
     // a run that ended by itself just then (succeeded or failed) proves nothing: try again
     stoppedMidRun = end === 'paused';
     if (!stoppedMidRun) {
-      const last = (await (await fetch(`${url}/api/sessions/${id}/log`)).text()).trim().split('\n').pop();
+      const last = (await (await fetch(`${url}/api/sessions/${id}/log`, { headers: auth() })).text()).trim().split('\n').pop();
       console.log(`  note: the run ended by itself (${end}) as E-STOP was pressed; again. last record: ${last}`);
     }
   }
@@ -544,7 +549,7 @@ async function pushSection(browser, url) {
     j.backend_status = fakeRigStatus();
     await route.fulfill({ response: resp, json: j });
   });
-  await page2.goto(`${url}/?session=${id}`);
+  await page2.goto(pageUrl(`session=${id}`));
   await until(async () => (await page2.textContent('#arm-link')).includes('link: up'), 'the rig status in the arm panel');
   // the panel shows once the status has an arm, and the page reflows: an element screenshot taken
   // during the reflow can catch its neighbour, so shoot again (bounded) until the layout has settled
@@ -571,7 +576,7 @@ async function pushSection(browser, url) {
     const rig = await startRig();
     try {
       const { id: rid } = await api('POST', '/api/sessions', { scene_id: 'peg-in-hole', params: QUICK });
-      await page.goto(`${url}/?session=${rid}`);
+      await page.goto(pageUrl(`session=${rid}`));
       await until(() => page.evaluate((rid) => window.lcnp.sessionId === rid && window.lcnp.state && window.lcnp.state.task_id, rid), 'the rig session', 10000);
       await page.selectOption('#backend-name', 'rig');
       await page.fill('#backend-address', rig.address);
@@ -610,12 +615,56 @@ async function pushSection(browser, url) {
   }
 }
 
+// ---- the request gate from a real browser (docs/web-api.md "Security") -------------------------
+// The page loaded as http://localhost:PORT is another origin than http://127.0.0.1:PORT: what it
+// sends there is a cross-site request, which Chromium marks with its Origin and the server refuses.
+async function securitySection(browser) {
+  console.log('security');
+  const page = await browser.newPage();
+  await page.goto(pageUrl());
+  check(!page.url().includes('token='), 'the token leaves the address bar', page.url());
+  check(await page.evaluate(() => sessionStorage.getItem('lcnp-token')) === token, 'and is kept in sessionStorage');
+  await page.goto(base + '/');  // the same tab, no token in the URL: the page still reaches the API
+  await until(() => page.evaluate(() => window.lcnp && window.lcnp.sessionId), 'the page without ?token (sessionStorage)');
+  const other = base.replace('127.0.0.1', 'localhost');
+  const before = (await api('GET', '/api/sessions')).sessions.length;
+  await page.goto(other + '/');
+  const res = await page.evaluate(async ({ target, token }) => {
+    const out = {};
+    // a "simple" cross-site POST (no preflight): Chromium sends it, with Origin: http://localhost:PORT
+    try {
+      const r = await fetch(target + '/api/sessions', { method: 'POST', mode: 'no-cors', headers: { 'Content-Type': 'text/plain' },
+                                                         body: JSON.stringify({ scene_id: 'gap' }) });
+      out.simple = r.type;
+    } catch (e) { out.simple = 'error ' + e.message; }
+    // a preflighted one, even with the token: the preflight is refused, so the POST is never sent
+    try {
+      await fetch(target + '/api/sessions', { method: 'POST', headers: { 'Content-Type': 'application/json', Authorization: 'Bearer ' + token },
+                                              body: JSON.stringify({ scene_id: 'gap' }) });
+      out.preflighted = 'sent';
+    } catch (e) { out.preflighted = 'blocked'; }
+    out.ws = await new Promise((resolve) => {
+      const ws = new WebSocket(target.replace('http:', 'ws:') + '/api/sessions/x/ws?token=' + token);
+      ws.onopen = () => resolve('open');
+      ws.onerror = () => resolve('refused');
+    });
+    return out;
+  }, { target: base, token });
+  const after = (await api('GET', '/api/sessions')).sessions.length;
+  check(after === before, 'a cross-site page creates no session (simple and preflighted POSTs)', JSON.stringify({ before, after, res }));
+  check(res.preflighted === 'blocked', 'the cross-site preflight is refused', res.preflighted);
+  check(res.ws === 'refused', 'a cross-site WebSocket is refused', res.ws);
+  await page.close();
+}
+
 async function main() {
-  const { proc, url } = await startServer();
+  const { proc, url, token: t } = await startServer();
   base = url;
+  token = t;
   console.log('server at ' + url);
   const browser = await chromium.launch({ executablePath: CHROMIUM, headless: true, args: ['--no-sandbox'] });
   try {
+    await securitySection(browser);
     await carSection(browser, url);
     if (process.env.LCNP_BROWSER_ONLY !== 'car') await pushSection(browser, url);
   } finally {

@@ -37,8 +37,15 @@ class HttpClient {
                      const std::map<std::string, std::string>& headers = {}) {
     for (int attempt = 0; attempt < 2; ++attempt) {  // a kept-alive socket may have been closed: retry once
       if (fd_ < 0 && !connect()) return {};
-      std::string req = method + " " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\n";
-      for (const auto& [k, v] : headers) req += k + ": " + v + "\r\n";
+      // Defaults a caller may override or drop (an empty value drops it): the Host, a JSON content
+      // type on a body, and the headers set with setHeader (the token).
+      std::map<std::string, std::string> all = defaults_;
+      all["Host"] = "127.0.0.1:" + std::to_string(port_);  // as a browser sends it
+      if (!body.empty()) all["Content-Type"] = "application/json";
+      for (const auto& [k, v] : headers) all[k] = v;
+      std::string req = method + " " + target + " HTTP/1.1\r\n";
+      for (const auto& [k, v] : all)
+        if (!v.empty()) req += k + ": " + v + "\r\n";
       if (!body.empty() || method == "POST" || method == "PUT") req += "Content-Length: " + std::to_string(body.size()) + "\r\n";
       req += "\r\n" + body;
       if (!sendAll(req)) {
@@ -55,6 +62,12 @@ class HttpClient {
       return r;
     }
     return {};
+  }
+
+  /// A header sent with every request from now on (e.g. "Authorization", "Bearer T"); "" removes it.
+  void setHeader(const std::string& name, const std::string& value) {
+    if (value.empty()) defaults_.erase(name);
+    else defaults_[name] = value;
   }
 
   /// Sends raw bytes (a hand-made request) on a fresh connection and reads one response.
@@ -140,6 +153,7 @@ class HttpClient {
   }
 
   int port_;
+  std::map<std::string, std::string> defaults_;
   int fd_ = -1;
   std::string buf_;
 };

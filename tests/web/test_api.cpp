@@ -43,6 +43,7 @@ class Api : public ::testing::Test {
     o.port = 0;
     o.static_dir = (root_ / "static").string();
     o.max_sessions = 8;
+    o.token = kToken;  // as `lcnp serve` runs by default: every /api request carries it
     server_ = new lcnp::web::Server(o);
     server_->start();
   }
@@ -52,6 +53,7 @@ class Api : public ::testing::Test {
     std::error_code ec;
     fs::remove_all(root_, ec);
   }
+  void SetUp() override { http_.setHeader("Authorization", std::string("Bearer ") + kToken); }
   void TearDown() override {
     // Each test leaves no sessions behind (the cap test depends on it).
     for (auto& e : server_->api().sessions().list()) server_->api().sessions().remove(e->id);
@@ -69,6 +71,7 @@ class Api : public ::testing::Test {
 
   static lcnp::web::Server* server_;
   static fs::path root_;
+  static constexpr const char* kToken = "api-test-token";
   HttpClient http_{server_->port()};
 };
 lcnp::web::Server* Api::server_ = nullptr;
@@ -279,7 +282,7 @@ TEST_F(Api, OversizedBodyIs413) {
   EXPECT_EQ(r.status, 413);
   EXPECT_TRUE(body(r).contains("error"));
   HttpClient fresh(server_->port());
-  EXPECT_EQ(fresh.request("GET", "/api/health").status, 200);
+  EXPECT_EQ(fresh.request("GET", "/api/health", "", {{"Authorization", std::string("Bearer ") + kToken}}).status, 200);
 }
 
 TEST_F(Api, TooManySessionsIs429) {
@@ -304,7 +307,7 @@ TEST_F(Api, StaticFilesAndPathTraversalRefused) {
   for (const char* target : {"/../secret.txt", "/%2e%2e/secret.txt", "/static/../../secret.txt", "/..%2fsecret.txt",
                              "/a/../../secret.txt"}) {
     HttpClient raw(server_->port());
-    HttpResult r = raw.raw(std::string("GET ") + target + " HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+    HttpResult r = raw.raw(std::string("GET ") + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n");
     EXPECT_TRUE(r.status == 403 || r.status == 404 || r.status == 400) << target << " " << r.status;
     EXPECT_EQ(r.body.find("SECRET"), std::string::npos) << target;
   }
@@ -394,7 +397,9 @@ TEST(ApiToken, RequiredWhenSetAndNonLoopbackNeedsOne) {
   EXPECT_EQ(c.request("GET", "/api/health", "", {{"Authorization", "Bearer wrong"}}).status, 401);
   EXPECT_EQ(c.request("GET", "/api/health?token=s3cre").status, 401);
   EXPECT_EQ(c.request("GET", "/api/health", "", {{"Authorization", "Bearer s3cret"}}).status, 200);
-  EXPECT_EQ(c.request("GET", "/api/health?token=s3cret").status, 200);
+  EXPECT_EQ(c.request("GET", "/api/health", "", {{"X-LCNP-Token", "s3cret"}}).status, 200);
+  // A token in the query string is only for the WebSocket upgrade (it would leak into logs and history).
+  EXPECT_EQ(c.request("GET", "/api/health?token=s3cret").status, 401);
   EXPECT_EQ(c.request("POST", "/api/sessions", R"({"scene_id": "gap"})").status, 401);
   EXPECT_EQ(server.api().sessions().size(), 0u);
 }

@@ -1,13 +1,24 @@
-// The REST and WebSocket API (docs/web-api.md). The token comes from the page's ?token= and is sent
-// as a Bearer header (and as ?token= where a header cannot be set: images, the WebSocket).
-const params = new URLSearchParams(location.search);
-export const token = params.get('token') || '';
+// The REST and WebSocket API (docs/web-api.md "Security"). The token comes from the URL lcnp serve
+// printed (?token=T), is kept in sessionStorage (this tab only) and dropped from the address bar, and
+// is sent as a header on every request; only the WebSocket carries it in its query (a browser cannot
+// set headers on the upgrade).
+const TOKEN_KEY = 'lcnp-token';
+export const token = (() => {
+  const u = new URL(location.href);
+  const fromUrl = u.searchParams.get('token');
+  if (fromUrl !== null) {
+    sessionStorage.setItem(TOKEN_KEY, fromUrl);
+    u.searchParams.delete('token');  // not left in the history, bookmarks or screenshots
+    history.replaceState(null, '', u);
+  }
+  return sessionStorage.getItem(TOKEN_KEY) || '';
+})();
 
 function authHeaders() {
   return token ? { Authorization: 'Bearer ' + token } : {};
 }
 
-/** A URL carrying the token in the query (for <img src> and the WebSocket). */
+/** A URL carrying the token in the query: for the WebSocket only (HTTP requests use the header). */
 export function withToken(path) {
   if (!token) return path;
   return path + (path.includes('?') ? '&' : '?') + 'token=' + encodeURIComponent(token);
@@ -46,8 +57,8 @@ export function openStream(id, onState, onReply, onClose) {
   return ws;
 }
 
-/** fetch → Blob (images), with the token header; throws like call() on an error status. */
-export async function fetchBlob(path) {
+/** fetch → Response (any body), with the token header; throws like call() on an error status. */
+export async function fetchOk(path) {
   const r = await fetch(path, { headers: authHeaders(), cache: 'no-store' });
   if (!r.ok) {
     let msg = r.statusText || 'HTTP ' + r.status;
@@ -56,5 +67,10 @@ export async function fetchBlob(path) {
     err.status = r.status;
     throw err;
   }
-  return r.blob();
+  return r;
+}
+
+/** fetch → Blob (images), with the token header. */
+export async function fetchBlob(path) {
+  return (await fetchOk(path)).blob();
 }

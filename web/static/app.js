@@ -3,7 +3,7 @@
 // the table (editing by dragging, replay with a scrubber), the C-space slice, the camera, the arm.
 // A car scene (state.domain "car", docs/car.md) shows instead the car panels of car.js: Plan & track,
 // the figures, the car parameters and a scrubber along the tracked run; the pushing panels hide.
-import { call, openStream, withToken } from './api.js';
+import { call, fetchBlob, fetchOk, openStream } from './api.js';
 import { drawArm, describeStatus, hasArm, ms } from './arm.js';
 import { cameraPanel } from './camera.js';
 import { carCanvasHeight, carFigures, carSummary, carView, drawCarScene } from './car.js';
@@ -14,6 +14,7 @@ const $ = (id) => document.getElementById(id);
 const canvas = $('table');
 let sessionId = null, scene = null, state = null, context = null, ws = null, pollTimer = null;
 let sceneKey = '', contextKey = '', sliceKey = '';
+let sliceAsked = 0;  // the latest slice request (an older answer arriving late is dropped)
 let drag = null;    // {kind: 'obstacle'|'start'|'goal', id, pose, from: [x, y], dx, dy} while dragging
 let replay = null;  // {records, index, source, context} while a recorded run is shown
 let playTimer = null, cameraKey = '', lastCameraAt = 0;
@@ -285,8 +286,17 @@ async function onState(s) {
 function updateSlice() {
   const theta = $('theta').value;
   $('theta-val').textContent = theta + '°';
-  if (!state || !state.cspace) { $('slice').removeAttribute('src'); return; }
-  $('slice').src = withToken(`/api/sessions/${sessionId}/slice?theta_deg=${theta}&format=png&v=${encodeURIComponent(state.cspace.ms)}`);
+  if (!state || !state.cspace) { ++sliceAsked; $('slice').removeAttribute('src'); return; }
+  // fetched with the token header (an <img src> could only carry it in the URL), shown as a blob URL
+  const want = ++sliceAsked;
+  fetchBlob(`/api/sessions/${sessionId}/slice?theta_deg=${theta}&format=png&v=${encodeURIComponent(state.cspace.ms)}`)
+    .then((b) => {
+      if (want !== sliceAsked) return;  // a newer slice was asked for meanwhile
+      const img = $('slice');
+      if (img.src.startsWith('blob:')) URL.revokeObjectURL(img.src);
+      img.src = URL.createObjectURL(b);
+    })
+    .catch(() => { /* transient (busy, deleted): the next state retries */ });
 }
 
 async function poll() {
@@ -440,8 +450,7 @@ async function replayText(text, source) {
 async function replayServerLog() {
   if (!sessionId) return;
   try {
-    const r = await fetch(withToken(`/api/sessions/${sessionId}/log`), { cache: 'no-store' });
-    if (!r.ok) throw new Error('log: HTTP ' + r.status);
+    const r = await fetchOk(`/api/sessions/${sessionId}/log`);
     await replayText(await r.text(), 'server log');
   } catch (e) { showError(e); }
 }
