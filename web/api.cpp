@@ -462,7 +462,10 @@ Response Api::sessionRoute(const Request& r, const std::string& id, const std::s
     requireMethod(r, {"GET"});
     bool found = false;
     const std::string sc = queryParam(r.query, "scene", &found);
-    return jsonResponse(200, stateJson(s, found && (sc == "1" || sc == "true")));
+    if (found && (sc == "1" || sc == "true")) return jsonResponse(200, stateJson(s, true));
+    Response resp;
+    resp.body = e->stateBody();  // serialised once per version (web/sessions.h)
+    return resp;
   }
   if (sub == "scene") {
     requireMethod(r, {"GET"});

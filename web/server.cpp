@@ -155,10 +155,10 @@ struct Server::Impl {
   bool stopping = false;
   std::thread ticker;
 
-  void sendText(mg_connection* c, const json& j) {
-    const std::string s = j.dump(-1, ' ', false, json::error_handler_t::replace);
-    mg_websocket_write(c, MG_WEBSOCKET_OPCODE_TEXT, s.data(), s.size());
-  }
+  void sendText(mg_connection* c, const json& j) { sendRaw(c, j.dump(-1, ' ', false, json::error_handler_t::replace)); }
+  void sendRaw(mg_connection* c, const std::string& s) { mg_websocket_write(c, MG_WEBSOCKET_OPCODE_TEXT, s.data(), s.size()); }
+  // {"state": <the session's state>, "type": "state"} from the state serialised once per version.
+  void sendState(mg_connection* c, SessionEntry& e) { sendRaw(c, "{\"state\":" + e.stateBody() + ",\"type\":\"state\"}"); }
 
   // Streams the state: on every change, and at ≥ 30 Hz while a run goes; expires idle sessions.
   void tickLoop() {
@@ -189,9 +189,7 @@ struct Server::Impl {
           std::string bs_text = bs.dump(-1, ' ', false, json::error_handler_t::replace);
           const bool hw_changed = bs_text != cl.last_backend;
           if ((changed && since >= 1.0 / 60) || (running && since >= 1.0 / 32) || (hw_changed && since >= 0.1)) {
-            json st = toJson(*snap, false);
-            st["backend_status"] = std::move(bs);
-            sendText(const_cast<mg_connection*>(conn), {{"type", "state"}, {"state", st}});
+            sendState(const_cast<mg_connection*>(conn), *cl.entry);
             cl.last_version = snap->version;
             cl.last_backend = std::move(bs_text);
             cl.last_sent = now;
@@ -281,10 +279,8 @@ struct Server::Impl {
     if (it == impl->clients.end()) return;
     const Session& session = *it->second.entry->session;
     auto snap = session.snapshot();
-    json st = toJson(*snap, false);
-    st["backend_status"] = session.backendStatus();
-    it->second.last_backend = st["backend_status"].dump(-1, ' ', false, json::error_handler_t::replace);
-    impl->sendText(c, {{"type", "state"}, {"state", st}});
+    it->second.last_backend = session.backendStatus().dump(-1, ' ', false, json::error_handler_t::replace);
+    impl->sendState(c, *it->second.entry);
     it->second.last_version = snap->version;
     it->second.last_sent = std::chrono::steady_clock::now();
   }

@@ -4,6 +4,22 @@
 
 namespace lcnp::web {
 
+std::string SessionEntry::stateBody() {
+  using nlohmann::json;
+  std::shared_ptr<const Snapshot> snap = session->snapshot();
+  json status = session->backendStatus();
+  std::string status_text = status.dump(-1, ' ', false, json::error_handler_t::replace);
+  std::lock_guard<std::mutex> l(state_mu_);
+  if (snap != state_snap_ || status_text != state_backend_) {
+    json j = toJson(*snap, false);
+    j["backend_status"] = std::move(status);
+    state_body_ = j.dump(-1, ' ', false, json::error_handler_t::replace);
+    state_snap_ = std::move(snap);
+    state_backend_ = std::move(status_text);
+  }
+  return state_body_;
+}
+
 SessionRegistry::SessionRegistry(size_t max_sessions, double idle_timeout_s)
     : max_(max_sessions), idle_s_(idle_timeout_s) {}
 

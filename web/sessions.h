@@ -17,6 +17,16 @@ struct SessionEntry {
   std::unique_ptr<Session> session;
   std::chrono::steady_clock::time_point created;
   std::chrono::steady_clock::time_point last_used;  // guarded by the registry's mutex
+
+  /// The state as GET .../state answers it without the scene (the Snapshot JSON plus
+  /// "backend_status"), serialised once per snapshot and backend status: many clients polling or
+  /// streaming one run then cost one serialisation per version, not one per request.
+  std::string stateBody();
+
+ private:
+  std::mutex state_mu_;
+  std::shared_ptr<const Snapshot> state_snap_;  // the snapshot state_body_ was made from (kept alive)
+  std::string state_backend_, state_body_;
 };
 
 class SessionRegistry {
