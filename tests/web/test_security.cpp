@@ -366,3 +366,51 @@ TEST(WebGate, HostNames) {
   EXPECT_FALSE(hostName("a b").has_value());
   EXPECT_FALSE(hostName("evil@127.0.0.1").has_value());
 }
+
+// The gate alone: the order of the checks and the content-type rule.
+TEST(WebGate, OrderAndContentType) {
+  using namespace lcnp::web;
+  GateOptions opt;
+  opt.hosts = {"localhost", "127.0.0.1"};
+  opt.token = "t0k";
+  GateRequest r;
+  r.method = "POST";
+  r.path = "/api/sessions";
+  r.host = "127.0.0.1:8080";
+  r.authorization = "Bearer t0k";
+  r.has_body = true;
+  r.content_type = "Application/JSON ; charset=utf-8";
+  EXPECT_TRUE(checkRequest(opt, r).pass());
+  r.content_type = "application/jsonx";
+  EXPECT_EQ(checkRequest(opt, r).status, 415);
+  r.content_type.reset();
+  EXPECT_EQ(checkRequest(opt, r).status, 415) << "a body without a type";
+  r.has_body = false;
+  EXPECT_TRUE(checkRequest(opt, r).pass()) << "a bodyless POST needs no type";
+  r.authorization = "Bearer t0";
+  EXPECT_EQ(checkRequest(opt, r).status, 401) << "the token before the content type";
+  r.origin = "http://evil.example";
+  EXPECT_EQ(checkRequest(opt, r).status, 403) << "the Origin before the token";
+  r.host = "evil.example";
+  const GateVerdict host = checkRequest(opt, r);
+  EXPECT_EQ(host.status, 403) << "the Host first";
+  EXPECT_NE(host.why.find("Host"), std::string::npos);
+  // a GET of the page passes with a foreign Origin (it holds no data), a GET of /api does not
+  GateRequest page;
+  page.method = "GET";
+  page.path = "/app.js";
+  page.host = "localhost:8080";
+  page.origin = "http://evil.example";
+  EXPECT_TRUE(checkRequest(opt, page).pass());
+  page.path = "/api/health";
+  page.authorization = "Bearer t0k";
+  EXPECT_EQ(checkRequest(opt, page).status, 403);
+  page.origin = "http://localhost:8080";
+  EXPECT_TRUE(checkRequest(opt, page).pass());
+  // the query token counts on the WebSocket upgrade only
+  page.authorization.reset();
+  page.query = "a=1&token=t0k";
+  EXPECT_EQ(checkRequest(opt, page).status, 401);
+  page.websocket = true;
+  EXPECT_TRUE(checkRequest(opt, page).pass());
+}
