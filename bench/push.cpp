@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <ctime>
 #include <vector>
 
@@ -76,14 +78,41 @@ double rate(const PushEnvironment& env, const Pose2& pose, const std::vector<Pus
   return median(rates);
 }
 
+// `bench_push --loop N [--repeat R]`: R timings of one loop of exactly N calls cycling through the
+// free-space actions, the C++ side of bench/python_push.py (the same calls from Python).
+int loopMode(const PushEnvironment& env, const Pose2& pose, const std::vector<PushAction>& acts,
+             const PushParams& params, int n, int repeat) {
+  std::mt19937_64 rng(1);
+  std::vector<double> secs;
+  int contacts = 0;
+  for (int r = 0; r < repeat; ++r) {
+    contacts = 0;
+    const double t0 = cpuSeconds();
+    for (int i = 0; i < n; ++i) contacts += simulatePush(env, pose, acts[size_t(i) % acts.size()], params, rng).contact;
+    secs.push_back(cpuSeconds() - t0);
+  }
+  const double s = median(secs);
+  std::printf("bench_push --loop: %d calls in %.4f s CPU (median of %d), %.0f pushes/s, %d touch\n", n, s, repeat,
+              n / s, contacts);
+  std::printf("{\"bench\": \"push_loop\", \"calls\": %d, \"repeat\": %d, \"seconds\": %.6f, \"pushes_per_s\": %.1f, "
+              "\"contacts\": %d}\n", n, repeat, s, n / s, contacts);
+  return 0;
+}
+
 } // namespace
 
-int main() {
+int main(int argc, char** argv) {
   PushEnvironment env;
   env.object = lShape();
   PushParams params;  // hull support, μ_c = 0.3, point pusher, the default 0.5 mm steps
   const Pose2 pose{0.2, 0.2, 0.0};
   const std::vector<PushAction> acts = tableActions(env.object, pose, 4, 5, 0.02);
+  int loop = 0, repeat = 5;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--loop")) loop = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--repeat")) repeat = std::atoi(argv[i + 1]);
+  }
+  if (loop > 0) return loopMode(env, pose, acts, params, loop, std::max(1, repeat));
   const double target = 20000.0;
 
   int contacts = 0;

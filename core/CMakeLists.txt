@@ -14,7 +14,7 @@ function(lcnp_module name)
   endif()
 endfunction()
 
-lcnp_module(util    DEPS Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
+lcnp_module(util    DEPS Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads ${CMAKE_DL_LIBS})
 lcnp_module(geom    DEPS lcnp_util Eigen3::Eigen)
 lcnp_module(scene   DEPS lcnp_geom nlohmann_json::nlohmann_json)
 lcnp_module(cspace  DEPS lcnp_scene lcnp_geom)

@@ -24,7 +24,8 @@ if [ -z "${LCNP_SKIP_APT:-}" ]; then
     libboost-dev libopencv-dev libcivetweb-dev civetweb nlohmann-json3-dev libnanoflann-dev \
     libgtest-dev libgmock-dev libbenchmark-dev libstb-dev libompl-dev openmpi-bin libopenmpi-dev \
     xvfb xauth libgl1-mesa-dri mesa-utils chromium curl \
-    python3-numpy python3-scipy >/dev/null
+    python3-numpy python3-scipy python3-dev pybind11-dev python3-pytest python3-matplotlib \
+    help2man dpkg-dev desktop-file-utils >/dev/null
 fi
 
 # The browser test's driver (playwright-core, pinned by tests/browser/package-lock.json; no browser

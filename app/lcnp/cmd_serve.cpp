@@ -5,6 +5,7 @@
 #include "core/scene/scene_io.h"
 #include "core/util/error.h"
 #include "core/util/files.h"
+#include "core/util/install_dirs.h"
 #include "web/server.h"
 
 #include <algorithm>
@@ -28,7 +29,7 @@ int run(const cli::Args& a) {
   if (port < 0 || port > 65535) throw InputError("", "--port", "must be in [0, 65535]");
   o.port = int(port);
   o.token = a.str("--token", "");
-  o.static_dir = a.str("--static", "");
+  o.static_dir = a.str("--static", installedWebDir());  // "" in a build tree: the source tree's
   o.max_sessions = size_t(std::max(1L, a.integer("--max-sessions", 16)));
   o.idle_timeout_s = a.num("--idle-timeout", 30 * 60);
   if (!(o.idle_timeout_s > 0)) throw InputError("", "--idle-timeout", "must be > 0 seconds");
@@ -88,7 +89,8 @@ cli::Register reg({"serve", "serve the REST/WebSocket API and the browser client
                    "  --bind ADDR        address to listen on (default 127.0.0.1); any non-loopback address\n"
                    "                     requires --token\n"
                    "  --token T          API requests then need 'Authorization: Bearer T' or ?token=T\n"
-                   "  --static DIR       the browser client's files (default: the source tree's web/static)\n"
+                   "  --static DIR       the browser client's files (default: <prefix>/share/lcnp/web when\n"
+                   "                     installed, else the source tree's web/static)\n"
                    "  --scene SCENE      create a first session from this scene file or library name\n"
                    "  --max-sessions N   live sessions at most (default 16; more get 429)\n"
                    "  --idle-timeout S   seconds after which an idle session is dropped (default 1800)\n"

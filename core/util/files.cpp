@@ -1,5 +1,6 @@
 #include "core/util/files.h"
 #include "core/util/error.h"
+#include "core/util/install_dirs.h"
 
 #include <cerrno>
 #include <cstdio>
@@ -43,6 +44,9 @@ void writeFileAtomic(const std::string& path, const std::string& contents) {
 
 std::string assetDir() {
   if (const char* env = std::getenv("LCNP_ASSETS"); env && *env) return env;
+  // An installed copy (<prefix>/share/lcnp/assets beside the binary's bin/) wins over the source tree,
+  // so it works wherever the source tree went.
+  if (const std::string installed = installedDataDir(); !installed.empty()) return installed + "/assets";
 #ifdef LCNP_ASSET_DIR
   return LCNP_ASSET_DIR;
 #else

@@ -11,7 +11,8 @@ std::string readFile(const std::string& path);
 /// Throws std::runtime_error with the reason on failure; PATH is untouched then.
 void writeFileAtomic(const std::string& path, const std::string& contents);
 
-/// The assets/ folder: $LCNP_ASSETS if set, else the source tree's assets/ compiled in.
+/// The assets/ folder: $LCNP_ASSETS if set, else an installed copy's <prefix>/share/lcnp/assets
+/// (installedDataDir), else the source tree's assets/ compiled in.
 std::string assetDir();
 
 } // namespace lcnp
