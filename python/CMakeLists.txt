@@ -13,6 +13,7 @@ install(TARGETS lcnp_python LIBRARY DESTINATION ${LCNP_PYTHON_INSTALL_DIR})
 
 # pytest suite (python/tests, Debian's python3-pytest) through ctest, against the built module and CLI.
 if(LCNP_BUILD_TESTS)
+  enable_testing()  # this folder comes before tests/, where the top level enables testing
   execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest, numpy" RESULT_VARIABLE lcnp_no_pytest
                   OUTPUT_QUIET ERROR_QUIET)
   if(lcnp_no_pytest EQUAL 0)

@@ -27,7 +27,7 @@ ax.plot([r["cycle"] for r in log], [dist(r["sensed"]) for r in log], ".", ms=3, 
 truth = [r for r in log if r.get("true") is not None]
 ax.plot([r["cycle"] for r in truth], [dist(r["true"]) for r in truth], "-", label="true", color="tab:blue")
 for r in log:
-    if r["outcome"] == "segment":
+    if r["outcome"].startswith("segment"):
         ax.axvline(r["cycle"], color="tab:orange", lw=0.6, alpha=0.6)
 ax.set_xlabel("cycle")
 ax.set_ylabel("distance to the goal (m)")
