@@ -24,7 +24,7 @@ if(LCNP_BUILD_TESTS)
     add_test(NAME python.pytest
       COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
     set_tests_properties(python.pytest PROPERTIES TIMEOUT 600
-      ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;LCNP_ASSETS=${LCNP_SOURCE_DIR}/assets;LCNP_CLI=$<TARGET_FILE:lcnp>;LCNP_SHARED_DIR=${lcnp_shared_default}")
+      ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${CMAKE_BINARY_DIR}/python;LCNP_ASSETS=${LCNP_SOURCE_DIR}/assets;LCNP_CLI=$<TARGET_FILE:lcnp>;LCNP_SHARED_DIR=${lcnp_shared_default}")
   else()
     message(STATUS "python.pytest skipped: ${Python3_EXECUTABLE} lacks pytest or numpy (python3-pytest, python3-numpy)")
   endif()

@@ -27,6 +27,10 @@ sed 's/"name": "peg-in-hole"/"name": "installed-only"/' "$env_dir/peg-in-hole.js
 /usr/bin/python3 -c 'import json,sys; m=json.load(open("run.json")); m=m.get("metrics", m); sys.exit(0 if m["success"] else 1)' \
   || fail "lcnp run installed-only did not succeed: $(head -c 400 run.json)"
 echo "install.staged: lcnp run installed-only: success"
+# LCNP_ASSETS still wins over the installed copy.
+code=0
+LCNP_ASSETS="$work/no-assets" "$root/bin/lcnp" run installed-only > /dev/null 2>&1 || code=$?
+[ "$code" -eq 2 ] || fail "LCNP_ASSETS did not override the installed assets (exit $code, expected 2)"
 
 "$root/bin/lcnp-rig" --help | grep -q "usage" || fail "lcnp-rig --help"
 
