@@ -2,8 +2,8 @@
 
 #include <dlfcn.h>
 
+#include <cstring>
 #include <filesystem>
-#include <vector>
 
 namespace lcnp {
 
@@ -11,29 +11,29 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The folders of the running executable and of the image that holds this function (they differ when
-// the code is in a shared object, as in the Python module).
-std::vector<fs::path> binaryDirs() {
-  std::vector<fs::path> dirs;
+// The folder of the binary that holds this code: the shared object when it is one (the Python
+// module, loaded into python3: the executable's folder says nothing about us then), else the
+// running executable. For the main program dladdr gives argv[0], which may lack a folder, so the
+// executable's own link is used there.
+fs::path binaryDir() {
   std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   Dl_info info{};
-  if (dladdr(reinterpret_cast<void*>(&installedDataDir), &info) && info.dli_fname && *info.dli_fname) {
-    fs::path p = fs::weakly_canonical(fs::absolute(info.dli_fname, ec), ec);
-    if (!ec) dirs.push_back(p.parent_path());
+  if (dladdr(reinterpret_cast<void*>(&installedDataDir), &info) && info.dli_fname &&
+      std::strchr(info.dli_fname, '/') && std::strstr(info.dli_fname, ".so")) {
+    std::error_code ec2;
+    const fs::path so = fs::weakly_canonical(fs::absolute(info.dli_fname, ec2), ec2);
+    if (!ec2 && so != exe && fs::is_regular_file(so, ec2)) return so.parent_path();
   }
-  fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) dirs.push_back(self.parent_path());
-  return dirs;
+  return ec ? fs::path() : exe.parent_path();
 }
 
 fs::path findDataDir() {
   std::error_code ec;
-  for (const fs::path& d : binaryDirs()) {
-    fs::path up = d;
-    for (int level = 1; level <= 3 && up.has_parent_path() && up != up.root_path(); ++level) {
-      up = up.parent_path();
-      if (fs::is_directory(up / "share" / "lcnp" / "assets", ec)) return up / "share" / "lcnp";
-    }
+  fs::path up = binaryDir();
+  for (int level = 1; level <= 3 && !up.empty() && up.has_parent_path() && up != up.root_path(); ++level) {
+    up = up.parent_path();
+    if (fs::is_directory(up / "share" / "lcnp" / "assets", ec)) return up / "share" / "lcnp";
   }
   return {};
 }
