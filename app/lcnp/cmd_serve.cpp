@@ -5,6 +5,7 @@
 #include "core/scene/scene_io.h"
 #include "core/util/error.h"
 #include "core/util/files.h"
+#include "core/util/install_dirs.h"
 #include "web/csprng.h"
 #include "web/server.h"
 
@@ -41,7 +42,7 @@ int run(const cli::Args& a) {
     if (origin == "*") throw InputError("", "--allow-origin", "a wildcard is not allowed: name each origin (scheme://host:port)");
   if (a.has("--threads")) o.threads = int(std::clamp(a.integer("--threads", 256), 16L, 4096L));
   if (a.has("--max-ws-clients")) o.max_ws_clients = int(std::clamp(a.integer("--max-ws-clients", 32), 1L, 1024L));
-  o.static_dir = a.str("--static", "");
+  o.static_dir = a.str("--static", installedWebDir());  // "" in a build tree: the source tree's
   o.max_sessions = size_t(std::max(1L, a.integer("--max-sessions", 16)));
   o.idle_timeout_s = a.num("--idle-timeout", 30 * 60);
   if (!(o.idle_timeout_s > 0)) throw InputError("", "--idle-timeout", "must be > 0 seconds");
@@ -107,7 +108,8 @@ cli::Register reg({"serve", "serve the REST/WebSocket API and the browser client
                    "  --allow-host NAME  accept this Host header name too (repeatable; default: the bound\n"
                    "                     address and localhost)\n"
                    "  --allow-origin O   let pages from origin O (scheme://host:port) call the API (repeatable)\n"
-                   "  --static DIR       the browser client's files (default: the source tree's web/static)\n"
+                   "  --static DIR       the browser client's files (default: <prefix>/share/lcnp/web when\n"
+                   "                     installed, else the source tree's web/static)\n"
                    "  --scene SCENE      create a first session from this scene file or library name\n"
                    "  --max-sessions N   live sessions at most (default 16; more get 429)\n"
                    "  --idle-timeout S   seconds after which an idle session is dropped (default 1800)\n"
