@@ -23,6 +23,7 @@ struct ServerOptions {
   std::vector<std::string> allow_origins;  // cross-origin pages allowed to call the API
   int threads = 256;                  // civetweb worker threads (each connection holds one while open)
   int max_ws_clients = 32;            // open WebSockets at most (each holds a worker); more get 503
+  int ws_send_timeout_ms = 2000;      // a WebSocket client whose frame has not left within this is closed
   int request_timeout_ms = 10000;     // a request's headers and body must arrive within this
   int max_steps_per_request = 10000;  // bound of POST .../step {"n"}
 };

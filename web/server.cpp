@@ -4,6 +4,7 @@
 #include "web/gate.h"
 
 #include <arpa/inet.h>
+#include <dirent.h>
 #include <ifaddrs.h>
 #include <net/if.h>
 #include <civetweb.h>
@@ -14,12 +15,15 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <cstdlib>
 #include <cstring>
+#include <deque>
 #include <map>
 #include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 namespace lcnp::web {
@@ -48,15 +52,103 @@ const char* reasonPhrase(int s) {
   }
 }
 
-// One WebSocket client: the session it follows and what it was last sent.
+using Clock = std::chrono::steady_clock;
+
+// One WebSocket client. The ticker decides what to send and leaves it in the client's outbox; the
+// client's own writer thread writes it, so a client that stops reading blocks only its own writer
+// (docs/web-api.md "Security", "A WebSocket client that stops reading").
 struct WsClient {
+  mg_connection* conn = nullptr;
   std::string session_id;
   std::shared_ptr<SessionEntry> entry;
+  // What it was last sent (the ticker's own).
   uint64_t last_version = ~uint64_t(0);
-  std::chrono::steady_clock::time_point last_sent{};
+  Clock::time_point last_sent{};
   std::string last_backend;  // the backend status last sent (a rig's changes without a new snapshot)
-  bool closing = false;
+  // The outbox and the writer's state, guarded by mu.
+  std::mutex mu;
+  std::condition_variable cv;
+  std::string state;  // the newest state frame not yet written ("" = none); a newer one replaces it
+  std::deque<std::pair<int, std::string>> messages;  // replies and notices in order: (opcode, payload)
+  std::optional<Clock::time_point> writing_since;    // the write in progress began then
+  int fd = -1;           // its socket, to end a stalled client (-1: not found)
+  bool closing = false;  // no more frames: the session was deleted, or the client stalled or broke
+  bool stop = false;     // the connection is closing: the writer ends
+  std::thread writer;
+
+  // Ends the connection (under mu): its worker's read sees end-of-file, its writer's write fails.
+  // Only before wsClose (stop): civetweb closes the socket after wsClose, and the number is reused.
+  void shutdownLocked() {
+    closing = true;
+    state.clear();
+    messages.clear();
+    if (fd >= 0 && !stop) ::shutdown(fd, SHUT_RDWR);
+  }
 };
+
+// Replies and notices a client may leave unread before it counts as stalled.
+constexpr size_t kMaxQueuedMessages = 64;
+// SO_SNDBUF of a WebSocket (the kernel doubles it: 256 KiB, about 20 running-state frames of 12 KB).
+constexpr int kWsSendBuffer = 128 * 1024;
+
+// The socket of a server connection: civetweb 1.15 has no call that closes one from another thread,
+// so a stalled client is ended by shutting down its socket, found here by its address pair.
+int socketOf(const mg_connection* c, int server_port) {
+  const mg_request_info* ri = mg_get_request_info(c);
+  DIR* dir = ::opendir("/proc/self/fd");
+  if (!dir) return -1;
+  int found = -1;
+  while (dirent* e = ::readdir(dir)) {
+    const int fd = std::atoi(e->d_name);
+    sockaddr_storage local{}, peer{};
+    socklen_t ll = sizeof local, pl = sizeof peer;
+    if (e->d_name[0] < '0' || e->d_name[0] > '9' || ::getsockname(fd, reinterpret_cast<sockaddr*>(&local), &ll) != 0 ||
+        ::getpeername(fd, reinterpret_cast<sockaddr*>(&peer), &pl) != 0 || local.ss_family != peer.ss_family)
+      continue;
+    char addr[INET6_ADDRSTRLEN] = "";
+    int lport = 0, pport = 0;
+    if (peer.ss_family == AF_INET) {
+      const auto& l4 = reinterpret_cast<const sockaddr_in&>(local);
+      const auto& p4 = reinterpret_cast<const sockaddr_in&>(peer);
+      lport = ntohs(l4.sin_port), pport = ntohs(p4.sin_port);
+      ::inet_ntop(AF_INET, &p4.sin_addr, addr, sizeof addr);
+    } else if (peer.ss_family == AF_INET6) {
+      const auto& l6 = reinterpret_cast<const sockaddr_in6&>(local);
+      const auto& p6 = reinterpret_cast<const sockaddr_in6&>(peer);
+      lport = ntohs(l6.sin6_port), pport = ntohs(p6.sin6_port);
+      ::inet_ntop(AF_INET6, &p6.sin6_addr, addr, sizeof addr);
+    }
+    if (lport == server_port && pport == int(ri->remote_port) && std::strcmp(addr, ri->remote_addr) == 0) {
+      found = fd;
+      break;
+    }
+  }
+  ::closedir(dir);
+  return found;
+}
+
+// The writer thread of one client: the queued messages first, then the newest state.
+void writeLoop(WsClient& cl) {
+  std::unique_lock<std::mutex> l(cl.mu);
+  while (true) {
+    cl.cv.wait(l, [&] { return cl.stop || !cl.messages.empty() || !cl.state.empty(); });
+    if (cl.stop) return;
+    int opcode = MG_WEBSOCKET_OPCODE_TEXT;
+    std::string frame;
+    if (!cl.messages.empty()) {
+      std::tie(opcode, frame) = std::move(cl.messages.front());
+      cl.messages.pop_front();
+    } else {
+      frame.swap(cl.state);
+    }
+    cl.writing_since = Clock::now();
+    l.unlock();
+    const int n = mg_websocket_write(cl.conn, opcode, frame.data(), frame.size());
+    l.lock();
+    cl.writing_since.reset();
+    if (n <= 0) cl.shutdownLocked();  // a failed write may leave half a frame: the stream is over
+  }
+}
 
 // "/api/sessions/<id>/ws" → id, or "".
 std::string wsSessionId(const std::string& path) {
@@ -148,52 +240,80 @@ std::vector<std::string> allowedHosts(const ServerOptions& opt) {
 struct Server::Impl {
   Server* self = nullptr;
   GateOptions gate;
-  std::mutex ws_mu;
-  std::map<const mg_connection*, WsClient> clients;  // guarded by ws_mu
+  mutable std::mutex ws_mu;  // held only to look clients up, never while writing
+  std::map<const mg_connection*, std::shared_ptr<WsClient>> clients;  // guarded by ws_mu
   std::mutex tick_mu;
   std::condition_variable tick_cv;
   bool stopping = false;
   std::thread ticker;
 
-  void sendText(mg_connection* c, const json& j) { sendRaw(c, j.dump(-1, ' ', false, json::error_handler_t::replace)); }
-  void sendRaw(mg_connection* c, const std::string& s) { mg_websocket_write(c, MG_WEBSOCKET_OPCODE_TEXT, s.data(), s.size()); }
-  // {"state": <the session's state>, "type": "state"} from the state serialised once per version.
-  void sendState(mg_connection* c, SessionEntry& e) { sendRaw(c, "{\"state\":" + e.stateBody() + ",\"type\":\"state\"}"); }
+  static std::string text(const json& j) { return j.dump(-1, ' ', false, json::error_handler_t::replace); }
 
-  // Streams the state: on every change, and at ≥ 30 Hz while a run goes; expires idle sessions.
+  // Queues a reply or notice; a client that leaves too many unread counts as stalled and is ended.
+  static void post(WsClient& cl, int opcode, std::string payload) {
+    std::lock_guard<std::mutex> g(cl.mu);
+    if (cl.closing) return;
+    if (cl.messages.size() >= kMaxQueuedMessages) return cl.shutdownLocked();
+    cl.messages.emplace_back(opcode, std::move(payload));
+    cl.cv.notify_one();
+  }
+
+  // Replaces the client's unsent state frame (only the newest state matters).
+  static void postState(WsClient& cl, SessionEntry& e) {
+    std::string frame = "{\"state\":" + e.stateBody() + ",\"type\":\"state\"}";
+    std::lock_guard<std::mutex> g(cl.mu);
+    if (cl.closing) return;
+    cl.state = std::move(frame);
+    cl.cv.notify_one();
+  }
+
+  // Ends a client whose frame has not left within the send deadline (its reader stopped).
+  void closeIfStalled(WsClient& cl, Clock::time_point now) {
+    const auto deadline = std::chrono::milliseconds(std::max(1, self->api_->options().ws_send_timeout_ms));
+    std::lock_guard<std::mutex> g(cl.mu);
+    if (cl.writing_since && now - *cl.writing_since > deadline) cl.shutdownLocked();
+  }
+
+  std::vector<std::shared_ptr<WsClient>> clientList() {
+    std::lock_guard<std::mutex> g(ws_mu);
+    std::vector<std::shared_ptr<WsClient>> list;
+    for (auto& [conn, cl] : clients) list.push_back(cl);
+    return list;
+  }
+
+  // Streams the state: on every change, and at ≥ 30 Hz while a run goes; ends stalled clients;
+  // expires idle sessions. It never writes to a socket itself.
   void tickLoop() {
-    auto last_expire = std::chrono::steady_clock::now();
+    auto last_expire = Clock::now();
     std::unique_lock<std::mutex> l(tick_mu);
     while (!stopping) {
       tick_cv.wait_for(l, std::chrono::milliseconds(15));
       if (stopping) break;
       l.unlock();
-      const auto now = std::chrono::steady_clock::now();
-      {
-        std::lock_guard<std::mutex> g(ws_mu);
-        for (auto& [conn, cl] : clients) {
-          if (cl.closing) continue;
-          if (!self->api_->sessions().get(cl.session_id)) {
-            sendText(const_cast<mg_connection*>(conn), {{"type", "closed"}, {"reason", "session deleted"}});
-            mg_websocket_write(const_cast<mg_connection*>(conn), MG_WEBSOCKET_OPCODE_CONNECTION_CLOSE, "", 0);
-            cl.closing = true;
-            continue;
-          }
-          const Session& session = *cl.entry->session;
-          auto snap = session.snapshot();
-          const bool running = snap->status == "running" || snap->status == "building" || snap->status == "planning";
-          const bool changed = snap->version != cl.last_version;
-          const double since = std::chrono::duration<double>(now - cl.last_sent).count();
-          // The hardware's status changes on its own (link, heartbeat, arm): sent at up to 10 Hz.
-          json bs = session.backendStatus();
-          std::string bs_text = bs.dump(-1, ' ', false, json::error_handler_t::replace);
-          const bool hw_changed = bs_text != cl.last_backend;
-          if ((changed && since >= 1.0 / 60) || (running && since >= 1.0 / 32) || (hw_changed && since >= 0.1)) {
-            sendState(const_cast<mg_connection*>(conn), *cl.entry);
-            cl.last_version = snap->version;
-            cl.last_backend = std::move(bs_text);
-            cl.last_sent = now;
-          }
+      const auto now = Clock::now();
+      for (const std::shared_ptr<WsClient>& c : clientList()) {
+        WsClient& cl = *c;
+        closeIfStalled(cl, now);
+        if (!self->api_->sessions().get(cl.session_id)) {
+          post(cl, MG_WEBSOCKET_OPCODE_TEXT, text({{"type", "closed"}, {"reason", "session deleted"}}));
+          post(cl, MG_WEBSOCKET_OPCODE_CONNECTION_CLOSE, "");
+          std::lock_guard<std::mutex> g(cl.mu);
+          cl.closing = true;
+          continue;
+        }
+        const Session& session = *cl.entry->session;
+        auto snap = session.snapshot();
+        const bool running = snap->status == "running" || snap->status == "building" || snap->status == "planning";
+        const bool changed = snap->version != cl.last_version;
+        const double since = std::chrono::duration<double>(now - cl.last_sent).count();
+        // The hardware's status changes on its own (link, heartbeat, arm): sent at up to 10 Hz.
+        std::string bs_text = text(session.backendStatus());
+        const bool hw_changed = bs_text != cl.last_backend;
+        if ((changed && since >= 1.0 / 60) || (running && since >= 1.0 / 32) || (hw_changed && since >= 0.1)) {
+          postState(cl, *cl.entry);
+          cl.last_version = snap->version;
+          cl.last_backend = std::move(bs_text);
+          cl.last_sent = now;
         }
       }
       if (now - last_expire > std::chrono::seconds(1)) {
@@ -265,24 +385,32 @@ struct Server::Impl {
     if (impl->clients.size() >= cap)
       return refuseWs(c, errorResponse(503, "too many WebSocket clients (" + std::to_string(cap) +
                                                 "); close one, or poll GET .../state"));
-    WsClient cl;
-    cl.session_id = id;
-    cl.entry = entry;
-    impl->clients[c] = cl;
+    auto cl = std::make_shared<WsClient>();
+    cl->conn = const_cast<mg_connection*>(c);
+    cl->session_id = id;
+    cl->entry = entry;
+    impl->clients[c] = std::move(cl);  // the ticker queues its first state; the writer starts once upgraded
     return 0;
   }
 
   static void wsReady(mg_connection* c, void* cb) {
     auto* impl = static_cast<Impl*>(cb);
-    std::lock_guard<std::mutex> g(impl->ws_mu);
-    auto it = impl->clients.find(c);
-    if (it == impl->clients.end()) return;
-    const Session& session = *it->second.entry->session;
-    auto snap = session.snapshot();
-    it->second.last_backend = session.backendStatus().dump(-1, ' ', false, json::error_handler_t::replace);
-    impl->sendState(c, *it->second.entry);
-    it->second.last_version = snap->version;
-    it->second.last_sent = std::chrono::steady_clock::now();
+    std::shared_ptr<WsClient> cl = impl->find(c);
+    if (!cl) return;
+    const int fd = socketOf(c, impl->self->port_);
+    // A bounded kernel send buffer (the default autotunes to 4 MB, 10 s of frames): a reader that
+    // falls behind sees frames at most a few hundred ms old, and a stalled one is noticed within 1 s.
+    const int sndbuf = kWsSendBuffer;
+    if (fd >= 0) ::setsockopt(fd, SOL_SOCKET, SO_SNDBUF, &sndbuf, sizeof sndbuf);
+    std::lock_guard<std::mutex> g(cl->mu);
+    cl->fd = fd;
+    cl->writer = std::thread(writeLoop, std::ref(*cl));
+  }
+
+  std::shared_ptr<WsClient> find(const mg_connection* c) {
+    std::lock_guard<std::mutex> g(ws_mu);
+    auto it = clients.find(c);
+    return it == clients.end() ? nullptr : it->second;
   }
 
   // A text frame is one JSON command, as POST /command; the reply is {"type": "result"|"error", ...}.
@@ -291,16 +419,11 @@ struct Server::Impl {
     const int opcode = bits & 0xf;
     if (opcode == MG_WEBSOCKET_OPCODE_CONNECTION_CLOSE) return 0;
     if (opcode != MG_WEBSOCKET_OPCODE_TEXT) return 1;  // pings and binary frames are ignored
-    std::string id;
-    {
-      std::lock_guard<std::mutex> g(impl->ws_mu);
-      auto it = impl->clients.find(c);
-      if (it == impl->clients.end()) return 0;
-      id = it->second.session_id;
-    }
+    std::shared_ptr<WsClient> cl = impl->find(c);
+    if (!cl) return 0;
     Request r;
     r.method = "POST";
-    r.path = "/api/sessions/" + id + "/command";
+    r.path = "/api/sessions/" + cl->session_id + "/command";
     r.body.assign(data, len);
     r.body_too_large = len > impl->self->api_->options().max_body;
     if (r.body_too_large) r.body.clear();
@@ -309,15 +432,29 @@ struct Server::Impl {
     json body = json::parse(resp.body, nullptr, false);
     json reply = resp.status < 300 ? json{{"type", "result"}, {"result", body}}
                                    : json{{"type", "error"}, {"status", resp.status}, {"error", body.value("error", "")}};
-    std::lock_guard<std::mutex> g(impl->ws_mu);
-    impl->sendText(c, reply);
+    post(*cl, MG_WEBSOCKET_OPCODE_TEXT, text(reply));
     return 1;
   }
 
+  // The connection ends (civetweb closes the socket after this returns): the writer is stopped and
+  // joined first; a write still blocked on the socket is ended by shutting the socket down.
   static void wsClose(const mg_connection* c, void* cb) {
     auto* impl = static_cast<Impl*>(cb);
-    std::lock_guard<std::mutex> g(impl->ws_mu);
-    impl->clients.erase(c);
+    std::shared_ptr<WsClient> cl;
+    {
+      std::lock_guard<std::mutex> g(impl->ws_mu);
+      auto it = impl->clients.find(c);
+      if (it == impl->clients.end()) return;
+      cl = std::move(it->second);
+      impl->clients.erase(it);
+    }
+    {
+      std::lock_guard<std::mutex> g(cl->mu);
+      if (cl->writing_since) cl->shutdownLocked();
+      cl->stop = true;
+    }
+    cl->cv.notify_all();
+    if (cl->writer.joinable()) cl->writer.join();
   }
 };
 
@@ -384,6 +521,8 @@ void Server::stop() {
   }
   stopper.join();
   ctx_ = nullptr;
+  std::lock_guard<std::mutex> g(impl_->ws_mu);
+  impl_->clients.clear();  // an upgrade that failed after wsConnect never reached wsClose (it has no writer)
 }
 
 void Server::wakeListener() const {

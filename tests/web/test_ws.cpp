@@ -1,5 +1,6 @@
 // The per-session WebSocket: the state on connect and on change, ≥ 30 Hz while a run goes, the same
-// JSON commands as POST /command, and refusal without the token or for an unknown session.
+// JSON commands as POST /command, refusal without the token or for an unknown session, and a client
+// that stops reading: it delays no one else's stream nor the server's stop, and is closed.
 #include "tests/web/http_client.h"
 #include "web/server.h"
 
@@ -8,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
@@ -162,4 +164,158 @@ TEST(WebSocket, RefusedWithoutTokenOrForUnknownSession) {
   ASSERT_NE(ok, nullptr);
   EXPECT_GE(c.waitFor(0, [](const json& m) { return m.value("type", "") == "state"; }), 0);
   mg_close_connection(ok);
+}
+
+namespace {
+
+// A raw WebSocket client with a 4 KB receive window that completes the upgrade (token in the query)
+// and then never reads: the server's frames pile up in the socket buffers until its writes block.
+// Returns the socket, or -1 when the upgrade did not answer 101.
+int stalledClient(int port, const std::string& target) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  const int rcvbuf = 4096;  // before connect, so the window it announces stays small
+  setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf);
+  timeval tv{5, 0};
+  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(uint16_t(port));
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  const std::string req = "GET " + target + " HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port) +
+                          "\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
+                          "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n\r\n";
+  std::string head;
+  char c;
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0 &&
+      ::send(fd, req.data(), req.size(), MSG_NOSIGNAL) == ssize_t(req.size()))
+    while (head.find("\r\n\r\n") == std::string::npos && ::recv(fd, &c, 1, 0) == 1) head += c;
+  if (head.rfind("HTTP/1.1 101", 0) != 0) {
+    ::close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+// True when the server closed `fd`: its buffered frames drain to end-of-file (bounded: 64 MB, 5 s).
+bool closedByServer(int fd) {
+  char buf[65536];
+  size_t total = 0;
+  const auto t0 = Clock::now();
+  while (total < (64u << 20) && Clock::now() - t0 < std::chrono::seconds(5)) {
+    const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
+    if (n == 0) return true;
+    if (n < 0) return false;  // the receive timeout: still open
+    total += size_t(n);
+  }
+  return false;
+}
+
+// Keeps a session running (run, wait for the end, reset, ...) until `stop`, at most 60 s.
+void keepRunning(int port, const std::string& id, const std::map<std::string, std::string>& auth,
+                 const std::atomic<bool>& stop) {
+  webtest::HttpClient h(port);
+  const auto t0 = Clock::now();
+  while (!stop && Clock::now() - t0 < std::chrono::seconds(60)) {
+    h.request("POST", "/api/sessions/" + id + "/run", "", auth);
+    for (int i = 0; i < 3000 && !stop; ++i) {  // ≤ 60 s per run
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      const auto r = h.request("GET", "/api/sessions/" + id + "/state", "", auth);
+      const json st = json::parse(r.body, nullptr, false);
+      const std::string s = st.is_object() ? st.value("status", "") : "";
+      if (s == "succeeded" || s == "failed" || s.empty()) break;
+    }
+    if (!stop) h.request("POST", "/api/sessions/" + id + "/reset", "", auth);
+  }
+}
+
+std::vector<Clock::time_point> stateTimes(Inbox& in, Clock::time_point from, Clock::time_point to) {
+  std::lock_guard<std::mutex> l(in.mu);
+  std::vector<Clock::time_point> t;
+  for (const auto& [when, m] : in.msgs)
+    if (when >= from && when <= to && m.value("type", "") == "state") t.push_back(when);
+  return t;
+}
+
+double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+} // namespace
+
+// A client that completes the upgrade and never reads, while a run streams state at 32 Hz: a second
+// client keeps receiving frames at the usual rate, the stalled one is closed once a frame has waited
+// longer than the send deadline (2 s), and the server then stops promptly.
+TEST(WebSocket, StalledReaderDelaysNoOneAndIsClosedAfterTheDeadline) {
+  lcnp::web::ServerOptions o;
+  o.port = 0;
+  o.token = "tok-stall";
+  lcnp::web::Server server(o);
+  server.start();
+  const std::map<std::string, std::string> auth = {{"Authorization", "Bearer tok-stall"}};
+  const std::string id = createSession(server.port(), auth);
+  ASSERT_FALSE(id.empty());
+  std::atomic<bool> stop{false};
+  std::thread runner(keepRunning, server.port(), id, auth, std::cref(stop));
+  const std::string ws = "/api/sessions/" + id + "/ws?token=tok-stall";
+  const auto t_connect = Clock::now();
+  const int stalled = stalledClient(server.port(), ws);
+  Inbox in;
+  mg_connection* normal = connectWs(server.port(), ws, &in);
+  EXPECT_GE(stalled, 0);
+  EXPECT_NE(normal, nullptr);
+  // Watch until 2 s after the stalled one is closed, at most 20 s: the server's send buffer of the
+  // old default (autotuned up to 4 MB) held about 10 s of frames before its writes blocked.
+  double closed_after = -1;
+  while (Clock::now() - t_connect < std::chrono::seconds(20) &&
+         (closed_after < 0 || seconds(Clock::now() - t_connect) < closed_after + 2)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (closed_after < 0 && server.webSocketClients() <= 1) closed_after = seconds(Clock::now() - t_connect);
+  }
+  const auto t_end = Clock::now();
+  std::vector<Clock::time_point> t = stateTimes(in, t_connect + std::chrono::seconds(1), t_end);
+  double max_gap = 0;
+  for (size_t i = 1; i < t.size(); ++i) max_gap = std::max(max_gap, seconds(t[i] - t[i - 1]));
+  const double window = seconds(t_end - t_connect) - 1;
+  const double rate = double(t.size()) / window;
+  std::printf("[ ws ] beside a stalled reader: %zu state frames in %.1f s (%.0f Hz), longest gap %.0f ms; stalled one "
+              "closed after %.1f s\n", t.size(), window, rate, 1e3 * max_gap, closed_after);
+  EXPECT_GE(rate, 20.0) << "the normal client's stream slowed down";
+  EXPECT_LT(max_gap, 0.5) << "the normal client's stream stalled";
+  EXPECT_GT(closed_after, 2.0) << "closed before the deadline could pass";
+  EXPECT_LT(closed_after, 6.0) << "the stalled client was not closed within fill (≈ 1 s) + deadline (2 s) + slack";
+  if (stalled >= 0) {
+    EXPECT_TRUE(closedByServer(stalled)) << "its socket is still open";
+    ::close(stalled);
+  }
+  stop = true;
+  runner.join();
+  if (normal) mg_close_connection(normal);
+  const auto t_stop = Clock::now();
+  server.stop();
+  EXPECT_LT(seconds(Clock::now() - t_stop), 3.0) << "the server's stop waited";
+}
+
+// The server's stop while a client is stalled (its frame stuck in a full socket, the deadline far off).
+TEST(WebSocket, ServerStopsPromptlyWithAStalledReader) {
+  lcnp::web::ServerOptions o;
+  o.port = 0;
+  o.token = "tok-stop";
+  o.ws_send_timeout_ms = 60000;
+  lcnp::web::Server server(o);
+  server.start();
+  const std::map<std::string, std::string> auth = {{"Authorization", "Bearer tok-stop"}};
+  const std::string id = createSession(server.port(), auth);
+  ASSERT_FALSE(id.empty());
+  std::atomic<bool> stop{false};
+  std::thread runner(keepRunning, server.port(), id, auth, std::cref(stop));
+  const int stalled = stalledClient(server.port(), "/api/sessions/" + id + "/ws?token=tok-stop");
+  ASSERT_GE(stalled, 0);
+  std::this_thread::sleep_for(std::chrono::seconds(4));  // its 256 KB send buffer fills within about 1 s
+  EXPECT_EQ(server.webSocketClients(), 1u);
+  stop = true;
+  runner.join();
+  const auto t_stop = Clock::now();
+  server.stop();
+  const double stop_s = seconds(Clock::now() - t_stop);
+  std::printf("[ ws ] stop with a stalled reader: %.2f s\n", stop_s);
+  EXPECT_LT(stop_s, 3.0) << "the server's stop waited for the stalled client";
+  ::close(stalled);
 }
