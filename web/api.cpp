@@ -289,12 +289,8 @@ Api::Api(ServerOptions opt) : opt_(std::move(opt)), reg_(opt_.max_sessions, opt_
 
 bool Api::authorized(const Request& r) const {
   if (opt_.token.empty()) return true;
-  const std::string bearer = "Bearer ";
-  if (r.authorization.rfind(bearer, 0) == 0 && constantTimeEquals(r.authorization.substr(bearer.size()), opt_.token))
-    return true;
-  bool found = false;
-  const std::string q = queryParam(r.query, "token", &found);
-  return found && constantTimeEquals(q, opt_.token);
+  const std::string bearer = "Bearer ";  // the one form web/server.cpp passes on (the gate checked the rest)
+  return r.authorization.rfind(bearer, 0) == 0 && constantTimeEquals(r.authorization.substr(bearer.size()), opt_.token);
 }
 
 Response Api::handle(const Request& r) {
