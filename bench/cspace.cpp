@@ -77,8 +77,7 @@ int main(int argc, char** argv) {
   if (argc > 1) {
     try {
       Scene sc = loadScene(argv[1]);
-      obstacles.clear();
-      for (const Obstacle& o : sc.obstacles) obstacles.push_back(o.polygon);
+      obstacles = obstaclePolygons(sc.obstacles);
       spec = GridSpec{sc.grid.nx, sc.grid.ny, sc.grid.nt, sc.workspace};
       const Object* obj = argc > 2 ? sc.findObject(argv[2]) : (sc.objects.empty() ? nullptr : &sc.objects.front());
       if (!obj) {

@@ -143,10 +143,8 @@ int main(int argc, char** argv) {
   }
   World w;
   w.object = sc.findObject(task->object)->polygon;
-  for (const Obstacle& o : sc.obstacles) {
-    w.obstacles.push_back(o.polygon);
-    w.boxes.push_back(bounds(o.polygon));
-  }
+  w.obstacles = obstaclePolygons(sc.obstacles);
+  for (const Polygon& p : w.obstacles) w.boxes.push_back(bounds(p));
   w.ws = sc.workspace;
   GridSpec g{sc.grid.nx, sc.grid.ny, sc.grid.nt, sc.workspace};
 

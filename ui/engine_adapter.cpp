@@ -74,9 +74,7 @@ void EngineAdapter::takeSnapshot() {
   d->build_ms = snap_->cspace_ms;
   cspace_ = d;
   object_ = snap_->object;
-  obstacles_.clear();
-  if (snap_->scene)
-    for (const Obstacle& o : snap_->scene->obstacles) obstacles_.push_back(o.polygon);
+  obstacles_ = snap_->scene ? obstaclePolygons(snap_->scene->obstacles) : std::vector<Polygon>{};
   auto job = std::make_shared<FacetJob>();
   job->grid = grid_seen_;
   facets_ = job;

@@ -3,6 +3,7 @@
 
 #include "ui/arm_preview.h"
 
+#include "core/robot/rig_protocol.h"
 #include "core/util/error.h"
 #include "ui/gl.h"
 
@@ -362,7 +363,7 @@ bool Studio::applyBackend(const std::string& name, const std::string& address) {
     const bool port_ok = colon != std::string::npos && colon > 0 && colon + 1 < address.size() &&
                          address.find_first_not_of("0123456789", colon + 1) == std::string::npos;
     if (!port_ok) {
-      backend_error_ = "the address is HOST:PORT, e.g. 127.0.0.1:7650 (got \"" + address + "\")";
+      backend_error_ = "the address is HOST:PORT, e.g. " + rigDefaultAddress() + " (got \"" + address + "\")";
       status_ = backend_error_;
       return false;
     }

@@ -1,12 +1,14 @@
 // [SECTION] lifecycle · files · menus · shortcuts · side panel · status bar · modals · help
 #include "ui/studio.h"
 
+#include "core/robot/rig_protocol.h"
 #include "core/scene/scene_io.h"
 #include "core/util/error.h"
 #include "ui/gl.h"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <ctime>
 #include <filesystem>
@@ -17,6 +19,7 @@ namespace lcnp::ui {
 
 Studio::Studio(GLFWwindow* window, Settings settings, std::string settings_dir, bool scripted)
     : window_(window), settings_dir_(std::move(settings_dir)), scripted_(scripted), settings_(std::move(settings)) {
+  std::snprintf(address_buf_, sizeof address_buf_, "%s", rigDefaultAddress().c_str());
   try {
     shapes_ = listShapes();
   } catch (const std::exception& e) {

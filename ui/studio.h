@@ -302,7 +302,7 @@ class Studio {
   // parameters and backend
   std::map<std::string, std::string> param_errors_;
   std::string backend_choice_ = "sim";
-  char address_buf_[256] = "127.0.0.1:7650";
+  char address_buf_[256] = "";  // rigDefaultAddress() until edited (set in the constructor)
   std::string backend_error_;
   std::string title_shown_;
 

@@ -283,7 +283,7 @@ void Studio::tableInput(const SceneDrawing& d, bool hovered) {
       Vec2 to = settings_.snap ? Vec2{snapTo(m.x, kSnap), snapTo(m.y, kSnap)} : m;
       if (norm(to - wall_from_) > 0.005) {
         std::string id;
-        edit([&](Scene& s) { id = addWall(s, wall_from_, to, 0.0254); });
+        edit([&](Scene& s) { id = addWall(s, wall_from_, to, kDefaultWallThickness); });
         selected_ = id;
         status_ = "added " + id;
       }
@@ -390,7 +390,7 @@ void Studio::tableView() {
     outlinePolygon(dl, v, p, col(Role::Obstacle), 1.5f);
   }
   if (drag_ == Drag::Wall) {
-    Polygon w{wallRectangle(wall_from_, m, 0.0254), {}};
+    Polygon w{wallRectangle(wall_from_, m, kDefaultWallThickness), {}};
     fillTriangles(dl, v, triangulate(w), col(Role::Obstacle, 0.5f));
   }
   if (tool_ == Tool::Polygon && !polygon_pts_.empty()) {

@@ -73,8 +73,7 @@ int run(const cli::Args& a) {
   }
 
   // Obstacles only: the other movable objects have no place of their own apart from their tasks.
-  std::vector<Polygon> obstacles;
-  for (const Obstacle& o : scene.obstacles) obstacles.push_back(o.polygon);
+  std::vector<Polygon> obstacles = obstaclePolygons(scene.obstacles);
 
   auto t0 = std::chrono::steady_clock::now();
   CSpaceBuild b = buildCSpace(object->polygon, obstacles, spec, true);

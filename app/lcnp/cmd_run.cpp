@@ -1,6 +1,7 @@
 // lcnp run: one LCNP run of a scene's task in the simulator under the error models (§4.2.5).
 #include "app/lcnp/cli.h"
 #include "app/lcnp/cli_session.h"
+#include "core/robot/rig_protocol.h"
 #include "core/session/session.h"
 #include "core/util/error.h"
 
@@ -65,7 +66,7 @@ int run(const cli::Args& a) {
   const std::string backend = a.str("--backend", a.has("--rig") ? "rig" : "sim");
   if (backend != "sim" && backend != "rig") throw InputError("", "", "--backend expects sim or rig, got '" + backend + "'");
   if (a.has("--rig") && backend != "rig") throw InputError("", "", "--rig HOST:PORT goes with --backend rig");
-  if (backend == "rig") s.setBackend("rig", {{"address", a.str("--rig", "127.0.0.1:7650")}});
+  if (backend == "rig") s.setBackend("rig", {{"address", a.str("--rig", rigDefaultAddress())}});
   const long seeds = a.integer("--seeds", 1);
   if (seeds < 1 || seeds > 100000) throw InputError("", "", "--seeds expects a count from 1 to 100000");
   if (seeds > 1 || a.str("--task") == "all") return batch(s, a, seeds);
@@ -117,7 +118,8 @@ cli::Register reg({"run", "run LCNP on a scene's task in the simulator with the 
                    "Success is judged on the TRUE pose against the task tolerance. --seeds N (or --task all)\n"
                    "runs seeds S … S+N-1 of each task and prints the success rate; controllers learned in one\n"
                    "run are kept for the next runs of the same object.\n"
-                   "--backend rig (or --rig HOST:PORT, default 127.0.0.1:7650) senses through the rig's camera and\n"
+                   "--backend rig (or --rig HOST:PORT, default " + rigDefaultAddress() +
+                       ") senses through the rig's camera and\n"
                    "pushes with its Puma (see lcnp-rig and docs/rig-protocol.md); success is then judged on the\n"
                    "camera's estimate, as the true pose is not known.",
                    {{"--task", 1}, {"--seed", 1}, {"--seeds", 1}, {"--max-steps", 1}, {"--log", 1}, {"--free-space-only", 0},

@@ -21,7 +21,7 @@ using namespace lcnp;
 
 namespace {
 
-const char* kUsage =
+const std::string kUsage = std::string() +
     "usage: lcnp-rig [--port P] [--bind ADDR] [--scene SCENE] [--task ID] [--seed S] [--time-scale X]\n"
     "                [--quantize M] [--fault KIND=N]...\n"
     "\n"
@@ -30,7 +30,7 @@ const char* kUsage =
     "simulator, and camera frames are rendered from below the table. Prints\n"
     "'lcnp-rig listening on HOST:PORT' when ready; runs until SIGINT or SIGTERM.\n"
     "\n"
-    "  --port P          TCP port (default 7650; 0 = pick a free one)\n"
+    "  --port P          TCP port (default " + std::to_string(kRigDefaultPort) + "; 0 = pick a free one)\n"
     "  --bind ADDR       IPv4 address to listen on (default 127.0.0.1)\n"
     "  --scene SCENE     scene file or library name (default open-table)\n"
     "  --task ID         the task whose object and start pose the rig simulates (default: the first)\n"

@@ -22,6 +22,15 @@ namespace {
 
 constexpr const char* kFormat = "lcnp-car-scene/1";
 
+// A bare library name ("parallel-park" or "parallel-park.json"; no folders): the name without
+// ".json", or empty.
+std::string libraryName(const std::string& arg) {
+  if (arg.empty() || arg.find('/') != std::string::npos || arg.find("..") != std::string::npos) return "";
+  std::string name = arg;
+  if (name.size() > 5 && name.compare(name.size() - 5, 5, ".json") == 0) name.resize(name.size() - 5);
+  return name;
+}
+
 // Car-scene obstacles: the shared reader (walls 0.2 m thick unless given), and a valid polygon.
 Obstacle readCarObstacle(const Reader& r, const json& j, const std::string& path, size_t index) {
   Obstacle o = jsonread::readObstacle(r, j, path, index, true, 0.2);
@@ -63,11 +72,7 @@ bool GoalTolerance::contains(const Pose2& goal, const Pose2& q) const {
   return std::hypot(q.x - goal.x, q.y - goal.y) <= position && std::abs(wrapPi(q.theta - goal.theta)) <= theta;
 }
 
-std::vector<Polygon> CarScene::obstaclePolygons() const {
-  std::vector<Polygon> out;
-  for (const Obstacle& o : obstacles) out.push_back(o.polygon);
-  return out;
-}
+std::vector<Polygon> CarScene::obstaclePolygons() const { return lcnp::obstaclePolygons(obstacles); }
 
 CarScene parseCarScene(const json& j, const std::string& file) {
   Reader r{file, nullptr};
@@ -159,10 +164,8 @@ std::vector<std::string> listCarScenes() {
 std::string resolveCarScenePath(const std::string& arg) {
   std::error_code ec;
   if (fs::is_regular_file(arg, ec)) return arg;
-  if (!arg.empty() && arg.find('/') == std::string::npos && arg.find("..") == std::string::npos) {
-    std::string name = arg;
-    if (name.size() > 5 && name.compare(name.size() - 5, 5, ".json") == 0) name.resize(name.size() - 5);
-    std::string lib = assetDir() + "/car/" + name + ".json";
+  if (const std::string name = libraryName(arg); !name.empty()) {
+    std::string lib = carLibraryPath(name);
     if (fs::is_regular_file(lib, ec)) return lib;
   }
   std::string names;
@@ -171,18 +174,23 @@ std::string resolveCarScenePath(const std::string& arg) {
                                 (names.empty() ? std::string("none") : names) + ")");
 }
 
+bool isCarSceneJson(const nlohmann::json& j) {
+  if (!j.is_object()) return false;
+  const auto f = j.find("format");
+  return f != j.end() && f->is_string() && *f == kFormat;
+}
+
+std::string carLibraryPath(const std::string& name) { return assetDir() + "/car/" + name + ".json"; }
+
 bool isCarSceneRef(const std::string& arg) {
   std::error_code ec;
   if (fs::is_regular_file(arg, ec)) {
     std::ifstream in(arg);
-    nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-    return j.is_object() && j.value("format", std::string()) == "lcnp-car-scene/1";
+    return isCarSceneJson(nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false));
   }
-  if (arg.empty() || arg.find('/') != std::string::npos || arg.find("..") != std::string::npos) return false;
-  std::string name = arg;
-  if (name.size() > 5 && name.compare(name.size() - 5, 5, ".json") == 0) name.resize(name.size() - 5);
-  if (fs::is_regular_file(assetDir() + "/environments/" + name + ".json", ec)) return false;
-  return fs::is_regular_file(assetDir() + "/car/" + name + ".json", ec);
+  const std::string name = libraryName(arg);
+  if (name.empty() || fs::is_regular_file(assetDir() + "/environments/" + name + ".json", ec)) return false;
+  return fs::is_regular_file(carLibraryPath(name), ec);
 }
 
 } // namespace lcnp

@@ -43,6 +43,11 @@ nlohmann::json carSceneToJson(const CarScene& s);
 /// Writes the scene with writeFileAtomic.
 void saveCarScene(const CarScene& s, const std::string& path);
 
+/// True for a JSON object whose "format" is lcnp-car-scene/1: the one test that tells a car scene
+/// from a pushing scene.
+bool isCarSceneJson(const nlohmann::json& j);
+/// assets/car/<name>.json (whether or not it exists).
+std::string carLibraryPath(const std::string& name);
 /// True when `path_or_name` names a car scene: a file whose "format" is lcnp-car-scene/1, or a name
 /// in assets/car/ that is not also a pushing environment (those win). Never throws.
 bool isCarSceneRef(const std::string& path_or_name);

@@ -380,7 +380,6 @@ std::shared_ptr<World> makeHardwareWorld(const Scene& scene, const Object& objec
                                          const json& options) {
   if (!options.is_object()) throw InputError("", "/options", "rig options must be an object");
   HardwareWorldConfig c;
-  c.address = "127.0.0.1:" + std::to_string(kRigDefaultPort);
   for (auto& [k, v] : options.items()) {
     const std::string path = "/options/" + k;
     auto count = [&](int lo, int hi) {

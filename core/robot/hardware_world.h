@@ -18,7 +18,7 @@
 namespace lcnp {
 
 struct HardwareWorldConfig {
-  std::string address = "127.0.0.1:7650";
+  std::string address = rigDefaultAddress();
   int connect_timeout_ms = 2000;
   int reply_timeout_ms = 3000;       // ack, reject, frame
   double motion_margin_s = 3.0;      // wall seconds allowed beyond a trajectory's (scaled) duration
@@ -88,7 +88,7 @@ class HardwareWorld : public World {
 };
 
 /// The Session's "rig" backend: a HardwareWorld from backend options {"address": "HOST:PORT"
-/// (default 127.0.0.1:7650), "connect_timeout_ms", "reply_timeout_ms", "max_frame_age_ms",
+/// (default rigDefaultAddress()), "connect_timeout_ms", "reply_timeout_ms", "max_frame_age_ms",
 /// "frame_attempts", "frame_encoding": "png"|"gray8"}. Throws InputError for a bad option.
 std::shared_ptr<World> makeHardwareWorld(const Scene& scene, const Object& object, const Pose2& start,
                                          const nlohmann::json& options);

@@ -7,6 +7,8 @@
 
 namespace lcnp {
 
+std::string rigDefaultAddress() { return "127.0.0.1:" + std::to_string(kRigDefaultPort); }
+
 using nlohmann::json;
 
 namespace {

@@ -20,6 +20,8 @@ constexpr int kRigProtocolVersion = 1;
 constexpr int kRigHeartbeatMs = 200;     // each side sends a heartbeat at least this often
 constexpr int kRigLinkTimeoutMs = 1000;  // nothing heard for this long: the link is lost
 constexpr int kRigDefaultPort = 7650;
+/// "127.0.0.1:<kRigDefaultPort>": where the engine looks for a rig when given no address.
+std::string rigDefaultAddress();
 constexpr size_t kRigMaxLineBytes = 8u << 20;  // a longer line is a protocol error
 
 /// Both sides open with it: the rig's carries its clock, rate and joints.

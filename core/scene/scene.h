@@ -10,9 +10,11 @@
 
 namespace lcnp {
 
+constexpr double kDefaultWallThickness = 0.0254;  // one inch: a wall given without a thickness
+
 struct Wall {
   Vec2 from, to;
-  double thickness = 0.0254;
+  double thickness = kDefaultWallThickness;
 };
 
 /// A static obstacle: a polygon (table frame) or a wall; `polygon` always holds the shape (a wall's
@@ -22,6 +24,9 @@ struct Obstacle {
   Polygon polygon;
   std::optional<Wall> wall;
 };
+
+/// The obstacles' shapes (a wall's rectangle), in order: what the C-space and the colliders take.
+std::vector<Polygon> obstaclePolygons(const std::vector<Obstacle>& obstacles);
 
 /// How the support forces of a pushed object are modelled (§4.2.1).
 enum class SupportKind { Hull, Random3, Points };

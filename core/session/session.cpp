@@ -48,7 +48,7 @@ std::shared_ptr<World> makeSimWorld(const WorldContext& c) {
   w.control_noise = c.params.flag("control_noise");
   w.sensing_noise = c.params.flag("sensing_noise");
   w.seed = c.seed;
-  for (const Obstacle& o : c.env.obstacles) w.obstacles.push_back(o.polygon);
+  w.obstacles = obstaclePolygons(c.env.obstacles);
   return std::make_shared<SimWorld>(makePushSimulator(c.env, c.push, c.seed * 7919 + 17), c.start, w);
 }
 
@@ -335,8 +335,7 @@ void Session::doBuildCSpace() {
   GridSpec g = gridSpecOf(s.params, s.scene->workspace);
   std::string key = gridKey(s.scene_rev, s.object, g);
   if (s.grid && s.grid_key == key) return;
-  std::vector<Polygon> obstacles;
-  for (const Obstacle& o : s.scene->obstacles) obstacles.push_back(o.polygon);
+  std::vector<Polygon> obstacles = obstaclePolygons(s.scene->obstacles);
   progress_ = 0;
   publish("building");
   auto t0 = std::chrono::steady_clock::now();
@@ -643,8 +642,7 @@ std::shared_ptr<const FacetMesh> Session::facets() {
     doBuildCSpace();
     State& s = *st_;
     if (!s.facets) {
-      std::vector<Polygon> obstacles;
-      for (const Obstacle& o : s.scene->obstacles) obstacles.push_back(o.polygon);
+      std::vector<Polygon> obstacles = obstaclePolygons(s.scene->obstacles);
       s.facets = std::make_shared<const FacetMesh>(
           facetMesh(s.object.polygon, obstacles, computeFacets(s.object.polygon, obstacles)));
     }
@@ -731,7 +729,7 @@ Obstacle obstacleArg(const nlohmann::json& j) {
       const auto& w = j["wall"];
       Wall wall{{w.at("from").at(0).get<double>(), w.at("from").at(1).get<double>()},
                 {w.at("to").at(0).get<double>(), w.at("to").at(1).get<double>()},
-                w.value("thickness", 0.0254)};
+                w.value("thickness", kDefaultWallThickness)};
       o.wall = wall;
       o.polygon.outer = wallRectangle(wall.from, wall.to, wall.thickness);
     } catch (const nlohmann::json::exception&) {
@@ -756,7 +754,7 @@ nlohmann::json Session::doExecute(const nlohmann::json& c) {
     // a pushing scene or a car scene, told apart by its format (or, for a library name, its folder)
     const bool posted = c.contains("scene") && c["scene"].is_object();
     const bool car = cmd == "load_car" ||
-                     (posted ? c["scene"].value("format", std::string()) == "lcnp-car-scene/1" : isCarSceneRef(str("path")));
+                     (posted ? isCarSceneJson(c["scene"]) : isCarSceneRef(str("path")));
     if (car) {
       doSetCarScene(posted ? parseCarScene(c["scene"], "<posted car scene>")
                            : ::lcnp::loadCarScene(resolveCarScenePath(str("path"))));

@@ -34,7 +34,7 @@ struct WorldContext {
   const PushParams& push;          // simulator settings for the object (its support model and μ_c applied)
   Pose2 start;                     // the task's start (a simulation starts there; hardware ignores it)
   uint64_t seed = 1;
-  const nlohmann::json& options;   // the backend's options, e.g. {"address": "127.0.0.1:7650"}
+  const nlohmann::json& options;   // the backend's options, e.g. {"address": "HOST:PORT"}
 };
 
 /// Makes a World for a backend name ("sim" and "rig" built in). Throws InputError for bad options

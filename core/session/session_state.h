@@ -16,7 +16,7 @@ struct Session::State {
   Params params;
   std::string adopted_key;  // the scene whose grid and error models the parameters took last
   std::string backend = "sim";
-  nlohmann::json backend_options = nlohmann::json::object();  // e.g. {"address": "127.0.0.1:7650"} for the rig
+  nlohmann::json backend_options = nlohmann::json::object();  // e.g. {"address": "HOST:PORT"} for the rig
 
   std::shared_ptr<const OccupancyGrid> grid;
   std::shared_ptr<const FacetMesh> facets;  // computed on first ask, dropped with the grid

@@ -29,9 +29,7 @@ Pose2 rk4(Pose2 q, const CarAction& a, double L, double t, int n) {
   return q;
 }
 
-CarScene libraryScene(const std::string& name) {
-  return loadCarScene(std::string(LCNP_TEST_ASSETS) + "/car/" + name + ".json");
-}
+CarScene libraryScene(const std::string& name) { return loadCarScene(carLibraryPath(name)); }
 
 std::string writeTemp(const std::string& name, const std::string& text) {
   auto p = std::filesystem::temp_directory_path() / ("lcnp-car-test-" + name);
@@ -402,3 +400,15 @@ TEST(CarScene, SaveAndLoadGiveTheSameScene) {
   ASSERT_EQ(b.obstacles.size(), a.obstacles.size());
   EXPECT_TRUE(b.obstacles[0].wall.has_value());
 }
+TEST(CarScene, TheFormatTellsACarSceneFromAPushingScene) {
+  EXPECT_TRUE(isCarSceneJson(nlohmann::json::parse(kGoodScene)));
+  EXPECT_TRUE(isCarSceneJson(carSceneToJson(libraryScene("garage"))));
+  EXPECT_FALSE(isCarSceneJson({{"format", "lcnp-scene/1"}}));
+  EXPECT_FALSE(isCarSceneJson({{"format", 1}}));
+  EXPECT_FALSE(isCarSceneJson(nlohmann::json::array({"lcnp-car-scene/1"})));
+  EXPECT_TRUE(isCarSceneRef("garage"));
+  EXPECT_TRUE(isCarSceneRef(carLibraryPath("garage")));
+  EXPECT_FALSE(isCarSceneRef("open-table"));  // a pushing environment
+  EXPECT_FALSE(isCarSceneRef("../car/garage"));
+}
+

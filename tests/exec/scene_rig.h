@@ -35,8 +35,7 @@ inline SceneRig makeSceneRig(const std::string& env, const std::string& task_id,
   r.task = *t;
   r.object = *r.scene.findObject(t->object);
   spec.workspace = r.scene.workspace;
-  std::vector<Polygon> obstacles;
-  for (const Obstacle& o : r.scene.obstacles) obstacles.push_back(o.polygon);
+  std::vector<Polygon> obstacles = obstaclePolygons(r.scene.obstacles);
   r.grid = std::make_shared<const OccupancyGrid>(buildOccupancy(r.object.polygon, obstacles, spec));
   PushEnvironment envr;
   envr.object = r.object.polygon;

@@ -46,8 +46,7 @@ TEST(LibraryTasks, EveryTaskIsConnectedOnTheScenesGrid) {
     spec.nx = s.grid.nx;
     spec.ny = s.grid.ny;
     spec.nt = s.grid.nt;
-    std::vector<Polygon> obstacles;
-    for (const Obstacle& o : s.obstacles) obstacles.push_back(o.polygon);
+    std::vector<Polygon> obstacles = obstaclePolygons(s.obstacles);
     std::map<std::string, OccupancyGrid> grids;  // one build per object
     for (const Task& t : s.tasks) {
       auto it = grids.find(t.object);

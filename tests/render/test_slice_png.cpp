@@ -140,8 +140,7 @@ TEST(SlicePng, WritesAReadablePngOfARealBuild) {
   spec.workspace = s.workspace;
   spec.nx = spec.ny = 64;
   spec.nt = 12;
-  std::vector<Polygon> obstacles;
-  for (const Obstacle& o : s.obstacles) obstacles.push_back(o.polygon);
+  std::vector<Polygon> obstacles = obstaclePolygons(s.obstacles);
   OccupancyGrid g = buildOccupancy(peg->polygon, obstacles, spec);
   SliceView v;
   v.grid = &g;

@@ -4,6 +4,7 @@
 // beside SimWorld runs of the same tasks; and the faults that must stop a run.
 #include "rig_test_util.h"
 
+#include "core/robot/rig_protocol.h"
 #include "core/session/session.h"
 
 #include <gtest/gtest.h>
@@ -206,7 +207,7 @@ TEST(RigEndToEnd, BadRigOptionsAreInputErrors) {
   EXPECT_NO_THROW(s.setBackend("rig", {{"address", "127.0.0.1:1"}}));
   s.setBackend("rig", {{"address", "nowhere"}});
   EXPECT_THROW(s.run(), InputError);
-  s.setBackend("rig", {{"adress", "127.0.0.1:7650"}});
+  s.setBackend("rig", {{"adress", rigDefaultAddress()}});
   EXPECT_THROW(s.run(), InputError);
   auto names = Session::backends();
   EXPECT_NE(std::find(names.begin(), names.end(), "rig"), names.end());

@@ -160,9 +160,9 @@ TEST(RigProtocol, Base64RoundTripsAndRejectsGarbage) {
 }
 
 TEST(RigProtocol, AddressesAndFaultSpecs) {
-  auto [h, p] = parseHostPort("127.0.0.1:7650");
+  auto [h, p] = parseHostPort(rigDefaultAddress());
   EXPECT_EQ(h, "127.0.0.1");
-  EXPECT_EQ(p, 7650);
+  EXPECT_EQ(p, kRigDefaultPort);
   EXPECT_THROW(parseHostPort("127.0.0.1"), InputError);
   EXPECT_THROW(parseHostPort("host:"), InputError);
   EXPECT_THROW(parseHostPort("host:99999"), InputError);

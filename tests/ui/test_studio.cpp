@@ -124,8 +124,7 @@ TEST_F(StudioShots, SliceViewShowsTheGridOccupancy) {
   Scene s = scene();
   const Task& t = s.tasks[0];
   const Polygon& obj = s.findObject(t.object)->polygon;
-  std::vector<Polygon> obs;
-  for (const Obstacle& o : s.obstacles) obs.push_back(o.polygon);
+  std::vector<Polygon> obs = obstaclePolygons(s.obstacles);
   GridSpec spec{s.grid.nx, s.grid.ny, s.grid.nt, s.workspace};
   OccupancyGrid grid = buildOccupancy(obj, obs, spec);
   Image im = loadPng((outDir() / "slice-90.png").string());

@@ -5,6 +5,7 @@
 #include "tests/web/http_client.h"
 #include "web/server.h"
 
+#include "core/car/car_scene.h"
 #include "core/util/files.h"
 
 #include <civetweb.h>
@@ -26,7 +27,7 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 json carSceneFile(const std::string& name) {
-  return json::parse(lcnp::readFile(std::string(LCNP_TEST_ASSETS) + "/car/" + name + ".json"));
+  return json::parse(lcnp::readFile(lcnp::carLibraryPath(name)));
 }
 
 class CarApi : public ::testing::Test {
@@ -262,7 +263,7 @@ TEST_F(CarApi, LoadSwitchesDomainsAndReadsOnlyLibraryScenes) {
   EXPECT_TRUE(st["car_run"].is_null());
   EXPECT_EQ(post(s + "/plan", json::object()).status, 200);
   // only library names: no paths, no traversal, for load and load_car alike
-  const std::string file = std::string(LCNP_TEST_ASSETS) + "/car/garage.json";
+  const std::string file = lcnp::carLibraryPath("garage");
   for (const json& cmd : {json{{"cmd", "load"}, {"path", file}}, json{{"cmd", "load_car"}, {"path", file}},
                           json{{"cmd", "load_car"}, {"path", "../car/garage"}}, json{{"cmd", "load_car"}, {"path", "peg-in-hole"}},
                           json{{"cmd", "load_car"}}})
