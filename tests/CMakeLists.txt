@@ -24,6 +24,7 @@ function(lcnp_test_suite dir)
   gtest_discover_tests(test_${dir} PROPERTIES ENVIRONMENT "${LCNP_TEST_ENV}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
+lcnp_test_suite(util    LIBS lcnp_util)
 lcnp_test_suite(geom    LIBS lcnp_geom)
 lcnp_test_suite(scene   LIBS lcnp_scene)
 lcnp_test_suite(cspace  LIBS lcnp_cspace)

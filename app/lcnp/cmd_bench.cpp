@@ -3,6 +3,7 @@
 #include "app/lcnp/cli.h"
 #include "app/lcnp/cli_session.h"
 #include "core/experiment/batch.h"
+#include "core/util/cancel.h"
 #include "core/util/error.h"
 
 #ifdef LCNP_HAVE_MPI
@@ -27,8 +28,9 @@ using nlohmann::json;
 
 namespace {
 
-std::atomic<bool> g_stop{false};
-void onBenchSignal(int) { g_stop = true; }
+// Made before any signal can come; the handler only stores into its flag.
+const CancelToken g_stop = CancelToken::flag();
+void onBenchSignal(int) { g_stop.cancel(); }
 
 // Installs SIGINT/SIGTERM handlers for the batch and restores the old ones on exit.
 struct SignalGuard {
@@ -191,12 +193,12 @@ int tasks(const cli::Args& a) {
                  combos.size() / (size_t(spec.seeds) * spec.methods.size()), spec.seeds, spec.methods.size(), jobs,
                  world.mpi ? (" x " + std::to_string(world.size) + " ranks (rank 0 shows its share)").c_str() : "");
 
-  g_stop = false;
+  g_stop.reset();
   SignalGuard guard;
   int done = 0;
   BatchRunOptions opt;
   opt.jobs = int(jobs);
-  opt.stop = &g_stop;
+  opt.cancel = g_stop;
   opt.on_row = [&](const BatchRow& r) {
     if (live.is_open()) live << csvLine(r) << "\n" << std::flush;
     bar.update(++done);
@@ -204,7 +206,7 @@ int tasks(const cli::Args& a) {
   auto t0 = std::chrono::steady_clock::now();
   std::vector<BatchRow> rows;
   try {
-    rows = runUnits(mine, spec, opt);
+    rows = runUnits(mine, spec, opt).rows;
   } catch (const std::exception& e) {
     // The other ranks would wait for this one in the gather: end the whole job instead.
     if (world.mpi) world.abort(std::string("rank ") + std::to_string(world.rank) + ": " + e.what());
@@ -216,7 +218,7 @@ int tasks(const cli::Args& a) {
   std::string text;
   for (const BatchRow& r : rows) text += csvLine(r) + "\n";
   std::string all = world.gather(text);
-  bool interrupted = g_stop.load();
+  bool interrupted = g_stop.cancelled();
 #ifdef LCNP_HAVE_MPI
   if (world.mpi) {
     int local = interrupted, any = 0;

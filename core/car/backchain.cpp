@@ -430,7 +430,7 @@ CarPlan backchainPlan(const CarCollider& col, const SequenceTable& table, const 
   std::vector<CarPiece> shot_pieces;
   double shot_total = std::numeric_limits<double>::infinity();
   while (!open.empty()) {
-    if (opt.cancel && opt.cancel->load()) {
+    if (opt.cancel.cancelled()) {
       plan.reason = "cancelled";
       return finish(plan);
     }

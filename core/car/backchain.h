@@ -9,8 +9,8 @@
 #include "core/car/car_scene.h"
 #include "core/car/dubins.h"
 #include "core/car/sequences.h"
+#include "core/util/cancel.h"
 
-#include <atomic>
 #include <string>
 #include <vector>
 
@@ -54,7 +54,7 @@ struct BackchainOptions {
   /// …except within this many metres of the shot's two ends, which are checked with the true body
   /// (they are free for it, and may be tight: a parking spot along a kerb).
   double shot_taper = 0.5;
-  const std::atomic<bool>* cancel = nullptr;
+  CancelToken cancel;  // polled per expansion; a cancelled search returns found = false, reason "cancelled"
 };
 
 struct CarPlan {

@@ -149,6 +149,10 @@ TrackResult trackPlan(const CarCollider& col, const SequenceTable& table, const 
       r.success = true;
       break;
     }
+    if (opt.cancel.cancelled()) {
+      r.reason = "cancelled";
+      break;
+    }
     if (r.steps >= opt.max_steps) {
       r.reason = "the goal set was not reached within " + std::to_string(opt.max_steps) + " sequences";
       break;
@@ -259,6 +263,10 @@ TrackResult runPlainController(const CarCollider& col, const SequenceTable& plai
   while (true) {
     if (tol.contains(goal, q)) {
       r.success = true;
+      break;
+    }
+    if (opt.cancel.cancelled()) {
+      r.reason = "cancelled";
       break;
     }
     if (r.steps >= opt.max_steps) {

@@ -6,6 +6,7 @@
 // motion to the next waypoint of a holonomic path; sideways motions make it thrash back and forth.
 #include "core/car/car_scene.h"
 #include "core/car/sequences.h"
+#include "core/util/cancel.h"
 
 #include <cstdint>
 #include <functional>
@@ -34,6 +35,7 @@ struct TrackOptions {
   /// Tracking has stalled when this many sequences in a row neither reach a knot nor bring the car
   /// nearer the one it aims at (or when no sequence brings it nearer at all).
   int stall_steps = 12;
+  CancelToken cancel;  // polled per step; a cancelled run ends with reason "cancelled"
 };
 
 struct TrackResult {

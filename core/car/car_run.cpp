@@ -27,7 +27,6 @@ CarRunResult runCarScene(const CarScene& scene, const CarOptions& opt) {
   r.car_polygon = carPolygon(scene.car);
   r.obstacles = scene.obstaclePolygons();
   CarCollider col(scene.car, r.obstacles, scene.workspace);
-  auto cancelled = [&] { return opt.cancel && opt.cancel->load(); };
 
   if (opt.holonomic) {
     // the holonomic path on the 2+1D C-space of the car's rectangle (finer than the backchaining cells
@@ -38,7 +37,7 @@ CarRunResult runCarScene(const CarScene& scene, const CarOptions& opt) {
     g.nx = std::max(1, int(std::ceil((scene.workspace.xmax - scene.workspace.xmin) / hxy)));
     g.ny = std::max(1, int(std::ceil((scene.workspace.ymax - scene.workspace.ymin) / hxy)));
     g.nt = std::max(1, int(std::lround(kTwoPi / opt.cell_theta)));
-    OccupancyGrid occ = buildOccupancy(r.car_polygon, r.obstacles, g, [&](int, int) { return !cancelled(); });
+    OccupancyGrid occ = buildOccupancy(r.car_polygon, r.obstacles, g, {}, opt.cancel);
     PlanOptions po;
     po.cancel = opt.cancel;
     r.holonomic = planPath(occ, scene.start, scene.goal, po);
@@ -52,11 +51,12 @@ CarRunResult runCarScene(const CarScene& scene, const CarOptions& opt) {
       to.noise = opt.noise;
       to.seed = opt.seed;
       to.max_steps = 4 * opt.track_steps;
+      to.cancel = opt.cancel;
       to.advance_distance = opt.cell_xy;
       r.plain = runPlainController(col, plain, r.holonomic_waypoints, scene.start, scene.goal, scene.tolerance, to);
     }
   }
-  if (cancelled()) throw Cancelled();
+  opt.cancel.throwIfCancelled();
 
   const auto t0 = std::chrono::steady_clock::now();
   SequenceSpec spec;
@@ -81,7 +81,7 @@ CarRunResult runCarScene(const CarScene& scene, const CarOptions& opt) {
   bo.cancel = opt.cancel;
   r.plan = backchainPlan(col, table, scene.start, scene.goal, bo);
   r.plan_ms = msSince(t0);
-  if (cancelled()) throw Cancelled();
+  opt.cancel.throwIfCancelled();
   if (!r.plan.found) {
     r.reason = r.plan.reason;
     return r;
@@ -94,9 +94,10 @@ CarRunResult runCarScene(const CarScene& scene, const CarOptions& opt) {
     to.noise = opt.noise;
     to.seed = opt.seed;
     to.max_steps = opt.track_steps;
+    to.cancel = opt.cancel;
     // where the noise has pushed the car off a manoeuvre, backchain again from where it stands
     to.replan = [&](const Pose2& from, std::vector<Pose2>& knots, std::vector<Pose2>& dense) {
-      if (cancelled()) return false;
+      if (opt.cancel.cancelled()) return false;
       const CarPlan p = backchainPlan(col, table, from, scene.goal, bo);
       if (!p.found) return false;
       knots = trackingKnots(table, p);
@@ -104,6 +105,7 @@ CarRunResult runCarScene(const CarScene& scene, const CarOptions& opt) {
       return true;
     };
     r.track = trackPlan(col, table, trackingKnots(table, r.plan), r.path, scene.start, scene.goal, scene.tolerance, to);
+    opt.cancel.throwIfCancelled();
     r.track_error = r.track.track_error;
     r.success = r.track.success;
     if (!r.success) r.reason = "tracking failed: " + r.track.reason;

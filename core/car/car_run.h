@@ -10,7 +10,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include <atomic>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -28,7 +27,7 @@ struct CarOptions {
   int track_steps = 200;
   bool track = true;                  // run the local controllers on the backchained path
   bool holonomic = true;              // also plan the holonomic path and run the plain controller on it
-  const std::atomic<bool>* cancel = nullptr;
+  CancelToken cancel;
 };
 
 struct CarRunResult {
@@ -56,7 +55,8 @@ struct CarRunResult {
   std::vector<Polygon> obstacles;
 };
 
-/// Runs the whole scene. Throws lcnp::Cancelled when opt.cancel is set during the run.
+/// Runs the whole scene. Throws lcnp::Cancelled when opt.cancel fires during the run (it is polled
+/// in every stage but the k–δ table, which is built once per car and spec).
 CarRunResult runCarScene(const CarScene& scene, const CarOptions& opt = {});
 
 /// The figures (and with `with_paths` the poses for drawing) as JSON: metres and degrees.

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 namespace lcnp {
 
@@ -35,7 +36,7 @@ void rotateInto(const Trace& in, double c, double s, Trace& out) {
 }  // namespace
 
 OccupancyGrid buildOccupancy(const Polygon& objectLocal, const std::vector<Polygon>& obstacles, const GridSpec& spec,
-                             const std::function<bool(int, int)>& progress) {
+                             const std::function<void(int, int)>& progress, const CancelToken& cancel) {
   if (spec.nx <= 0 || spec.ny <= 0 || spec.nt <= 0) throw std::invalid_argument("buildOccupancy: grid sizes must be positive");
   if (!(spec.workspace.xmax > spec.workspace.xmin && spec.workspace.ymax > spec.workspace.ymin))
     throw std::invalid_argument("buildOccupancy: empty workspace");
@@ -51,7 +52,8 @@ OccupancyGrid buildOccupancy(const Polygon& objectLocal, const std::vector<Polyg
   moves.reserve(256);
   const int nt = spec.nt;
   for (int k = 0; k < nt; ++k) {
-    if (progress && !progress(k, nt)) throw Cancelled();
+    cancel.throwIfCancelled();
+    if (progress) progress(k, nt);
     const double th = k * spec.dtheta();
     rotateInto(objBase, std::cos(th), std::sin(th), obj);
     // Extent of −M_θ (so M_θ spans [−max, −min]).
@@ -78,7 +80,7 @@ OccupancyGrid buildOccupancy(const Polygon& objectLocal, const std::vector<Polyg
       raster.fillRegion(slice, r, moves);
     }
   }
-  if (progress) progress(nt, nt);  // all done: nothing left to cancel
+  if (progress) progress(nt, nt);
   return grid;
 }
 
@@ -179,12 +181,13 @@ std::vector<int> missedFacets(const std::vector<Facet>& facets, int nt) {
 }
 
 CSpaceBuild buildCSpace(const Polygon& objectLocal, const std::vector<Polygon>& obstacles, const GridSpec& spec,
-                        bool with_facets, const std::function<bool(int, int)>& progress) {
+                        bool with_facets, const std::function<void(int, int)>& progress, const CancelToken& cancel) {
   CSpaceBuild b;
   auto t0 = std::chrono::steady_clock::now();
-  b.grid = buildOccupancy(objectLocal, obstacles, spec, progress);
+  b.grid = buildOccupancy(objectLocal, obstacles, spec, progress, cancel);
   b.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (with_facets) {
+    cancel.throwIfCancelled();
     b.facets = computeFacets(objectLocal, obstacles);
     b.mesh = facetMesh(objectLocal, obstacles, b.facets);
     b.missed_facets = missedFacets(b.facets, spec.nt);

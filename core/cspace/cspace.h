@@ -4,18 +4,13 @@
 // winding number), plus the workspace edge; and the facets (contact surfaces) as a mesh.
 #include "core/cspace/grid.h"
 #include "core/geom/trace.h"
+#include "core/util/cancel.h"
 
 #include <array>
 #include <functional>
-#include <stdexcept>
 #include <vector>
 
 namespace lcnp {
-
-/// Thrown when a progress callback asks to stop.
-struct Cancelled : std::runtime_error {
-  Cancelled() : std::runtime_error("cancelled") {}
-};
 
 /// Exact C-obstacle boundary of one obstacle for the object at angle theta, table frame (the
 /// convolution moves): the region of non-zero winding number is obstacle ⊕ (−object rotated by θ),
@@ -49,9 +44,10 @@ struct CSpaceBuild {
 
 /// The occupancy grid: a cell is occupied when the object at some pose within the cell's x–y square,
 /// at the slice angle, overlaps an obstacle (touching counts) or leaves the workspace rectangle.
-/// progress(done_slices, total) returns false to cancel (then throws lcnp::Cancelled).
+/// progress(done_slices, total) is told before each slice and at the end; `cancel` is polled before
+/// each slice (then throws lcnp::Cancelled).
 OccupancyGrid buildOccupancy(const Polygon& objectLocal, const std::vector<Polygon>& obstacles, const GridSpec& spec,
-                             const std::function<bool(int, int)>& progress = {});
+                             const std::function<void(int, int)>& progress = {}, const CancelToken& cancel = {});
 
 /// Facets of every obstacle: one per valid edge–vertex pair over its θ interval.
 std::vector<Facet> computeFacets(const Polygon& objectLocal, const std::vector<Polygon>& obstacles);
@@ -64,6 +60,7 @@ FacetMesh facetMesh(const Polygon& objectLocal, const std::vector<Polygon>& obst
 std::vector<int> missedFacets(const std::vector<Facet>& facets, int nt);
 
 CSpaceBuild buildCSpace(const Polygon& objectLocal, const std::vector<Polygon>& obstacles, const GridSpec& spec,
-                        bool with_facets = true, const std::function<bool(int, int)>& progress = {});
+                        bool with_facets = true, const std::function<void(int, int)>& progress = {},
+                        const CancelToken& cancel = {});
 
 } // namespace lcnp

@@ -403,9 +403,9 @@ const LogRecord& Engine::stepCycle() {
   return last_ = rec, last_;
 }
 
-const RunMetrics& Engine::run(const std::atomic<bool>* cancel) {
+const RunMetrics& Engine::run(const CancelToken& cancel) {
   while (!finished()) {
-    if (cancel && cancel->load()) break;
+    if (cancel.cancelled()) break;
     step();
   }
   return m_;

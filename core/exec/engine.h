@@ -9,7 +9,6 @@
 #include "core/exec/world.h"
 #include "core/plan/planner.h"
 
-#include <atomic>
 #include <chrono>
 #include <memory>
 #include <optional>
@@ -54,8 +53,8 @@ class Engine {
   bool setup();
   /// One sense–context–act cycle (calls setup() first when needed). Returns the cycle's record.
   const LogRecord& step();
-  /// Steps until finished or `cancel` becomes true. Returns the metrics so far.
-  const RunMetrics& run(const std::atomic<bool>* cancel = nullptr);
+  /// Steps until finished or `cancel` fires (then metrics().finished stays false). Returns the metrics so far.
+  const RunMetrics& run(const CancelToken& cancel = {});
 
   EngineState state() const { return state_; }
   bool finished() const { return state_ == EngineState::Succeeded || state_ == EngineState::Failed; }

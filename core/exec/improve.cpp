@@ -125,7 +125,7 @@ ImproveReport improvePath(const ImproveInputs& in, const ImproveOptions& opt, co
     return -1;
   };
   for (int round = 0;; ++round) {
-    if (opt.cancel && opt.cancel->load()) { rep.stop_reason = "cancelled"; break; }
+    if (opt.cancel.cancelled()) { rep.stop_reason = "cancelled"; break; }
     const bool marked = anyMark(marks);
     PlanOptions po;
     po.kind = in.params.search;
@@ -184,7 +184,7 @@ ImproveReport improvePath(const ImproveInputs& in, const ImproveOptions& opt, co
       if (better(rep.rounds[i], rep.rounds[b], opt.significance)) b = i;
     rep.final_round = rep.rounds[b].round;
     rep.final_path = rep.rounds[b].path;
-    if (opt.holdout_seeds > 0 && !(opt.cancel && opt.cancel->load())) {
+    if (opt.holdout_seeds > 0 && !opt.cancel.cancelled()) {
       VerifyOptions ho = vo;
       ho.first_seed = opt.first_seed + uint64_t(opt.seeds);
       ho.seeds = opt.holdout_seeds;

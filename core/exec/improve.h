@@ -47,7 +47,7 @@ struct ImproveOptions {
   /// rounds' own seeds. 0 skips it.
   int holdout_seeds = 0;
   TightRule rule;
-  const std::atomic<bool>* cancel = nullptr;
+  CancelToken cancel;
 };
 
 struct ImproveInputs {

@@ -73,7 +73,7 @@ VerifyReport verifyPath(const VerifyInputs& in, const PlannedPath& path, const s
   std::vector<Acc> acc(nseg);
   double pushes = 0, pushes_ok = 0, replans = 0;
   for (int s = 0; s < opt.seeds; ++s) {
-    if (opt.cancel && opt.cancel->load()) { rep.cancelled = true; break; }
+    if (opt.cancel.cancelled()) { rep.cancelled = true; break; }
     std::shared_ptr<World> world = in.world(opt.first_seed + uint64_t(s));
     Engine e(in.grid, in.make_library ? in.make_library() : in.library, world, in.task, p);
     const RunMetrics& m = e.run(opt.cancel);

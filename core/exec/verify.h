@@ -43,7 +43,7 @@ struct VerifyOptions {
   int seeds = 8;             // runs, seeds first_seed … first_seed + seeds − 1
   uint64_t first_seed = 1;
   TightRule rule;
-  const std::atomic<bool>* cancel = nullptr;
+  CancelToken cancel;
 };
 
 struct VerifyInputs {

@@ -145,15 +145,15 @@ BatchRow runCombo(Session& s, const BatchCombo& c) {
   return rowOf(c, s.run());
 }
 
-std::vector<BatchRow> runUnits(const std::vector<std::vector<BatchCombo>>& units, const BatchSpec& spec,
-                               const BatchRunOptions& opt) {
+BatchResult runUnits(const std::vector<std::vector<BatchCombo>>& units, const BatchSpec& spec,
+                     const BatchRunOptions& opt) {
   int jobs = opt.jobs > 0 ? opt.jobs : int(std::max(1u, std::thread::hardware_concurrency()));
   jobs = std::max(1, std::min<int>(jobs, int(units.size())));
   std::atomic<size_t> next{0};
   std::mutex mu;
   std::vector<BatchRow> rows;
   std::exception_ptr error;
-  auto stopped = [&] { return (opt.stop && opt.stop->load()) || error; };
+  auto stopped = [&] { return opt.cancel.cancelled() || error; };
   auto work = [&] {
     // One Session per scene on this thread: the scene and C-space are loaded once.
     std::map<std::string, std::unique_ptr<Session>> sessions;
@@ -188,7 +188,10 @@ std::vector<BatchRow> runUnits(const std::vector<std::vector<BatchCombo>>& units
   for (auto& t : threads) t.join();
   if (error) std::rethrow_exception(error);
   std::sort(rows.begin(), rows.end(), [](const BatchRow& a, const BatchRow& b) { return a.combo.index < b.combo.index; });
-  return rows;
+  size_t planned = 0;
+  for (const auto& u : units) planned += u.size();
+  const bool cut = rows.size() < planned;
+  return {std::move(rows), cut};
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -7,10 +7,10 @@
 // its later seeds (the thesis's reuse, Fig. 4-32), so a row depends only on its task, method, seed
 // and the parameters — not on the thread, the process or the MPI rank that ran it.
 #include "core/session/session.h"
+#include "core/util/cancel.h"
 
 #include <nlohmann/json.hpp>
 
-#include <atomic>
 #include <cstdio>
 #include <functional>
 #include <string>
@@ -61,13 +61,18 @@ std::vector<std::vector<BatchCombo>> batchUnits(const std::vector<BatchCombo>& c
 
 struct BatchRunOptions {
   int jobs = 0;                            // threads; 0 = hardware concurrency
-  const std::atomic<bool>* stop = nullptr;  // when set: no new run starts; running ones finish
+  CancelToken cancel;  // when it fires no new run starts; running ones finish (their rows are kept)
   /// Called (serialized) with every finished row, in completion order.
   std::function<void(const BatchRow&)> on_row;
 };
 
-/// Runs the units on `jobs` threads, each with its own Sessions; returns the rows sorted by index.
-std::vector<BatchRow> runUnits(const std::vector<std::vector<BatchCombo>>& units, const BatchSpec& spec,
+struct BatchResult {
+  std::vector<BatchRow> rows;  // sorted by index
+  bool cancelled = false;      // opt.cancel fired and some planned runs were not made
+};
+
+/// Runs the units on `jobs` threads, each with its own Sessions.
+BatchResult runUnits(const std::vector<std::vector<BatchCombo>>& units, const BatchSpec& spec,
                                const BatchRunOptions& opt = {});
 /// One combination on a Session that has its scene loaded (task, method and seed are set here).
 BatchRow runCombo(Session& s, const BatchCombo& c);

@@ -21,7 +21,7 @@ ExperimentResult lcnpVsFreeSpace(const ExperimentOptions& o) {
   ro.on_row = [&](const BatchRow&) {
     if (++done % 20 == 0) say(o, std::to_string(done) + " runs done");
   };
-  std::vector<BatchRow> rows = runUnits(batchUnits(enumerateCombos(spec)), spec, ro);
+  std::vector<BatchRow> rows = runUnits(batchUnits(enumerateCombos(spec)), spec, ro).rows;
   nlohmann::json sum = summarizeRows(rows);
   if (!o.out_dir.empty()) {
     for (const std::string& f : writeBatchReport(o.out_dir, rows)) r.files.push_back(f);

@@ -18,7 +18,7 @@ ExperimentResult pegInHole(const ExperimentOptions& o) {
   spec.methods = {kMethodLcnp};
   BatchRunOptions ro;
   ro.jobs = o.jobs;
-  std::vector<BatchRow> rows = runUnits(batchUnits(enumerateCombos(spec)), spec, ro);
+  std::vector<BatchRow> rows = runUnits(batchUnits(enumerateCombos(spec)), spec, ro).rows;
   std::vector<double> pushes, dist;
   int ok = 0;
   for (const BatchRow& x : rows) pushes.push_back(x.pushes), dist.push_back(x.pusher_distance), ok += x.success;

@@ -38,11 +38,12 @@ ExperimentResult samplingParameters(const ExperimentOptions& o) {
       spec.params = {{"k", k}, {"l", l}, {"push_levels", 1}};
       BatchRunOptions ro;
       ro.jobs = o.jobs;
-      std::vector<BatchRow> rows = runUnits(batchUnits(enumerateCombos(spec)), spec, ro);
+      std::vector<BatchRow> rows = runUnits(batchUnits(enumerateCombos(spec)), spec, ro).rows;
       std::vector<double> p, d;
       int ok = 0;
       for (const BatchRow& row : rows) p.push_back(row.pushes), d.push_back(row.pusher_distance), ok += row.success;
       ActionSetParams ap;
+      ap.length_levels = 1;  // as spec.params above
       ap.k = k;
       ap.l = l;
       Cell c{k, l, int(makeActionSet(L, ap).size()), rows.empty() ? 0.0 : double(ok) / double(rows.size()),

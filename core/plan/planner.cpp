@@ -142,7 +142,7 @@ SearchOut bfs(const OccupancyGrid& g, const PlanOptions& opt, size_t s, size_t t
   while (head < queue.size() && !reached) {
     size_t cur = queue[head++];
     ++out.expanded;
-    if (opt.cancel && (out.expanded & 4095) == 0 && opt.cancel->load()) { out.cancelled = true; return out; }
+    if ((out.expanded & 4095) == 0 && opt.cancel.cancelled()) { out.cancelled = true; return out; }
     const uint16_t nd = uint16_t(P.d[cur] + 1);
     if (nd >= Padded::kBlocked) break;  // paths longer than 65533 steps are not searched
     for (int d = 0; d < ndir; ++d) {
@@ -239,7 +239,7 @@ SearchOut best(const OccupancyGrid& g, const PlanOptions& opt, double gray, bool
     if (state[cur] & 0x80) continue;
     state[cur] |= 0x80;
     ++out.expanded;
-    if (opt.cancel && (out.expanded & 4095) == 0 && opt.cancel->load()) { out.cancelled = true; return out; }
+    if ((out.expanded & 4095) == 0 && opt.cancel.cancelled()) { out.cancelled = true; return out; }
     if (cur == t) { out.found = true; break; }
     int i, j, k;
     nb.decode(cur, i, j, k);

@@ -3,8 +3,8 @@
 // 6 orthogonal neighbours (θ wraps). The path comes back as cells, merged into long segments of one
 // direction, and as the waypoints x_0 … x_n that the local controllers follow (§3.2.1).
 #include "core/cspace/grid.h"
+#include "core/util/cancel.h"
 
-#include <atomic>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -38,7 +38,7 @@ struct PlanOptions {
   double gray_cost = 0;
   /// Step cost of a passable occupied cell in best-first search (breadth-first counts it as 1).
   double passable_cost = 1.0;
-  const std::atomic<bool>* cancel = nullptr;  // polled; a cancelled search returns found = false
+  CancelToken cancel;  // polled; a cancelled search returns found = false, reason "cancelled"
 };
 
 /// A maximal run of moves in one direction (dir in context-bit order 0..5: +x −x +y −y +θ −θ).

@@ -97,7 +97,7 @@ Session::~Session() {
     stop_ = true;
     queue_.clear();
   }
-  cancel_ = true;
+  cancel_.cancel();
   q_cv_.notify_all();
   if (thread_.joinable()) thread_.join();
 }
@@ -112,7 +112,7 @@ void Session::worker() {
       job = std::move(queue_.front());
       queue_.pop_front();
       running_job_ = true;
-      cancel_ = false;
+      cancel_.reset();
     }
     job();
     {
@@ -164,7 +164,7 @@ void Session::cancel() {
     std::lock_guard<std::mutex> l(q_mu_);
     queue_.clear();  // queued sync calls see "cancelled before it ran"
   }
-  cancel_ = true;
+  cancel_.cancel();
   pause_ = true;
   idle_cv_.notify_all();
 }
@@ -341,10 +341,9 @@ void Session::doBuildCSpace() {
   auto t0 = std::chrono::steady_clock::now();
   OccupancyGrid grid;
   try {
-    grid = buildOccupancy(s.object.polygon, obstacles, g, [this](int done, int total) {
-      progress_ = total ? double(done) / total : 1.0;
-      return !cancel_.load();
-    });
+    grid = buildOccupancy(
+        s.object.polygon, obstacles, g, [this](int done, int total) { progress_ = total ? double(done) / total : 1.0; },
+        cancel_);
   } catch (const Cancelled&) {
     progress_ = 0;
     publish("idle", "C-space build cancelled");
@@ -364,7 +363,7 @@ PlannedPath Session::doPlan() {
   State& s = *st_;
   PlanOptions o;
   parseSearchKind(s.params.choice("search"), o.kind);
-  o.cancel = &cancel_;
+  o.cancel = cancel_;
   publish("planning");
   PlannedPath p = planPath(*s.grid, s.task.start, s.task.goal, o);
   s.path = std::make_shared<const PlannedPath>(p);
@@ -428,7 +427,7 @@ RunMetrics Session::doRun() {
   ensureEngine();
   State& s = *st_;
   Engine& e = *s.engine;
-  while (!e.finished() && !cancel_.load() && !pause_.load()) {
+  while (!e.finished() && !cancel_.cancelled() && !pause_.load()) {
     const LogRecord& r = e.step();
     auto t = s.world->truePose();
     s.trail.push_back(t ? *t : r.sensed);
@@ -436,7 +435,7 @@ RunMetrics Session::doRun() {
     if (!e.finished()) publish("running");
   }
   if (e.finished()) publish(e.metrics().success ? "succeeded" : "failed", e.metrics().failure);
-  else publish("paused", cancel_.load() ? "cancelled" : "paused");
+  else publish("paused", cancel_.cancelled() ? "cancelled" : "paused");
   return e.metrics();
 }
 

@@ -193,7 +193,8 @@ class Session {
   std::condition_variable q_cv_, idle_cv_;
   std::deque<std::function<void()>> queue_;
   bool running_job_ = false, stop_ = false;
-  std::atomic<bool> cancel_{false}, pause_{false};
+  const CancelToken cancel_ = CancelToken::flag();  // re-armed before each job
+  std::atomic<bool> pause_{false};
   std::atomic<double> progress_{0};
   std::thread thread_;
 };

@@ -32,7 +32,7 @@ CarRunResult Session::doRunCar() {
   if (s.domain != "car" || !s.car_scene)
     throw InputError("", "/cmd", "the session holds no car scene: load one first (assets/car/, docs/car.md)");
   CarOptions o = carOptionsOf(s.params);
-  o.cancel = &cancel_;
+  o.cancel = cancel_;
   progress_ = 0;
   publish("planning");
   CarRunResult r;

@@ -28,7 +28,7 @@ ImproveReport Session::doImprove(const ImproveOptions& opt, const ImproveProgres
   in.task = s.task;
   in.params = engineParamsOf(s.params);
   ImproveOptions o = opt;
-  o.cancel = &cancel_;
+  o.cancel = cancel_;
   progress_ = 0;
   publish("improving");
   const int total = std::max(1, o.rounds + 1);

@@ -4,10 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 using namespace lcnp;
 
@@ -265,6 +267,72 @@ TEST(CarBackchain, ZeroReversalsCannotTurnAroundInTheDeadEnd) {
   EXPECT_FALSE(r.plan.found);
 }
 
+TEST(CarCancel, CancelledOrPastItsDeadlineEveryStageStopsAtOnce) {
+  Planning P("parallel-park");
+  const CarScene& sc = P.sc;
+  BackchainOptions bo;
+  bo.rmax = 3;
+  const CarPlan found = P.plan(bo);
+  ASSERT_TRUE(found.found) << found.reason;
+  CancelToken cancelled = CancelToken::flag();
+  cancelled.cancel();
+  for (const CancelToken& t : {cancelled, CancelToken::deadline(CancelToken::Clock::now())}) {
+    bo.cancel = t;
+    const CarPlan p = P.plan(bo);
+    EXPECT_FALSE(p.found);
+    EXPECT_EQ(p.reason, "cancelled");
+    EXPECT_EQ(p.expanded, 0u);
+    TrackOptions to;
+    to.cancel = t;
+    const TrackResult tr = trackPlan(P.col, P.table, trackingKnots(P.table, found), planPoses(P.table, found), sc.start,
+                                     sc.goal, sc.tolerance, to);
+    EXPECT_FALSE(tr.success);
+    EXPECT_EQ(tr.reason, "cancelled");
+    EXPECT_EQ(tr.steps, 0);
+    const TrackResult plain = runPlainController(P.col, P.table, {sc.start, sc.goal}, sc.start, sc.goal, sc.tolerance, to);
+    EXPECT_EQ(plain.reason, "cancelled");
+    EXPECT_EQ(plain.steps, 0);
+    CarOptions co;
+    co.cancel = t;
+    EXPECT_THROW(runCarScene(sc, co), Cancelled);  // in the holonomic stage
+    co.holonomic = false;
+    EXPECT_THROW(runCarScene(sc, co), Cancelled);  // in backchaining
+  }
+}
+
+TEST(CarCancel, ALongSearchStopsPromptlyOnADeadlineOrACancelFromAnotherThread) {
+  // walls around the big lot's start corner: the backchaining from the goal cannot reach it and would
+  // search on to max_expansions (over 20 s on a 2-core machine)
+  Planning P("big-lot");
+  std::vector<Polygon> obstacles = P.sc.obstaclePolygons();
+  obstacles.push_back(Polygon{{{8, 0}, {8.5, 0}, {8.5, 8.5}, {8, 8.5}}, {}});
+  obstacles.push_back(Polygon{{{0, 8}, {8, 8}, {8, 8.5}, {0, 8.5}}, {}});
+  const CarCollider walled(P.sc.car, obstacles, P.sc.workspace);
+  ASSERT_FALSE(walled.collides(P.sc.start));
+  BackchainOptions bo;
+  bo.rmax = 3;
+  ASSERT_TRUE(P.plan(bo).found);  // builds the free-space heuristic, kept for the plans below
+  bo.cancel = CancelToken::after(std::chrono::milliseconds(200));
+  auto t0 = std::chrono::steady_clock::now();
+  CarPlan p = backchainPlan(walled, P.table, P.sc.start, P.sc.goal, bo);
+  EXPECT_EQ(p.reason, "cancelled");
+  EXPECT_LT(p.expanded, bo.max_expansions);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(3));
+
+  const CancelToken stop = CancelToken::flag();
+  std::thread canceller([stop] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    stop.cancel();
+  });
+  bo.cancel = stop;
+  t0 = std::chrono::steady_clock::now();
+  p = backchainPlan(walled, P.table, P.sc.start, P.sc.goal, bo);
+  canceller.join();
+  EXPECT_EQ(p.reason, "cancelled");
+  EXPECT_LT(p.expanded, bo.max_expansions);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(3));
+}
+
 TEST(CarControl, PlainControllerOnTheHolonomicPathThrashes) {
   CarScene sc = libraryScene("parallel-park");
   CarOptions opt;
@@ -391,15 +459,6 @@ TEST(CarScene, BadSceneFilesGiveInputError) {
   EXPECT_THROW(loadCarScene("/nonexistent/car.json"), InputError);
 }
 
-TEST(CarScene, SaveAndLoadGiveTheSameScene) {
-  CarScene a = libraryScene("garage");
-  const std::string p = (std::filesystem::temp_directory_path() / "lcnp-car-roundtrip.json").string();
-  saveCarScene(a, p);
-  CarScene b = loadCarScene(p);
-  EXPECT_EQ(carSceneToJson(a), carSceneToJson(b));
-  ASSERT_EQ(b.obstacles.size(), a.obstacles.size());
-  EXPECT_TRUE(b.obstacles[0].wall.has_value());
-}
 TEST(CarScene, TheFormatTellsACarSceneFromAPushingScene) {
   EXPECT_TRUE(isCarSceneJson(nlohmann::json::parse(kGoodScene)));
   EXPECT_TRUE(isCarSceneJson(carSceneToJson(libraryScene("garage"))));
@@ -412,3 +471,12 @@ TEST(CarScene, TheFormatTellsACarSceneFromAPushingScene) {
   EXPECT_FALSE(isCarSceneRef("../car/garage"));
 }
 
+TEST(CarScene, SaveAndLoadGiveTheSameScene) {
+  CarScene a = libraryScene("garage");
+  const std::string p = (std::filesystem::temp_directory_path() / "lcnp-car-roundtrip.json").string();
+  saveCarScene(a, p);
+  CarScene b = loadCarScene(p);
+  EXPECT_EQ(carSceneToJson(a), carSceneToJson(b));
+  ASSERT_EQ(b.obstacles.size(), a.obstacles.size());
+  EXPECT_TRUE(b.obstacles[0].wall.has_value());
+}

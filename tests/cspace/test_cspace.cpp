@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <cstdio>
 #include <random>
+#include <thread>
 
 using namespace lcnp;
 
@@ -119,16 +122,53 @@ TEST(CSpace, OccupiedCellsAwayFromTheBoundaryHaveBlockedCentres) {
   EXPECT_GT(compared, 8000);
 }
 
-TEST(CSpace, CancelThrows) {
+TEST(CSpace, ProgressIsToldPerSliceAndACancelThrowsBeforeTheNextSlice) {
   GridSpec s{16, 16, 10, {0, 0, 1, 1}};
-  int calls = 0;
-  auto stopAtThree = [&](int done, int total) {
+  CancelToken stop = CancelToken::flag();
+  std::vector<int> told;
+  auto stopAfterThree = [&](int done, int total) {
     EXPECT_EQ(total, 10);
-    ++calls;
-    return done < 3;
+    told.push_back(done);
+    if (done == 3) stop.cancel();
   };
-  EXPECT_THROW(buildOccupancy(square({0, 0}, 0.1), {square({0.5, 0.5}, 0.2)}, s, stopAtThree), Cancelled);
-  EXPECT_EQ(calls, 4);
+  EXPECT_THROW(buildOccupancy(square({0, 0}, 0.1), {square({0.5, 0.5}, 0.2)}, s, stopAfterThree, stop), Cancelled);
+  EXPECT_EQ(told, (std::vector<int>{0, 1, 2, 3}));
+  told.clear();
+  stop.reset();
+  buildOccupancy(square({0, 0}, 0.1), {square({0.5, 0.5}, 0.2)}, s, [&](int done, int) { told.push_back(done); }, stop);
+  EXPECT_EQ(told.size(), 11u);  // 0 … 9, then 10 at the end
+}
+
+TEST(CSpace, ALongBuildStopsPromptlyOnADeadlineOrACancelFromAnotherThread) {
+  // 720 slices among 400 obstacles: well over a second uncancelled, a few ms a slice
+  const GridSpec s{64, 64, 720, {0, 0, 1, 1}};
+  Polygon obj;
+  for (int i = 0; i < 24; ++i) obj.outer.push_back({0.05 * std::cos(kTwoPi * i / 24), 0.05 * std::sin(kTwoPi * i / 24)});
+  std::vector<Polygon> obs;
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 20; ++j) obs.push_back(square({(i + 0.5) / 20, (j + 0.5) / 20}, 0.015));
+  int slices = 0;
+  auto count = [&](int done, int) { slices = done; };
+  using ms = std::chrono::duration<double, std::milli>;
+  auto t0 = std::chrono::steady_clock::now();
+  EXPECT_THROW(buildOccupancy(obj, obs, s, count, CancelToken::after(std::chrono::milliseconds(100))), Cancelled);
+  const ms first = std::chrono::steady_clock::now() - t0;
+  EXPECT_LT(slices, 720);
+  EXPECT_LT(first.count(), 1000.0);
+  std::printf("deadline 100 ms: stopped before slice %d of 720 after %.0f ms\n", slices, first.count());
+
+  CancelToken stop = CancelToken::flag();
+  std::thread canceller([stop] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    stop.cancel();
+  });
+  t0 = std::chrono::steady_clock::now();
+  EXPECT_THROW(buildCSpace(obj, obs, s, true, count, stop), Cancelled);
+  const ms second = std::chrono::steady_clock::now() - t0;
+  canceller.join();
+  EXPECT_LT(slices, 720);
+  EXPECT_LT(second.count(), 1000.0);
+  std::printf("cancel after 100 ms: stopped before slice %d of 720 after %.0f ms\n", slices, second.count());
 }
 
 TEST(Facets, SquareAgainstSquareCountsAndMatchesTheConvolution) {

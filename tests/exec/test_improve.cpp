@@ -302,8 +302,8 @@ TEST(Improve, StopsAtOnceWithoutTroubleAndWhenCancelled) {
   EXPECT_EQ(rep.stop_reason, "no trouble segments");
   EXPECT_EQ(rep.final_round, 0);
   EXPECT_EQ(rep.final_path.cells, rep.rounds[0].path.cells);
-  std::atomic<bool> cancel{true};
-  o.cancel = &cancel;
+  o.cancel = CancelToken::flag();
+  o.cancel.cancel();
   ImproveReport c = improvePath(r.inputs(), o);
   EXPECT_TRUE(c.rounds.empty());
   EXPECT_EQ(c.stop_reason, "cancelled");

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -131,7 +132,9 @@ TEST(BatchRun, SmallBatchWritesRowsAndAMatchingSummary) {
   BatchRunOptions opt;
   opt.jobs = 2;
   opt.on_row = [&](const BatchRow&) { ++seen; };
-  std::vector<BatchRow> rows = runUnits(batchUnits(combos), spec, opt);
+  BatchResult result = runUnits(batchUnits(combos), spec, opt);
+  EXPECT_FALSE(result.cancelled);
+  const std::vector<BatchRow>& rows = result.rows;
   ASSERT_EQ(rows.size(), combos.size());
   EXPECT_EQ(seen, int(combos.size()));
   const std::string dir = tempDir("small");
@@ -175,23 +178,43 @@ TEST(BatchRun, SameRowsWhateverTheSchedule) {
   BatchRunOptions one, two;
   one.jobs = 1;
   two.jobs = 2;
-  std::vector<BatchRow> a = runUnits(units, spec, one);
+  std::vector<BatchRow> a = runUnits(units, spec, one).rows;
   // Reversed unit order on two threads: another schedule, the same rows.
   std::vector<std::vector<BatchCombo>> rev(units.rbegin(), units.rend());
-  std::vector<BatchRow> b = runUnits(rev, spec, two);
+  std::vector<BatchRow> b = runUnits(rev, spec, two).rows;
   ASSERT_EQ(a.size(), b.size());
   for (size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(sameExceptWallTime(a[i], b[i])) << csvLine(a[i]) << "\n" << csvLine(b[i]);
 }
 
-TEST(BatchRun, StopFlagStartsNoMoreRuns) {
+TEST(BatchRun, ACancelStartsNoMoreRunsAndIsReported) {
   const BatchSpec spec = smallSpec();
-  std::atomic<bool> stop{false};
+  const auto units = batchUnits(enumerateCombos(spec));
+  CancelToken stop = CancelToken::flag();
   BatchRunOptions opt;
   opt.jobs = 1;
-  opt.stop = &stop;
-  opt.on_row = [&](const BatchRow&) { stop = true; };  // stop after the first row
-  std::vector<BatchRow> rows = runUnits(batchUnits(enumerateCombos(spec)), spec, opt);
-  EXPECT_EQ(rows.size(), 1u);
+  opt.cancel = stop;
+  opt.on_row = [&](const BatchRow&) { stop.cancel(); };  // stop after the first row
+  BatchResult r = runUnits(units, spec, opt);
+  EXPECT_EQ(r.rows.size(), 1u);
+  EXPECT_TRUE(r.cancelled);
+}
+
+TEST(BatchRun, ADeadlineStopsTheBatchAfterTheRunsUnderWay) {
+  const BatchSpec spec = smallSpec();
+  const auto units = batchUnits(enumerateCombos(spec));
+  BatchRunOptions opt;
+  opt.jobs = 2;
+  opt.cancel = CancelToken::deadline(CancelToken::Clock::now());  // already passed: nothing starts
+  auto t0 = std::chrono::steady_clock::now();
+  BatchResult r = runUnits(units, spec, opt);
+  EXPECT_TRUE(r.rows.empty());
+  EXPECT_TRUE(r.cancelled);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(1));
+  // A deadline that passes during the first runs: each thread finishes the run it is on, no more.
+  opt.cancel = CancelToken::after(std::chrono::milliseconds(1));
+  r = runUnits(units, spec, opt);
+  EXPECT_LE(r.rows.size(), 2u);
+  EXPECT_TRUE(r.cancelled);
 }
 
 TEST(BatchStats, MeanAndMedian) {

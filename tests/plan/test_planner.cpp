@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdlib>
+#include <thread>
 
 using namespace lcnp;
 
@@ -152,13 +154,60 @@ TEST(Planner, MergeKeepsOneDirectionPerSegment) {
   EXPECT_EQ(segs[2].dir, 2);
 }
 
-TEST(Planner, CancelStopsTheSearch) {
-  GridSpec s = spec(64, 64, 32);
-  OccupancyGrid g(s);
-  std::atomic<bool> cancel{true};
+namespace {
+// A wall across x = nx/2 leaves the goal unreachable: an uncancelled search expands the start's half.
+OccupancyGrid walledGrid(int n, int nt) {
+  OccupancyGrid g(spec(n, n, nt));
+  for (int j = 0; j < n; ++j)
+    for (int k = 0; k < nt; ++k) g.set({n / 2, j, k}, true);
+  return g;
+}
+PlannedPath searchAcrossTheWall(const OccupancyGrid& g, const CancelToken& cancel, SearchKind kind) {
   PlanOptions o;
-  o.cancel = &cancel;
-  PlannedPath p = planPath(g, centre(s, {0, 0, 0}), centre(s, {63, 63, 16}), o);
-  EXPECT_FALSE(p.found);
+  o.kind = kind;
+  o.cancel = cancel;
+  const int n = g.spec.nx;
+  return planPath(g, centre(g.spec, {1, 1, 0}), centre(g.spec, {n - 2, n - 2, g.spec.nt / 2}), o);
+}
+} // namespace
+
+TEST(Planner, CancelledOrPastItsDeadlineTheSearchStopsAtItsFirstPoll) {
+  const OccupancyGrid g = walledGrid(64, 32);
+  for (SearchKind kind : {SearchKind::BreadthFirst, SearchKind::BestFirst}) {
+    const PlannedPath full = searchAcrossTheWall(g, {}, kind);
+    EXPECT_FALSE(full.found);
+    EXPECT_NE(full.reason, "cancelled");
+    EXPECT_GT(full.expanded, 60000u);  // about half of the 131072 cells
+    CancelToken cancelled = CancelToken::flag();
+    cancelled.cancel();
+    for (const CancelToken& t : {cancelled, CancelToken::deadline(CancelToken::Clock::now()),
+                                 CancelToken() || cancelled}) {
+      const PlannedPath p = searchAcrossTheWall(g, t, kind);
+      EXPECT_FALSE(p.found);
+      EXPECT_EQ(p.reason, "cancelled");
+      EXPECT_LE(p.expanded, 4096u);  // polled every 4096 expansions
+    }
+  }
+}
+
+TEST(Planner, ADeadlineOrACancelFromAnotherThreadStopsALongSearchPromptly) {
+  const OccupancyGrid g = walledGrid(256, 64);  // 4.2 M cells: an uncancelled search takes far longer
+  const size_t half = g.spec.cellCount() / 2;
+  auto t0 = std::chrono::steady_clock::now();
+  PlannedPath p = searchAcrossTheWall(g, CancelToken::after(std::chrono::milliseconds(2)), SearchKind::BreadthFirst);
   EXPECT_EQ(p.reason, "cancelled");
+  EXPECT_LT(p.expanded, half);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(2));
+
+  CancelToken stop = CancelToken::flag();
+  std::thread canceller([stop] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    stop.cancel();
+  });
+  t0 = std::chrono::steady_clock::now();
+  p = searchAcrossTheWall(g, stop, SearchKind::BestFirst);
+  canceller.join();
+  EXPECT_EQ(p.reason, "cancelled");
+  EXPECT_LT(p.expanded, half);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(2));
 }
