@@ -11,6 +11,10 @@ void setParamFromFlag(Session& s, const std::string& flag, const std::string& na
   }
 }
 
+void setIntParamIfGiven(Session& s, const Args& a, const std::string& flag, const std::string& name) {
+  if (a.has(flag)) setParamFromFlag(s, flag, name, a.integer(flag, s.params().integer(name)));
+}
+
 nlohmann::json paramsFlag(const Args& a) {
   auto p = a.opt("--params");
   if (!p) return nullptr;

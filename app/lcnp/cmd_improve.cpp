@@ -36,7 +36,7 @@ int improve(const cli::Args& a) {
   s.loadScene(cli::sceneArgument(a));
   if (auto t = a.opt("--task")) s.selectTask(*t);
   cli::applyParamsFlag(s, a);
-  if (a.has("--seed")) cli::setParamFromFlag(s, "--seed", "seed", a.integer("--seed", 1));
+  cli::setIntParamIfGiven(s, a, "--seed", "seed");
   if (auto g = a.opt("--grid")) {
     auto n = cli::parseGridFlag(*g);
     s.setParams({{"grid_nx", n[0]}, {"grid_ny", n[1]}, {"grid_nt", n[2]}});

@@ -59,8 +59,8 @@ int run(const cli::Args& a) {
   s.loadScene(cli::sceneArgument(a));
   if (auto t = a.opt("--task"); t && *t != "all") s.selectTask(*t);
   cli::applyParamsFlag(s, a);
-  if (a.has("--seed")) cli::setParamFromFlag(s, "--seed", "seed", a.integer("--seed", 1));
-  if (a.has("--max-steps")) cli::setParamFromFlag(s, "--max-steps", "max_steps", a.integer("--max-steps", 1500));
+  cli::setIntParamIfGiven(s, a, "--seed", "seed");
+  cli::setIntParamIfGiven(s, a, "--max-steps", "max_steps");
   if (a.has("--free-space-only")) s.setParam("free_space_only", true);
   // --backend sim|rig, --rig HOST:PORT: the same engine on the virtual or a real rig (docs/rig-protocol.md)
   const std::string backend = a.str("--backend", a.has("--rig") ? "rig" : "sim");

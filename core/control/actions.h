@@ -15,8 +15,8 @@ struct ActionSetParams {
   int l = 5;                              // directions per point
   double d = 0.02;                        // push length, metres
   double theta_max = degToRad(60.0);      // half-spread of the directions about the normal
-  int length_levels = 1;                  // 1: only d; 2: d and d/2; 3: d, d/2, d/4 …
-  double standoff = 0.01;                 // the pusher starts this far before the contact point
+  int length_levels = 3;                  // 1: only d (the thesis); 2: d and d/2; 3: d, d/2, d/4 …
+  double standoff = 0.012;                // the pusher starts this far before the contact point (room for sensing error)
 };
 
 /// One push in the object frame: contact point on an edge, unit direction (into the object), length.
@@ -29,7 +29,7 @@ struct PushPrimitive {
 };
 
 /// Every primitive of the object (edges of the outer loop, which must be CCW as normalized).
-/// Size = edges · k · l · length_levels (120 for the 6-edged L-shape with k = 4, l = 5, one length).
+/// Size = edges · k · l · length_levels (120 for the 6-edged L-shape with k = 4, l = 5, one length as in the thesis).
 std::vector<PushPrimitive> makeActionSet(const Polygon& objectLocal, const ActionSetParams& p);
 
 /// The primitive as a table-frame push [x y dx dy] for the object at `at`: the pusher starts

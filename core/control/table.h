@@ -33,8 +33,8 @@ struct TableEntry {
 /// (§3.3.1, last paragraph): highest (successes + 1) / (uses + 2); the nearest keeps ties, so a
 /// table without statistics selects exactly as before. Negative disables.
 struct SelectionFilter {
-  int min_uses = 0;
-  double min_success = 0.0;
+  int min_uses = 0;            // 0: off
+  double min_success = 0.2;
   double same_motion = 1e-4;
   /// Entries whose action the world cannot make now (optional; e.g. a pusher start inside a wall).
   std::function<bool(const TableEntry&)> feasible;

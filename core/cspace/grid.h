@@ -2,6 +2,7 @@
 // The 2+1D occupancy grid of DESIGN.md's grid convention.
 // Cell (i, j, k) has centre (xmin + (i+½)Δx, ymin + (j+½)Δy, k·2π/nt); θ wraps around.
 #include "core/geom/polygon.h"
+#include "core/scene/scene.h"
 
 #include <cstdint>
 #include <optional>
@@ -19,7 +20,7 @@ inline bool operator!=(Cell a, Cell b) { return !(a == b); }
 enum ContextBit : uint8_t { kPlusX = 1, kMinusX = 2, kPlusY = 4, kMinusY = 8, kPlusTheta = 16, kMinusTheta = 32 };
 
 struct GridSpec {
-  int nx = 128, ny = 128, nt = 60;
+  int nx = GridSize{}.nx, ny = GridSize{}.ny, nt = GridSize{}.nt;  // the scene format's default
   Box2 workspace{0, 0, 0.4572, 0.4572};
 
   double dx() const { return (workspace.xmax - workspace.xmin) / nx; }

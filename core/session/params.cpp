@@ -28,75 +28,96 @@ ParamSpec B(const char* n, const char* l, bool d, const char* g, const char* h) 
 ParamSpec C(const char* n, const char* l, const char* d, std::vector<std::string> c, const char* g, const char* h) {
   return {n, l, ParamKind::Choice, d, 0, 0, std::move(c), "", g, h};
 }
-} // namespace
 
-const std::vector<ParamSpec>& paramSpecs() {
-  static const std::vector<ParamSpec> specs = {
-      I("grid_nx", "Grid cells in x", 128, 4, 1024, "planner", "Planner resolution along x (cells over the workspace)."),
-      I("grid_ny", "Grid cells in y", 128, 4, 1024, "planner", "Planner resolution along y."),
-      I("grid_nt", "Grid slices in θ", 60, 4, 720, "planner", "Planner resolution in orientation (slices over 360°)."),
-      C("search", "Search", "bfs", {"bfs", "best"}, "planner", "Breadth-first (fewest steps) or best-first (A*) search."),
-      I("k", "Points per edge k", 4, 1, 16, "controller", "Equally spaced pushing points along each edge (§4.2.2)."),
-      I("l", "Directions per point l", 5, 1, 15, "controller", "Push directions spread over ±θ_max about the edge normal."),
-      D("push_length", "Push length d", 0.02, 0.001, 0.1, "m", "controller", "Length of a push in contact."),
-      I("push_levels", "Push length levels", 3, 1, 5, "controller",
+// Degrees of a module's radians, without the round trip's last-bit noise (60, not 59.999…).
+double deg(double rad) { return std::round(radToDeg(rad) * 1e9) / 1e9; }
+const char* supportName(SupportKind k) { return k == SupportKind::Random3 ? "random3" : "hull"; }
+const char* responseName(ContactResponse r) { return r == ContactResponse::Penalty ? "penalty" : "sequential"; }
+
+// The defaults are the modules' own (GridSpec{}, ControllerParams{}, EngineParams{}, …), read here so
+// that the engine's tests and one-shot tools run with the app's settings; only table_sim_step, which
+// no module takes, has its default here.
+std::vector<ParamSpec> declaredSpecs() {
+  const GridSpec grid;
+  const ControllerParams ctrl;
+  const ActionSetParams& act = ctrl.actions;
+  const EngineParams eng;
+  const ErrorModel err;
+  const SimWorldConfig world;
+  const PushParams push;
+  const CarOptions car;
+  const bool car_noise = car.noise.steer != 0 || car.noise.distance != 0 || car.noise.heading != 0;
+  return {
+      I("grid_nx", "Grid cells in x", grid.nx, 4, 1024, "planner", "Planner resolution along x (cells over the workspace)."),
+      I("grid_ny", "Grid cells in y", grid.ny, 4, 1024, "planner", "Planner resolution along y."),
+      I("grid_nt", "Grid slices in θ", grid.nt, 4, 720, "planner", "Planner resolution in orientation (slices over 360°)."),
+      C("search", "Search", searchKindName(eng.search), {"bfs", "best"}, "planner", "Breadth-first (fewest steps) or best-first (A*) search."),
+      I("k", "Points per edge k", act.k, 1, 16, "controller", "Equally spaced pushing points along each edge (§4.2.2)."),
+      I("l", "Directions per point l", act.l, 1, 15, "controller", "Push directions spread over ±θ_max about the edge normal."),
+      D("push_length", "Push length d", act.d, 0.001, 0.1, "m", "controller", "Length of a push in contact."),
+      I("push_levels", "Push length levels", act.length_levels, 1, 5, "controller",
         "1: only d (the thesis); n: also d/2 … d/2^(n-1), for the fine approach to the goal."),
-      D("theta_max_deg", "Direction spread θ_max", 60, 0, 89, "deg", "controller", "Half-spread of push directions."),
-      D("standoff", "Pusher standoff", 0.012, 0.0, 0.05, "m", "controller",
+      D("theta_max_deg", "Direction spread θ_max", deg(act.theta_max), 0, 89, "deg", "controller", "Half-spread of push directions."),
+      D("standoff", "Pusher standoff", act.standoff, 0.0, 0.05, "m", "controller",
         "The pusher starts this far before the contact point (room for the sensing error)."),
-      C("metric", "Inversion metric", "euclidean", {"euclidean", "split"}, "controller",
+      C("metric", "Inversion metric", metricName(ctrl.metric), {"euclidean", "split"}, "controller",
         "Nearest neighbour in the normalized space, or rotation apart from translation."),
-      I("kd_threshold", "k-d tree above", 100, 0, 100000, "controller", "Tables with more entries use a k-d tree."),
-      I("stats_min_uses", "Statistics: min uses", 0, 0, 1000, "controller",
+      I("kd_threshold", "k-d tree above", int(ctrl.kd_threshold), 0, 100000, "controller", "Tables with more entries use a k-d tree."),
+      I("stats_min_uses", "Statistics: min uses", eng.filter.min_uses, 0, 1000, "controller",
         "Skip table entries used at least this often with a poor success ratio (0 = off)."),
-      D("stats_min_success", "Statistics: min success ratio", 0.2, 0, 1, "", "controller",
+      D("stats_min_success", "Statistics: min success ratio", eng.filter.min_success, 0, 1, "", "controller",
         "Success ratio below which a well-tried entry is skipped."),
-      D("push_direction_error_deg", "Push direction error", 10, 0, 45, "deg", "errors",
+      D("push_direction_error_deg", "Push direction error", deg(err.push_direction), 0, 45, "deg", "errors",
         "Control error: push direction uniform in ±this (§4.2.2)."),
-      D("position_error", "Position sensing error", 0.01, 0, 0.05, "m", "errors",
+      D("position_error", "Position sensing error", err.position, 0, 0.05, "m", "errors",
         "Radius of the position sensing ball."),
-      D("theta_error_deg", "Angle sensing error", 10, 0, 45, "deg", "errors", "Angle sensing uniform in ±this."),
-      B("control_noise", "Control noise on", true, "errors", "Apply the push direction error in SimWorld."),
-      B("sensing_noise", "Sensing noise on", true, "errors", "Apply the sensing errors in SimWorld."),
-      D("eps_p", "Tube ε_p", 0.0, 0, 0.1, "m", "engine",
+      D("theta_error_deg", "Angle sensing error", deg(err.theta), 0, 45, "deg", "errors", "Angle sensing uniform in ±this."),
+      B("control_noise", "Control noise on", world.control_noise, "errors", "Apply the push direction error in SimWorld."),
+      B("sensing_noise", "Sensing noise on", world.sensing_noise, "errors", "Apply the sensing errors in SimWorld."),
+      D("eps_p", "Tube ε_p", eng.eps_p, 0, 0.1, "m", "engine",
         "Half-width of the tube around the path whose contexts are built before the run."),
-      D("eps_g", "Segment tolerance ε_g", 0.01, 0.0005, 0.1, "m", "engine",
+      D("eps_g", "Segment tolerance ε_g", eng.eps_g, 0.0005, 0.1, "m", "engine",
         "A segment is done when the sensed state is within ε_g of its end (normalized metric)."),
-      I("max_steps", "Max pushes", 1500, 1, 100000, "engine", "Pushes before a run gives up."),
-      I("max_tries", "Max tries per segment", 60, 1, 10000, "engine", "Pushes before a segment counts as failed."),
-      I("max_replans", "Max replans", 20, 0, 1000, "engine", "Replans before a run gives up."),
-      I("limit_cycle_window", "Limit-cycle window", 15, 2, 1000, "engine",
+      I("max_steps", "Max pushes", eng.max_steps, 1, 100000, "engine", "Pushes before a run gives up."),
+      I("max_tries", "Max tries per segment", eng.max_tries, 1, 10000, "engine", "Pushes before a segment counts as failed."),
+      I("max_replans", "Max replans", eng.max_replans, 0, 1000, "engine", "Replans before a run gives up."),
+      I("limit_cycle_window", "Limit-cycle window", eng.limit_cycle_window, 2, 1000, "engine",
         "Pushes without progress, revisiting cells, that count as a limit cycle."),
-      I("goal_samples", "Readings near the goal", 16, 1, 256, "engine",
+      I("goal_samples", "Readings near the goal", eng.goal_samples, 1, 256, "engine",
         "Sensor readings averaged when close to the goal (1 = single readings)."),
-      D("goal_margin", "Goal margin", 0.6, 0.1, 1.0, "", "engine",
+      D("goal_margin", "Goal margin", eng.goal_margin, 0.1, 1.0, "", "engine",
         "The averaged estimate must be within this fraction of the task tolerance."),
-      B("prebuild_contexts", "Build expected contexts", true, "engine",
+      B("prebuild_contexts", "Build expected contexts", eng.prebuild_contexts, "engine",
         "Build the controllers of the contexts in the tube before the run (else only on demand)."),
-      B("gray_on_failure", "Gray cells on failure", true, "engine",
+      B("gray_on_failure", "Gray cells on failure", eng.gray_on_failure, "engine",
         "Cells of a failed segment turn gray for the replan (§4.2.7)."),
-      B("free_space_only", "Free-space controller only", false, "engine",
+      B("free_space_only", "Free-space controller only", eng.free_space_only, "engine",
         "Baseline: the context-0 controller everywhere."),
-      I("seed", "Seed", 1, 0, 2147483647, "engine", "Seed of the error models and of random supports."),
-      D("mu_c", "Pusher friction μ_c", 0.3, 0, 2, "", "simulator", "Pusher–object friction coefficient."),
-      D("mu_support", "Support friction μ", 0.5, 0.01, 2, "", "simulator", "Object–table friction."),
-      C("support", "Support model", "hull", {"hull", "random3"}, "simulator",
+      I("seed", "Seed", int(world.seed), 0, 2147483647, "engine", "Seed of the error models and of random supports."),
+      D("mu_c", "Pusher friction μ_c", push.mu_contact, 0, 2, "", "simulator", "Pusher–object friction coefficient."),
+      D("mu_support", "Support friction μ", push.mu_support, 0.01, 2, "", "simulator", "Object–table friction."),
+      C("support", "Support model", supportName(push.support.kind), {"hull", "random3"}, "simulator",
         "Support forces at the hull vertices or three random points per push."),
-      C("response", "Contact response", "sequential", {"sequential", "penalty"}, "simulator",
+      C("response", "Contact response", responseName(push.response), {"sequential", "penalty"}, "simulator",
         "Collision response at obstacle contacts (§4.2.3)."),
-      D("sim_step", "Integration step", 0.0005, 0.00005, 0.005, "m", "simulator",
+      D("sim_step", "Integration step", push.step, 0.00005, 0.005, "m", "simulator",
         "Pusher advance per integration step of the simulated world."),
-      I("car_rmax", "Car: reversals R_max", 3, 0, 20, "car",
+      I("car_rmax", "Car: reversals R_max", car.rmax, 0, 20, "car",
         "Reversals the backchained car path may have (§3.3.2)."),
-      I("car_kmax", "Car: largest k", 3, 1, 5, "car",
+      I("car_kmax", "Car: largest k", car.kmax, 1, 5, "car",
         "Longest action sequence tried for the k–δ table (§4.3.1)."),
-      B("car_noise", "Car: control noise", true, "car",
+      B("car_noise", "Car: control noise", car_noise, "car",
         "Steering, duration and heading-slip noise while tracking the car path."),
-      I("car_track_steps", "Car: max tracking steps", 200, 1, 10000, "car",
+      I("car_track_steps", "Car: max tracking steps", car.track_steps, 1, 10000, "car",
         "Sequences the car's local controller may execute before it gives up."),
       D("table_sim_step", "Learning integration step", 0.001, 0.00005, 0.005, "m", "simulator",
         "Integration step used when sampling the controllers' forward tables (coarser = faster learning)."),
   };
+}
+} // namespace
+
+const std::vector<ParamSpec>& paramSpecs() {
+  static const std::vector<ParamSpec> specs = declaredSpecs();
   return specs;
 }
 
@@ -240,6 +261,15 @@ ErrorModel errorModelOf(const Params& p) {
   e.position = p.num("position_error");
   e.theta = degToRad(p.num("theta_error_deg"));
   return e;
+}
+
+SimWorldConfig simWorldConfigOf(const Params& p) {
+  SimWorldConfig w;
+  w.errors = errorModelOf(p);
+  w.control_noise = p.flag("control_noise");
+  w.sensing_noise = p.flag("sensing_noise");
+  w.seed = uint64_t(p.integer("seed"));
+  return w;
 }
 
 CarOptions carOptionsOf(const Params& p) {

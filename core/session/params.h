@@ -65,6 +65,8 @@ GridSpec gridSpecOf(const Params& p, const Box2& workspace);
 ControllerParams controllerParamsOf(const Params& p);
 EngineParams engineParamsOf(const Params& p);
 ErrorModel errorModelOf(const Params& p);
+/// The simulated world's error models, noise switches and seed (its obstacles are the scene's).
+SimWorldConfig simWorldConfigOf(const Params& p);
 /// Car planning and tracking options (car_* parameters and the seed).
 CarOptions carOptionsOf(const Params& p);
 /// Simulator settings; the object's own support model and μ_c (when given) win over the defaults.

@@ -43,10 +43,7 @@ std::vector<std::string> Session::backends() {
 }
 
 std::shared_ptr<World> makeSimWorld(const WorldContext& c) {
-  SimWorldConfig w;
-  w.errors = errorModelOf(c.params);
-  w.control_noise = c.params.flag("control_noise");
-  w.sensing_noise = c.params.flag("sensing_noise");
+  SimWorldConfig w = simWorldConfigOf(c.params);
   w.seed = c.seed;
   w.obstacles = obstaclePolygons(c.env.obstacles);
   return std::make_shared<SimWorld>(makePushSimulator(c.env, c.push, c.seed * 7919 + 17), c.start, w);

@@ -26,6 +26,7 @@ PushResult fakePush(const Pose2& pose, const PushAction& a) {
 
 TEST(ActionSet, LShapeHas120ActionsWithThesisSampling) {
   ActionSetParams p;  // k = 4, l = 5, d = 2 cm, θ_max = 60°
+  p.length_levels = 1;  // the thesis's one push length (the app's default has three)
   auto acts = makeActionSet(lShape(), p);
   EXPECT_EQ(acts.size(), 120u);
   Polygon L = lShape();
@@ -122,7 +123,9 @@ TEST(ControllerLibrary, BuildsOnDemandCachesAndUsesFreeSpaceForContextZero) {
   int withCalls = 0, freeCalls = 0;
   PushSimulator with = [&](const Pose2& p, const PushAction& a) { ++withCalls; return fakePush(p, a); };
   PushSimulator fs = [&](const Pose2& p, const PushAction& a) { ++freeCalls; return fakePush(p, a); };
-  ControllerLibrary lib(lShape(), ControllerParams{}, with, fs);
+  ControllerParams thesis;  // one push length: the 120 actions of the thesis's L
+  thesis.actions.length_levels = 1;
+  ControllerLibrary lib(lShape(), thesis, with, fs);
   bool built = false;
   LocalController& c0 = lib.get(0, {0.2, 0.2, 0}, &built);
   EXPECT_TRUE(built);

@@ -49,9 +49,15 @@ inline SceneRig makeSceneRig(const std::string& env, const std::string& task_id,
   free.obstacles.clear();
   free.workspace = {-1e3, -1e3, 1e3, 1e3};
   const Polygon shape = r.object.polygon;
-  r.make_library = [shape, envr, free, pp] {
-    return std::make_shared<ControllerLibrary>(shape, ControllerParams{}, makePushSimulator(envr, pp, 1),
-                                               makePushSimulator(free, pp, 1));
+  // Not the app's controller (three push lengths, 12 mm standoff): these scenarios keep the one they
+  // were made with, the thesis's single push length d and a 1 cm standoff. With the fine lengths the
+  // bar's first path through the gap leaves the improvement loop nothing to gain (its final path stays
+  // round 0's), and the loop's §4.2.7 target is what they test.
+  ControllerParams cp;
+  cp.actions.length_levels = 1;
+  cp.actions.standoff = 0.01;
+  r.make_library = [shape, envr, free, pp, cp] {
+    return std::make_shared<ControllerLibrary>(shape, cp, makePushSimulator(envr, pp, 1), makePushSimulator(free, pp, 1));
   };
   r.library = r.make_library();
   r.d_max = r.library->dMax();
@@ -63,6 +69,7 @@ inline SceneRig makeSceneRig(const std::string& env, const std::string& task_id,
     w.seed = seed;
     return std::make_shared<SimWorld>(makePushSimulator(envr, pp, seed * 7919 + 17), start, w);
   };
+  // the app's engine defaults (EngineParams{}) but for this one:
   r.params.prebuild_contexts = false;  // controllers built when met: shorter tests
   return r;
 }

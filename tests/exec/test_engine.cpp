@@ -13,7 +13,8 @@ Polygon lShape() {
   p.outer = {{0, 0}, {0.06, 0}, {0.06, 0.02}, {0.02, 0.02}, {0.02, 0.06}, {0, 0.06}};
   return centredOnCentroid(p);
 }
-constexpr double kStandoff = 0.01;
+// The tests run with the app's defaults (ControllerParams{}, EngineParams{}: the parameter list reads them).
+const double kStandoff = ActionSetParams{}.standoff;
 // Analytic stand-in for the simulator: the object follows the in-contact part of the push by 80 %
 // and turns with the moment of the push about its centre.
 PushResult fakePush(const Pose2& pose, const PushAction& a) {
@@ -40,10 +41,7 @@ Rig makeRig(uint64_t seed, bool noise, PushSimulator sim = fakePush) {
   Rig r;
   GridSpec s{64, 64, 36, {0, 0, 0.6, 0.6}};
   r.grid = std::make_shared<OccupancyGrid>(s);
-  ControllerParams cp;
-  cp.actions.length_levels = 3;
-  cp.actions.standoff = kStandoff;
-  r.lib = std::make_shared<ControllerLibrary>(lShape(), cp, sim, sim);
+  r.lib = std::make_shared<ControllerLibrary>(lShape(), ControllerParams{}, sim, sim);
   r.task.id = "t";
   r.task.start = {0.15, 0.15, 0.5};
   r.task.goal = {0.4, 0.35, 0.0};

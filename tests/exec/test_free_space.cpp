@@ -19,10 +19,7 @@ RunMetrics freeSpaceRun(const Pose2& start, uint64_t seed) {
   PushParams pp;
   pp.step = 0.001;  // coarser integration keeps the scenario quick
   auto grid = std::make_shared<OccupancyGrid>(GridSpec{64, 64, 36, env.workspace});
-  ControllerParams cp;
-  cp.actions.length_levels = 3;
-  cp.actions.standoff = 0.012;
-  auto lib = std::make_shared<ControllerLibrary>(L, cp, makePushSimulator(env, pp, seed), makePushSimulator(env, pp, seed));
+  auto lib = std::make_shared<ControllerLibrary>(L, ControllerParams{}, makePushSimulator(env, pp, seed), makePushSimulator(env, pp, seed));
   Task t;
   t.start = start;
   t.goal = {0, 0, 0};
