@@ -46,6 +46,14 @@ if(ompl_FOUND)
 endif()
 lcnp_test_suite(experiment LIBS lcnp_experiment)
 
+# The layering of core/: every include follows the dependency list of core/CMakeLists.txt; the
+# self-test plants violations in a temporary tree and expects each one reported.
+find_package(Python3 QUIET COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME layers.core COMMAND ${Python3_EXECUTABLE} ${LCNP_SOURCE_DIR}/scripts/check_layers.py ${LCNP_SOURCE_DIR})
+  add_test(NAME layers.self_test COMMAND ${Python3_EXECUTABLE} ${LCNP_SOURCE_DIR}/scripts/check_layers.py --self-test)
+endif()
+
 # CLI tests run the real executable.
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 if(cli_srcs)
