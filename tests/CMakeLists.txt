@@ -24,6 +24,7 @@ function(lcnp_test_suite dir)
   gtest_discover_tests(test_${dir} PROPERTIES ENVIRONMENT "${LCNP_TEST_ENV}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
+lcnp_test_suite(util    LIBS lcnp_util)
 lcnp_test_suite(geom    LIBS lcnp_geom)
 lcnp_test_suite(scene   LIBS lcnp_scene)
 lcnp_test_suite(cspace  LIBS lcnp_cspace)
@@ -44,6 +45,14 @@ if(ompl_FOUND)
   target_link_libraries(test_car_oracle PRIVATE ${LCNP_OMPL_LIBS})
 endif()
 lcnp_test_suite(experiment LIBS lcnp_experiment)
+
+# The layering of core/: every include follows the dependency list of core/CMakeLists.txt; the
+# self-test plants violations in a temporary tree and expects each one reported.
+find_package(Python3 QUIET COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME layers.core COMMAND ${Python3_EXECUTABLE} ${LCNP_SOURCE_DIR}/scripts/check_layers.py ${LCNP_SOURCE_DIR})
+  add_test(NAME layers.self_test COMMAND ${Python3_EXECUTABLE} ${LCNP_SOURCE_DIR}/scripts/check_layers.py --self-test)
+endif()
 
 # CLI tests run the real executable.
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)

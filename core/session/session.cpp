@@ -43,12 +43,9 @@ std::vector<std::string> Session::backends() {
 }
 
 std::shared_ptr<World> makeSimWorld(const WorldContext& c) {
-  SimWorldConfig w;
-  w.errors = errorModelOf(c.params);
-  w.control_noise = c.params.flag("control_noise");
-  w.sensing_noise = c.params.flag("sensing_noise");
+  SimWorldConfig w = simWorldConfigOf(c.params);
   w.seed = c.seed;
-  for (const Obstacle& o : c.env.obstacles) w.obstacles.push_back(o.polygon);
+  w.obstacles = obstaclePolygons(c.env.obstacles);
   return std::make_shared<SimWorld>(makePushSimulator(c.env, c.push, c.seed * 7919 + 17), c.start, w);
 }
 
@@ -97,7 +94,7 @@ Session::~Session() {
     stop_ = true;
     queue_.clear();
   }
-  cancel_ = true;
+  cancel_.cancel();
   q_cv_.notify_all();
   if (thread_.joinable()) thread_.join();
 }
@@ -112,7 +109,7 @@ void Session::worker() {
       job = std::move(queue_.front());
       queue_.pop_front();
       running_job_ = true;
-      cancel_ = false;
+      cancel_.reset();
     }
     job();
     {
@@ -164,7 +161,7 @@ void Session::cancel() {
     std::lock_guard<std::mutex> l(q_mu_);
     queue_.clear();  // queued sync calls see "cancelled before it ran"
   }
-  cancel_ = true;
+  cancel_.cancel();
   pause_ = true;
   idle_cv_.notify_all();
 }
@@ -335,17 +332,15 @@ void Session::doBuildCSpace() {
   GridSpec g = gridSpecOf(s.params, s.scene->workspace);
   std::string key = gridKey(s.scene_rev, s.object, g);
   if (s.grid && s.grid_key == key) return;
-  std::vector<Polygon> obstacles;
-  for (const Obstacle& o : s.scene->obstacles) obstacles.push_back(o.polygon);
+  std::vector<Polygon> obstacles = obstaclePolygons(s.scene->obstacles);
   progress_ = 0;
   publish("building");
   auto t0 = std::chrono::steady_clock::now();
   OccupancyGrid grid;
   try {
-    grid = buildOccupancy(s.object.polygon, obstacles, g, [this](int done, int total) {
-      progress_ = total ? double(done) / total : 1.0;
-      return !cancel_.load();
-    });
+    grid = buildOccupancy(
+        s.object.polygon, obstacles, g, [this](int done, int total) { progress_ = total ? double(done) / total : 1.0; },
+        cancel_);
   } catch (const Cancelled&) {
     progress_ = 0;
     publish("idle", "C-space build cancelled");
@@ -365,7 +360,7 @@ PlannedPath Session::doPlan() {
   State& s = *st_;
   PlanOptions o;
   parseSearchKind(s.params.choice("search"), o.kind);
-  o.cancel = &cancel_;
+  o.cancel = cancel_;
   publish("planning");
   PlannedPath p = planPath(*s.grid, s.task.start, s.task.goal, o);
   s.path = std::make_shared<const PlannedPath>(p);
@@ -429,7 +424,7 @@ RunMetrics Session::doRun() {
   ensureEngine();
   State& s = *st_;
   Engine& e = *s.engine;
-  while (!e.finished() && !cancel_.load() && !pause_.load()) {
+  while (!e.finished() && !cancel_.cancelled() && !pause_.load()) {
     const LogRecord& r = e.step();
     auto t = s.world->truePose();
     s.trail.push_back(t ? *t : r.sensed);
@@ -437,7 +432,7 @@ RunMetrics Session::doRun() {
     if (!e.finished()) publish("running");
   }
   if (e.finished()) publish(e.metrics().success ? "succeeded" : "failed", e.metrics().failure);
-  else publish("paused", cancel_.load() ? "cancelled" : "paused");
+  else publish("paused", cancel_.cancelled() ? "cancelled" : "paused");
   return e.metrics();
 }
 
@@ -643,8 +638,7 @@ std::shared_ptr<const FacetMesh> Session::facets() {
     doBuildCSpace();
     State& s = *st_;
     if (!s.facets) {
-      std::vector<Polygon> obstacles;
-      for (const Obstacle& o : s.scene->obstacles) obstacles.push_back(o.polygon);
+      std::vector<Polygon> obstacles = obstaclePolygons(s.scene->obstacles);
       s.facets = std::make_shared<const FacetMesh>(
           facetMesh(s.object.polygon, obstacles, computeFacets(s.object.polygon, obstacles)));
     }
@@ -731,7 +725,7 @@ Obstacle obstacleArg(const nlohmann::json& j) {
       const auto& w = j["wall"];
       Wall wall{{w.at("from").at(0).get<double>(), w.at("from").at(1).get<double>()},
                 {w.at("to").at(0).get<double>(), w.at("to").at(1).get<double>()},
-                w.value("thickness", 0.0254)};
+                w.value("thickness", kDefaultWallThickness)};
       o.wall = wall;
       o.polygon.outer = wallRectangle(wall.from, wall.to, wall.thickness);
     } catch (const nlohmann::json::exception&) {
@@ -756,7 +750,7 @@ nlohmann::json Session::doExecute(const nlohmann::json& c) {
     // a pushing scene or a car scene, told apart by its format (or, for a library name, its folder)
     const bool posted = c.contains("scene") && c["scene"].is_object();
     const bool car = cmd == "load_car" ||
-                     (posted ? c["scene"].value("format", std::string()) == "lcnp-car-scene/1" : isCarSceneRef(str("path")));
+                     (posted ? isCarSceneJson(c["scene"]) : isCarSceneRef(str("path")));
     if (car) {
       doSetCarScene(posted ? parseCarScene(c["scene"], "<posted car scene>")
                            : ::lcnp::loadCarScene(resolveCarScenePath(str("path"))));

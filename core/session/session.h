@@ -34,7 +34,7 @@ struct WorldContext {
   const PushParams& push;          // simulator settings for the object (its support model and μ_c applied)
   Pose2 start;                     // the task's start (a simulation starts there; hardware ignores it)
   uint64_t seed = 1;
-  const nlohmann::json& options;   // the backend's options, e.g. {"address": "127.0.0.1:7650"}
+  const nlohmann::json& options;   // the backend's options, e.g. {"address": "HOST:PORT"}
 };
 
 /// Makes a World for a backend name ("sim" and "rig" built in). Throws InputError for bad options
@@ -193,7 +193,8 @@ class Session {
   std::condition_variable q_cv_, idle_cv_;
   std::deque<std::function<void()>> queue_;
   bool running_job_ = false, stop_ = false;
-  std::atomic<bool> cancel_{false}, pause_{false};
+  const CancelToken cancel_ = CancelToken::flag();  // re-armed before each job
+  std::atomic<bool> pause_{false};
   std::atomic<double> progress_{0};
   std::thread thread_;
 };
