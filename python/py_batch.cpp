@@ -10,7 +10,6 @@
 
 #include <pybind11/stl.h>
 
-#include <atomic>
 
 namespace lcnp::py {
 
@@ -20,10 +19,13 @@ using nlohmann::json;
 
 namespace {
 
-/// Set from any thread; the calls that take one stop at their next check.
-struct CancelToken {
-  std::atomic<bool> flag{false};
+/// Python's CancelToken: core's token (a flag its copies share), cancelled from any thread.
+struct PyCancel {
+  CancelToken token = CancelToken::flag();
 };
+
+// The caller's token, or a fresh one that only Ctrl-C fires.
+CancelToken tokenOf(const PyCancel* c) { return c ? c->token : CancelToken::flag(); }
 
 // One row with the column names of results.csv (docs/experiments.md).
 pyb::dict rowDict(const BatchRow& r) {
@@ -51,15 +53,15 @@ CarScene carSceneArg(pyb::handle scene) {
 } // namespace
 
 void registerBatch(pyb::module_& m) {
-  pyb::class_<CancelToken>(m, "CancelToken", "Pass to bench_tasks / run_car; cancel() from any thread stops them.")
+  pyb::class_<PyCancel>(m, "CancelToken", "Pass to bench_tasks / run_car; cancel() from any thread stops them.")
       .def(pyb::init<>())
-      .def("cancel", [](CancelToken& t) { t.flag = true; })
-      .def_property_readonly("cancelled", [](const CancelToken& t) { return t.flag.load(); });
+      .def("cancel", [](PyCancel& t) { t.token.cancel(); })
+      .def_property_readonly("cancelled", [](const PyCancel& t) { return t.token.cancelled(); });
 
   m.def(
       "bench_tasks",
       [](const std::string& tasks, const std::string& shapes, int seeds, std::optional<std::vector<std::string>> methods,
-         std::optional<std::vector<std::string>> scenes, pyb::object params, int jobs, CancelToken* cancel) {
+         std::optional<std::vector<std::string>> scenes, pyb::object params, int jobs, PyCancel* cancel) {
         BatchSpec spec;
         spec.tasks = tasks;
         spec.shapes = shapes;
@@ -70,13 +72,12 @@ void registerBatch(pyb::module_& m) {
         if (!params.is_none()) spec.params = fromPython(params, "/params");
         if (jobs < 0 || jobs > 1024) throw InputError("", "/jobs", "expects a count from 0 (all cores) to 1024");
         const auto units = batchUnits(enumerateCombos(spec));
-        std::atomic<bool> own{false};
-        std::atomic<bool>* flag = cancel ? &cancel->flag : &own;
         BatchRunOptions opt;
         opt.jobs = jobs;
-        opt.stop = flag;
-        const std::vector<BatchRow> rows = longCall([&] { return runUnits(units, spec, opt); }, [flag] { flag->store(true); });
-        return rowsList(rows);
+        opt.cancel = tokenOf(cancel);
+        const CancelToken token = opt.cancel;
+        const BatchResult res = longCall([&] { return runUnits(units, spec, opt); }, [token] { token.cancel(); });
+        return rowsList(res.rows);
       },
       "tasks"_a = "*", "shapes"_a = "*", "seeds"_a = 5, "methods"_a = pyb::none(), "scenes"_a = pyb::none(),
       "params"_a = pyb::none(), "jobs"_a = 0, "cancel"_a = nullptr,
@@ -124,7 +125,7 @@ void registerBatch(pyb::module_& m) {
 
   m.def(
       "run_car",
-      [](pyb::object scene, pyb::dict options, bool paths, CancelToken* cancel) {
+      [](pyb::object scene, pyb::dict options, bool paths, PyCancel* cancel) {
         const CarScene sc = carSceneArg(scene);
         CarOptions opt;
         const json o = fromPython(options, "/options");
@@ -144,10 +145,9 @@ void registerBatch(pyb::module_& m) {
                              "unknown option (rmax, kmax, cell_xy, cell_theta_deg, delta_t, seed, track_steps, track, "
                              "holonomic)");
         }
-        std::atomic<bool> own{false};
-        std::atomic<bool>* flag = cancel ? &cancel->flag : &own;
-        opt.cancel = flag;
-        const CarRunResult r = longCall([&] { return runCarScene(sc, opt); }, [flag] { flag->store(true); });
+        opt.cancel = tokenOf(cancel);
+        const CancelToken token = opt.cancel;
+        const CarRunResult r = longCall([&] { return runCarScene(sc, opt); }, [token] { token.cancel(); });
         return toPython(carRunToJson(r, paths));
       },
       "scene"_a, "options"_a = pyb::dict(), "paths"_a = true, "cancel"_a = nullptr,
