@@ -123,9 +123,14 @@ void dump(const std::string& dir, const Scene& s, const SyntheticCamera& cam, co
   fs::create_directories(fs::path(dir) / "models");
   auto poses = randomPoses(s, 1);
   cv::Mat frame = renderFrame(cam, s, poses, 1);
-  cv::imwrite((fs::path(dir) / "frame.png").string(), frame);
-  cv::imwrite((fs::path(dir) / "empty.png").string(), renderFrame(cam, s, {}, 2));
-  for (const Model& m : models) cv::imwrite((fs::path(dir) / "models" / (m.name + ".png")).string(), m.image);
+  auto savePng = [](const fs::path& p, const cv::Mat& img) {  // encoded, then written atomically
+    std::vector<uint8_t> buf;
+    cv::imencode(".png", img, buf);
+    writeFileAtomic(p.string(), std::string(buf.begin(), buf.end()));
+  };
+  savePng(fs::path(dir) / "frame.png", frame);
+  savePng(fs::path(dir) / "empty.png", renderFrame(cam, s, {}, 2));
+  for (const Model& m : models) savePng(fs::path(dir) / "models" / (m.name + ".png"), m.image);
   nlohmann::json objs = nlohmann::json::array(), truth = nlohmann::json::array();
   for (const Object& o : s.objects) {
     nlohmann::json outer = nlohmann::json::array();

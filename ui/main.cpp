@@ -110,7 +110,15 @@ bool writeScreenshot(const std::string& file, int w, int h) {
   glReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, px.data());
   // GL's rows start at the bottom, PNG's at the top
   for (int y = 0; y < h; ++y) std::memcpy(&flipped[size_t(y) * w * 3], &px[size_t(h - 1 - y) * w * 3], size_t(w) * 3);
-  return stbi_write_png(file.c_str(), w, h, 3, flipped.data(), w * 3) != 0;
+  std::string png;  // encoded in memory, then saved with writeFileAtomic (never a half-written shot)
+  auto append = [](void* ctx, void* data, int size) { static_cast<std::string*>(ctx)->append(static_cast<char*>(data), size_t(size)); };
+  if (!stbi_write_png_to_func(append, &png, w, h, 3, flipped.data(), w * 3)) return false;
+  try {
+    lcnp::writeFileAtomic(file, png);
+  } catch (const std::exception&) {
+    return false;
+  }
+  return true;
 }
 
 // DejaVu Sans when it is installed (θ, −, ×, ° need more than the built-in font's Latin-1)

@@ -36,7 +36,7 @@ int run(const cli::Args& a) {
     j["kmax"] = opt.kmax;
     j["seed"] = opt.seed;
     cli::printJson(j);
-    return 0;
+    return r.success ? 0 : 1;
   }
   std::printf("%s: R_max %d, k %d (of at most %d), delta %.3f s, table %zu sequences (%zu enumerated), %d/26 neighbours\n",
               scene.name.c_str(), opt.rmax, r.k, opt.kmax, r.delta_t, r.table_size, r.raw_sequences, r.coverage);
@@ -59,7 +59,7 @@ int run(const cli::Args& a) {
   else
     std::printf("holonomic path: none (%s)\n", r.holonomic.reason.c_str());
   std::printf("success: %s\n", r.success ? "yes" : "no");
-  return 0;  // "no path" is an answer, not bad input
+  return r.success ? 0 : 1;  // "no path" is an answer (exit 1, the task failed), not bad input (2)
 }
 
 cli::Register reg({"car", "plan and track a car-parking scene (backchaining with k-delta action sequences)",
@@ -70,7 +70,9 @@ cli::Register reg({"car", "plan and track a car-parking scene (backchaining with
                    "tracks the path with the local controllers under control noise (--seed, default 1;\n"
                    "--no-noise turns it off), and runs the plain one-action controller on the holonomic path.\n"
                    "Prints success, path_length (m), reversals, plan_ms, track_error (m) and more;\n"
-                   "--paths adds the poses [x, y, theta_deg] of the path and the tracked runs to the JSON.",
+                   "--paths adds the poses [x, y, theta_deg] of the path and the tracked runs to the JSON.\n"
+                   "Exit code 0 when the car reached the goal, 1 when it did not (no path, or tracking failed),\n"
+                   "2 on bad input.",
                    {{"--rmax", 1}, {"--kmax", 1}, {"--seed", 1}, {"--no-noise", 0}, {"--json", 0}, {"--paths", 0}},
                    run});
 

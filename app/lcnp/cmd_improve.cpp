@@ -94,7 +94,9 @@ cli::Register reg({"improve", "improve a task's nominal path around trouble spot
                    "segments, then the final path: the best verified round, where a later round must beat the\n"
                    "best so far on the same seeds (more successes, or fewer pushes by more than one standard\n"
                    "error of the paired differences). --holdout N verifies the first and the final path again on\n"
-                   "N fresh seeds (an unbiased before/after). Progress goes to stderr.\n",
+                   "N fresh seeds (an unbiased before/after). Progress goes to stderr.\n"
+                   "A report, not a run: exit 0 once the rounds ran (a path that stays troubled is a figure),\n"
+                   "2 on bad input.\n",
                    {{"--task", 1},
                     {"--rounds", 1},
                     {"--seeds", 1},

@@ -12,6 +12,14 @@ using nlohmann::json;
 
 namespace {
 
+// Exit codes of `lcnp run` (also in its --help and the README): scripts can tell the outcomes apart.
+constexpr int kRunSucceeded = 0;
+constexpr int kRunFailed = 1;      // the task was not done (no path, gave up, out of steps, …)
+constexpr int kRunRigFault = 3;    // the rig stopped the run: lost link, stale camera, a refused or rejected push, e-stop
+
+bool rigFault(const RunMetrics& m) { return m.failure.rfind("world fault: ", 0) == 0; }
+int exitCodeOf(const RunMetrics& m) { return m.success ? kRunSucceeded : rigFault(m) ? kRunRigFault : kRunFailed; }
+
 // Several seeds (and with --task all every task): the controllers learned in one run are kept for
 // the next runs of the same object, as in the thesis's Fig. 4-32.
 int batch(Session& s, const cli::Args& a, long seeds) {
@@ -24,6 +32,7 @@ int batch(Session& s, const cli::Args& a, long seeds) {
   const int seed0 = snap->params["seed"].get<int>();
   json runs = json::array();
   std::vector<RunMetrics> all;
+  int code = kRunSucceeded;  // the worst outcome: a rig fault, then a failed task
   for (const std::string& id : tasks) {
     s.selectTask(id);
     for (long k = 0; k < seeds; ++k) {
@@ -31,6 +40,7 @@ int batch(Session& s, const cli::Args& a, long seeds) {
       s.reset();
       RunMetrics m = s.run();
       all.push_back(m);
+      if (exitCodeOf(m) == kRunRigFault || (exitCodeOf(m) == kRunFailed && code == kRunSucceeded)) code = exitCodeOf(m);
       runs.push_back({{"task", id}, {"seed", seed0 + int(k)}, {"success", m.success}, {"steps", m.steps},
                       {"pusher_distance", m.pusher_distance}, {"replans", m.replans},
                       {"contexts_seen", m.contexts_seen.size()}, {"controllers_built", m.controllers_built},
@@ -50,7 +60,7 @@ int batch(Session& s, const cli::Args& a, long seeds) {
   if (a.json()) cli::printJson(out);
   else std::printf("%s: %d/%d runs succeeded (%.1f %%), mean %.1f pushes\n", snap->scene->name.c_str(), b.successes,
                    b.runs, 100 * b.successRate(), b.mean_steps);
-  return 0;
+  return code;
 }
 
 int run(const cli::Args& a) {
@@ -103,7 +113,7 @@ int run(const cli::Args& a) {
                 radToDeg(m.final_theta_error));
     if (!m.failure.empty()) std::printf("failure: %s\n", m.failure.c_str());
   }
-  return 0;  // a failed run is a result, not bad input
+  return exitCodeOf(m);
 }
 
 cli::Register reg({"run", "run LCNP on a scene's task in the simulator with the thesis error models",
@@ -119,7 +129,11 @@ cli::Register reg({"run", "run LCNP on a scene's task in the simulator with the 
                    "run are kept for the next runs of the same object.\n"
                    "--backend rig (or --rig HOST:PORT, default 127.0.0.1:7650) senses through the rig's camera and\n"
                    "pushes with its Puma (see lcnp-rig and docs/rig-protocol.md); success is then judged on the\n"
-                   "camera's estimate, as the true pose is not known.",
+                   "camera's estimate, as the true pose is not known; a rig fault stops the run and its\n"
+                   "message says what the arm did (stopped, at rest, or stopped by the rig on a lost link).\n\n"
+                   "Exit codes: 0 the task succeeded (with --seeds/--task all: every run did); 1 the task\n"
+                   "failed (no path, gave up, out of steps); 2 bad input; 3 a rig fault stopped a run (lost\n"
+                   "link, stale camera, a refused or rejected push, e-stop); 4 an internal error.",
                    {{"--task", 1}, {"--seed", 1}, {"--seeds", 1}, {"--max-steps", 1}, {"--log", 1}, {"--free-space-only", 0},
                     {"--params", 1}, {"--backend", 1}, {"--rig", 1}, {"--json", 0}},
                    run});

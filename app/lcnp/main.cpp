@@ -11,7 +11,8 @@ static void printTopHelp() {
   std::cout << "lcnp — LCNP Studio command line (Local Control around a Nominal Path)\n\n"
                "usage: lcnp <command> [args] [--json]\n\ncommands:\n";
   for (const auto& [name, cmd] : cli::commands()) std::cout << "  " << name << std::string(16 - std::min<size_t>(15, name.size()), ' ') << cmd.summary << "\n";
-  std::cout << "\nEvery command has --help. Exit code 0 on success, 2 on bad input.\n";
+  std::cout << "\nEvery command has --help. Exit codes: 0 success, 1 the task failed (run, car), 2 bad input,\n"
+               "3 a rig fault stopped a run, 4 an internal error, 130 interrupted (bench).\n";
 }
 
 int main(int argc, char** argv) {
@@ -38,6 +39,6 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "lcnp " << cmd.name << ": error: " << e.what() << "\n";
-    return 1;
+    return 4;  // not the task failing (1): something went wrong inside
   }
 }

@@ -42,6 +42,12 @@ const char* kUsage =
     "                      delay-ms=N                every line leaves N ms late (N > 1000: the link times out)\n"
     "                      stale-frames-after=N      from frame N+1 on the camera repeats frame N\n"
     "                      reject-command=N          reject the N-th trajectory or joint command\n"
+    "                      garbage-after-pushes=N    in the middle of push N+1 send lines that are not the protocol\n"
+    "                      oversized-line-after-pushes=N  in the middle of push N+1 send one line over 8 MiB\n"
+    "                      restart-after-pushes=N    in the middle of push N+1 restart: the link is cut, the port\n"
+    "                                                closed for restart-ms, the arm stopped where it is; the rig's\n"
+    "                                                clock, frame and command counters start again\n"
+    "                      restart-ms=N              how long a restart keeps the port closed (default 500)\n"
     "\n"
     "Exit code 2 on bad input.";
 

@@ -7,6 +7,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <thread>
@@ -38,7 +39,34 @@ HardwareWorld::HardwareWorld(const Scene& scene, const std::string& object_id, c
   if (rec_->models().empty()) throw InputError(scene_.source_file, "/objects", "no camera model for object '" + object_id + "'");
   rec_->setStaticMask(obstacleEdgeMask(scene_, calib_));
   client_ = std::make_unique<RigClient>(host_, port_);
-  if (!client_->connect(cfg_.connect_timeout_ms)) client_->send(RigEStopRelease{});  // a new World is a new run
+  if (!connectWithin(cfg_.connect_timeout_ms)) client_->send(RigEStopRelease{});  // a new World is a new run
+}
+
+std::optional<std::string> HardwareWorld::connectWithin(int timeout_ms) {
+  const auto deadline = Clock::now() + std::chrono::milliseconds(timeout_ms);
+  for (;;) {
+    const int left = int(std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count());
+    auto e = client_->connect(std::max(left, 1));
+    // a refused connection or one closed before the hello (a rig starting up) is worth another
+    // try; a rig that said why (busy) or speaks another protocol will say the same again
+    const bool answered = e && (e->find("(the rig said:") != std::string::npos || e->find("speaks protocol") != std::string::npos);
+    if (!e || answered || e->rfind("cannot resolve", 0) == 0 || left <= 100) return e;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+}
+
+void HardwareWorld::faultInMotion(const std::string& what) {
+  if (!client_->up()) fault(what + "; the link is down: the rig stops the arm when it loses the link");
+  client_->send(RigEStop{});
+  fault_stopped_ = true;
+  const auto asked = Clock::now();
+  for (;;) {
+    auto st = client_->lastStatus();
+    if (st && st->estop && !st->moving) fault(what + "; the arm was stopped (e-stop sent, the rig reports it at rest)");
+    if (!client_->up()) fault(what + "; e-stop sent, then the link went down: the rig stops the arm when it loses the link");
+    if (wallMsSince(asked) > 1000) fault(what + "; e-stop sent, but the rig did not confirm the arm at rest within 1 s");
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
 }
 
 HardwareWorld::~HardwareWorld() = default;
@@ -57,8 +85,12 @@ void HardwareWorld::ensureLink() {
   if (estop_) fault("e-stop engaged: the arm is stopped until a new run");
   if (client_->up()) return;
   const std::string why = client_->downReason();
-  if (auto e = client_->connect(cfg_.connect_timeout_ms)) fault("rig link down (" + why + "); reconnecting failed: " + *e);
+  if (auto e = connectWithin(cfg_.connect_timeout_ms)) fault("rig link down (" + why + "); reconnecting failed: " + *e + "; no push is sent");
+  // the rig may have restarted: its clock and its frame counter start again
+  motion_end_t_ = -1e300;
+  last_index_ = -1;
   std::lock_guard<std::mutex> g(mu_);
+  pending_reading_.reset();
   faults_.push_back("reconnected to " + client_->address() + " after: " + why);
 }
 
@@ -125,7 +157,7 @@ Pose2 HardwareWorld::readPose() {
   for (int attempt = 1;; ++attempt) {
     const int64_t id = next_id_++;
     const auto asked = Clock::now();
-    if (!client_->send(RigFrameRequest{id, cfg_.frame_encoding})) fault("rig link lost: " + client_->downReason());
+    if (!client_->send(RigFrameRequest{id, cfg_.frame_encoding})) fault("rig link lost: " + client_->downReason() + "; no push was under way");
     RigMessage m;
     auto w = client_->waitFor(
         [id](const RigMessage& x) {
@@ -133,9 +165,9 @@ Pose2 HardwareWorld::readPose() {
           return f && f->id == id;
         },
         cfg_.reply_timeout_ms, &m);
-    if (w == RigClient::Wait::LinkDown) fault("rig link lost while waiting for a camera frame: " + client_->downReason());
+    if (w == RigClient::Wait::LinkDown) fault("rig link lost while waiting for a camera frame: " + client_->downReason() + "; no push was under way");
     if (w == RigClient::Wait::Interrupted) fault("e-stop engaged");
-    if (w == RigClient::Wait::Timeout) fault("no camera frame within " + std::to_string(cfg_.reply_timeout_ms) + " ms");
+    if (w == RigClient::Wait::Timeout) fault("no camera frame within " + std::to_string(cfg_.reply_timeout_ms) + " ms; no push is sent");
     const RigFrame& f = std::get<RigFrame>(m);
     // its age when it arrived, at most: capture to send on the rig's clock, plus the round trip
     const double age_ms = (f.t - f.stamp_s) / ts * 1000.0 + wallMsSince(asked);
@@ -238,7 +270,11 @@ PushResult HardwareWorld::act(const PushAction& push) {
   const RigHello rig = client_->rigHello();
   const double ts = rig.time_scale > 0 ? rig.time_scale : 1.0;
   const int64_t id = next_id_++;
-  if (!client_->send(RigTrajectory{id, plan.trajectory})) fault("rig link lost: " + client_->downReason());
+  if (fault_stopped_) {  // our own fault stop of an earlier push: this is a new motion
+    client_->send(RigEStopRelease{});
+    fault_stopped_ = false;
+  }
+  if (!client_->send(RigTrajectory{id, plan.trajectory})) fault("rig link lost before the push was sent: " + client_->downReason());
   auto clearPlan = [&] {
     std::lock_guard<std::mutex> g(mu_);
     current_plan_.reset();
@@ -252,20 +288,18 @@ PushResult HardwareWorld::act(const PushAction& push) {
       },
       cfg_.reply_timeout_ms, &m);
   if (w != RigClient::Wait::Got) clearPlan();
-  if (w == RigClient::Wait::LinkDown) fault("rig link lost before the push was accepted: " + client_->downReason());
+  if (w == RigClient::Wait::LinkDown) faultInMotion("rig link lost before the push was accepted: " + client_->downReason());
   // our own e-stop sets estop_ before it is sent, so the rig's answer to it (a reject, a fault, an
   // aborted completion) can come before the wait is interrupted: either way the reason is the e-stop
   if (w == RigClient::Wait::Interrupted || estop_) {
     clearPlan();
     fault("e-stop engaged before the push started");
   }
-  if (w == RigClient::Wait::Timeout) {
-    client_->send(RigEStop{});
-    fault("the rig did not accept the push within " + std::to_string(cfg_.reply_timeout_ms) + " ms; the arm was stopped");
-  }
+  if (w == RigClient::Wait::Timeout)
+    faultInMotion("the rig did not accept the push within " + std::to_string(cfg_.reply_timeout_ms) + " ms");
   if (auto r = std::get_if<RigReject>(&m)) {
     clearPlan();
-    fault("the rig rejected the push: " + r->reason);
+    fault("the rig rejected the push: " + r->reason + "; nothing moved");
   }
   const double duration = std::get<RigAck>(m).duration;
   const int wait_ms = int((duration / ts + cfg_.motion_margin_s) * 1000.0);
@@ -276,18 +310,15 @@ PushResult HardwareWorld::act(const PushAction& push) {
       },
       wait_ms, &m);
   clearPlan();
-  if (w == RigClient::Wait::LinkDown) fault("rig link lost mid-push: " + client_->downReason());
-  if (w == RigClient::Wait::Interrupted || estop_) fault("e-stop engaged: the push was stopped");
-  if (w == RigClient::Wait::Timeout) {
-    client_->send(RigEStop{});
-    fault("the push did not finish within " + std::to_string(wait_ms) + " ms; the arm was stopped");
-  }
-  if (auto f = std::get_if<RigFault>(&m)) fault("rig fault during the push: " + f->fault + ": " + f->detail);
+  if (w == RigClient::Wait::LinkDown) faultInMotion("rig link lost mid-push: " + client_->downReason());
+  if (w == RigClient::Wait::Interrupted || estop_) fault("e-stop engaged: the arm was stopped mid-push");
+  if (w == RigClient::Wait::Timeout) faultInMotion("the push did not finish within " + std::to_string(wait_ms) + " ms");
+  if (auto f = std::get_if<RigFault>(&m)) faultInMotion("rig fault during the push: " + f->fault + ": " + f->detail);
   const RigDone done = std::get<RigDone>(m);
   if (done.aborted) {
     std::string why;
     for (const RigFault& f : client_->takeFaults()) why += (why.empty() ? "" : "; ") + f.fault + ": " + f.detail;
-    fault("the rig aborted the push" + (why.empty() ? std::string() : " (" + why + ")"));
+    faultInMotion("the rig aborted the push" + (why.empty() ? std::string() : " (" + why + ")"));
   }
   motion_end_t_ = done.t;
   ++pushes_;
@@ -376,8 +407,23 @@ json HardwareWorld::status() const {
   return j;
 }
 
-std::shared_ptr<World> makeHardwareWorld(const Scene& scene, const Object& object, const Pose2& start,
-                                         const json& options) {
+namespace {
+// HOST:PORT as a rig address: a host name or IPv4 address (letters, digits, '.', '-', '_') and a port.
+void checkRigAddress(const std::string& a, const std::string& path) {
+  std::pair<std::string, int> hp;
+  try {
+    hp = parseHostPort(a, "rig address");
+  } catch (const InputError& e) {
+    throw InputError("", path, e.reason + " (an address is HOST:PORT, e.g. 127.0.0.1:" + std::to_string(kRigDefaultPort) + ")");
+  }
+  for (char ch : hp.first)
+    if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '.' || ch == '-' || ch == '_'))
+      throw InputError("", path, "rig address: the host '" + hp.first + "' is not a host name or IPv4 address (HOST:PORT, e.g. 127.0.0.1:" +
+                                     std::to_string(kRigDefaultPort) + ")");
+}
+} // namespace
+
+HardwareWorldConfig rigConfigFromOptions(const json& options) {
   if (!options.is_object()) throw InputError("", "/options", "rig options must be an object");
   HardwareWorldConfig c;
   c.address = "127.0.0.1:" + std::to_string(kRigDefaultPort);
@@ -391,7 +437,7 @@ std::shared_ptr<World> makeHardwareWorld(const Scene& scene, const Object& objec
     if (k == "address") {
       if (!v.is_string()) throw InputError("", path, "expects \"HOST:PORT\"");
       c.address = v.get<std::string>();
-      parseHostPort(c.address, "rig address");
+      checkRigAddress(c.address, path);
     } else if (k == "connect_timeout_ms") c.connect_timeout_ms = count(1, 600000);
     else if (k == "reply_timeout_ms") c.reply_timeout_ms = count(1, 600000);
     else if (k == "max_frame_age_ms") c.max_frame_age_ms = count(1, 600000);
@@ -403,7 +449,12 @@ std::shared_ptr<World> makeHardwareWorld(const Scene& scene, const Object& objec
       throw InputError("", path, "unknown rig option (address, connect_timeout_ms, reply_timeout_ms, max_frame_age_ms, "
                                  "frame_attempts, frame_encoding)");
   }
-  return std::make_shared<HardwareWorld>(scene, object.id, start, c);
+  return c;
+}
+
+std::shared_ptr<World> makeHardwareWorld(const Scene& scene, const Object& object, const Pose2& start,
+                                         const json& options) {
+  return std::make_shared<HardwareWorld>(scene, object.id, start, rigConfigFromOptions(options));
 }
 
 } // namespace lcnp

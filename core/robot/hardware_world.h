@@ -56,6 +56,11 @@ class HardwareWorld : public World {
 
  private:
   void ensureLink();
+  /// Connects, retrying a refused connection (a rig that is restarting) until timeout_ms passed.
+  std::optional<std::string> connectWithin(int timeout_ms);
+  /// A fault once a motion may be under way: stops the arm (e-stop when the link is up) and says
+  /// whether the rig confirmed it at rest, so the run's message tells what the arm is doing.
+  [[noreturn]] void faultInMotion(const std::string& what);
   Pose2 readPose();
   std::vector<TableObject> tableObjects(const Pose2& object_pose) const;
   [[noreturn]] void fault(const std::string& what);
@@ -83,9 +88,14 @@ class HardwareWorld : public World {
   std::string last_error_;
   std::optional<PushPlan> current_plan_;
   std::atomic<bool> estop_{false};
+  bool fault_stopped_ = false;  // a fault sent the rig an e-stop: release it before the next motion
   std::atomic<int> pushes_{0};
   int64_t next_id_ = 1;
 };
+
+/// Checks the "rig" backend's options (below) without connecting: InputError naming the option and
+/// the reason (an address that is not HOST:PORT, a port out of range, a host with spaces …).
+HardwareWorldConfig rigConfigFromOptions(const nlohmann::json& options);
 
 /// The Session's "rig" backend: a HardwareWorld from backend options {"address": "HOST:PORT"
 /// (default 127.0.0.1:7650), "connect_timeout_ms", "reply_timeout_ms", "max_frame_age_ms",

@@ -88,13 +88,16 @@ ReadResult LineSocket::readLine(std::string& out, int timeout_ms) {
   const auto deadline = Clock::now() + std::chrono::milliseconds(timeout_ms);
   for (;;) {
     size_t nl = buf_.find('\n');
+    if (nl > kRigMaxLineBytes && buf_.size() > kRigMaxLineBytes) {  // over the limit, with or without its newline yet
+      overlong_ = true;
+      return ReadResult::Closed;
+    }
     if (nl != std::string::npos) {
       out.assign(buf_, 0, nl);
       if (!out.empty() && out.back() == '\r') out.pop_back();
       buf_.erase(0, nl + 1);
       return ReadResult::Line;
     }
-    if (buf_.size() > kRigMaxLineBytes) return ReadResult::Closed;
     pollfd p{fd_, POLLIN, 0};
     int r = ::poll(&p, 1, msLeft(deadline));
     if (r < 0) {
@@ -248,6 +251,15 @@ void RigLink::send(const RigMessage& m) {
   cv_.notify_all();
 }
 
+void RigLink::sendRawLine(std::string line) {
+  if (!open_) return;
+  {
+    std::lock_guard<std::mutex> l(mu_);
+    out_.emplace_back(Clock::now() + std::chrono::milliseconds(opt_.send_delay_ms), std::move(line));
+  }
+  cv_.notify_all();
+}
+
 void RigLink::close(const std::string& why) {
   // the callback first, so whoever sees the link closed also finds the reason
   if (!close_called_.exchange(true) && on_close_) on_close_(why);
@@ -270,7 +282,8 @@ void RigLink::readLoop() {
     ReadResult r = sock_.readLine(line, 50);
     if (!open_) break;
     if (r == ReadResult::Closed) {
-      close("the peer closed the connection");
+      close(sock_.overlong() ? "a line over " + std::to_string(kRigMaxLineBytes >> 20) + " MiB came (a protocol error)"
+                             : "the peer closed the connection");
       break;
     }
     if (r == ReadResult::Timeout) {

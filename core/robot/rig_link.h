@@ -44,10 +44,13 @@ class LineSocket {
   /// Ends our side of the stream (SHUT_WR): the peer reads what was sent, then end-of-file.
   void finishWriting();
   void close();
+  /// The last Closed was a line over kRigMaxLineBytes, not the peer.
+  bool overlong() const { return overlong_; }
 
  private:
   int fd_ = -1;
   std::string buf_;
+  bool overlong_ = false;
 };
 
 /// Connects within timeout_ms; on failure returns an invalid socket and sets *error.
@@ -92,6 +95,8 @@ class RigLink {
 
   /// Queues a message (dropped when the link is closed).
   void send(const RigMessage& m);
+  /// Queues a line as it is, unchecked (fault injection: garbage and oversized lines).
+  void sendRawLine(std::string line);
   /// Closes the link now: the close callback runs once, with `why`, then open() turns false (so
   /// whoever sees it closed can find the reason).
   void close(const std::string& why);

@@ -16,7 +16,9 @@ using Clock = std::chrono::steady_clock;
 void parseRigFault(const std::string& spec, RigFaults& f) {
   const size_t eq = spec.find('=');
   const std::string key = spec.substr(0, eq);
-  const char* kinds = "drop-link-after-pushes=N, delay-ms=N, stale-frames-after=N, reject-command=N";
+  const char* kinds =
+      "drop-link-after-pushes=N, delay-ms=N, stale-frames-after=N, reject-command=N, garbage-after-pushes=N, "
+      "oversized-line-after-pushes=N, restart-after-pushes=N, restart-ms=N";
   if (eq == std::string::npos || eq + 1 == spec.size())
     throw InputError("", "", "--fault expects KIND=N (" + std::string(kinds) + "), got '" + spec + "'");
   long v = 0;
@@ -31,6 +33,12 @@ void parseRigFault(const std::string& spec, RigFaults& f) {
   else if (key == "reject-command") {
     if (v < 1) throw InputError("", "", "--fault reject-command: commands count from 1");
     f.reject_command = int(v);
+  } else if (key == "garbage-after-pushes") f.garbage_after_pushes = int(v);
+  else if (key == "oversized-line-after-pushes") f.oversized_after_pushes = int(v);
+  else if (key == "restart-after-pushes") f.restart_after_pushes = int(v);
+  else if (key == "restart-ms") {
+    if (v > 60000) throw InputError("", "", "--fault restart-ms: at most 60000 ms");
+    f.restart_ms = int(v);
   } else
     throw InputError("", "", "--fault: unknown kind '" + key + "' (" + kinds + ")");
 }
@@ -81,11 +89,12 @@ VirtualRig::VirtualRig(VirtualRigConfig c)
   q_ = ctl_.queuedTarget();
   ctl_.tick(0);
   listener_ = std::make_unique<TcpListener>(c_.bind, c_.port);
+  port_ = listener_->port();
 }
 
 VirtualRig::~VirtualRig() { stop(); }
 
-int VirtualRig::port() const { return listener_->port(); }
+int VirtualRig::port() const { return port_; }
 std::string VirtualRig::address() const { return c_.bind + ":" + std::to_string(port()); }
 
 void VirtualRig::start() {
@@ -115,7 +124,18 @@ void VirtualRig::stop() {
   if (listener_) listener_->close();
 }
 
-double VirtualRig::rigTime() const { return double(ticks_.load()) / ctl_.rateHz(); }
+double VirtualRig::rigTime() const {
+  return double(ticks_.load() - tick_base_.load()) / ctl_.rateHz();
+}
+
+std::chrono::steady_clock::time_point VirtualRig::restartDown() const {
+  std::lock_guard<std::mutex> g(mu_);
+  return restart_down_;
+}
+std::chrono::steady_clock::time_point VirtualRig::restartUp() const {
+  std::lock_guard<std::mutex> g(mu_);
+  return restart_up_;
+}
 
 Pose2 VirtualRig::objectPose() const {
   std::lock_guard<std::mutex> g(mu_);
@@ -156,6 +176,15 @@ void VirtualRig::dropLink(const std::string& why) {
   if (l) l->close(why);
 }
 
+void VirtualRig::sendRawToClient(std::string line) {
+  std::shared_ptr<RigLink> l;
+  {
+    std::lock_guard<std::mutex> g(client_mu_);
+    l = client_;
+  }
+  if (l && l->open()) l->sendRawLine(std::move(line));
+}
+
 void VirtualRig::sendToClient(const RigMessage& m) {
   std::shared_ptr<RigLink> l;
   {
@@ -182,10 +211,55 @@ void refuseBusy(LineSocket& s) {
 }
 } // namespace
 
+// A power cycle, in two halves. On the sim thread, at once (powerOffLocked): the motion stops where
+// it is (the arm's brakes hold it), what the rig's computer kept in memory is gone (clock, counters,
+// fault notes, e-stop), and the link is cut. On the accept thread (restartNow): the port is closed
+// for restart_ms and opened again. The object lies where it is.
+void VirtualRig::powerOffLocked() {
+  ctl_.abort();
+  pending_.clear();
+  segs_enqueued_ = 0;
+  estop_ = false;
+  faults_.clear();
+  commands_ = 0;
+  low_ = false;
+  tick_base_ = ticks_.load();
+  frames_ = 0;
+  restart_down_ = Clock::now();
+  restarting_ = true;
+}
+
+void VirtualRig::restartNow() {
+  listener_->close();
+  std::shared_ptr<RigLink> old;
+  {
+    std::lock_guard<std::mutex> g(client_mu_);
+    old = std::move(client_);
+  }
+  if (old) old->close("the rig restarted");
+  old.reset();
+  ++restarts_;
+  const auto until = Clock::now() + std::chrono::milliseconds(c_.faults.restart_ms);
+  while (running_ && Clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  for (int attempt = 0; attempt < 100 && running_; ++attempt) {
+    try {
+      listener_ = std::make_unique<TcpListener>(c_.bind, port_);
+      break;
+    } catch (const std::exception&) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));  // the port is still held
+    }
+  }
+  std::lock_guard<std::mutex> g(mu_);
+  restart_up_ = Clock::now();
+  restarting_ = false;
+}
+
 void VirtualRig::acceptLoop() {
   while (running_) {
+    if (restart_requested_.exchange(false)) restartNow();
     LineSocket s = listener_->accept(50);
     if (!s.valid()) continue;
+    if (restart_requested_) continue;  // the rig is going down: the connection is closed unanswered
     std::shared_ptr<RigLink> old;
     bool busy = false;
     {
@@ -281,6 +355,8 @@ void VirtualRig::handle(const RigMessage& m) {
     estop_ = false;
   } else if (auto p = std::get_if<RigSetObjectPose>(&m)) {
     setObjectPose(p->pose);
+  } else if (std::holds_alternative<RigError>(m)) {
+    ++client_errors_;
   }
   // hello, heartbeat: nothing to do (the link noted the time); replies from a client are ignored
 }
@@ -425,10 +501,11 @@ void VirtualRig::abortLocked(const std::string& why, bool notify) {
 
 void VirtualRig::tickOnce(double t) {
   std::vector<RigMessage> out;
-  bool drop = false;
+  bool drop = false, garbage = false, oversized = false, restart = false;
   {
     std::lock_guard<std::mutex> g(mu_);
-    const ControllerState st = ctl_.tick(t);
+    // the controller keeps its own monotone time; the rig's clock (t) starts again after a restart
+    const ControllerState st = ctl_.tick(double(ticks_.load()) / ctl_.rateHz());
     q_ = st.setpoint.q;
     const Eigen::Vector3d tip = pusherTipInTable(c_.model, c_.geometry, q_);
     const Vec2 xy{tip.x(), tip.y()};
@@ -458,10 +535,17 @@ void VirtualRig::tickOnce(double t) {
         }
         low_prev_ = xy;
       }
-      if (c_.faults.drop_link_after_pushes >= 0 && pushes_ == c_.faults.drop_link_after_pushes + 1 && !drop_now_ &&
-          norm(xy - low_origin_) >= 0.003) {
-        drop_now_ = true;  // once
-        drop = true;
+      // the mid-push faults fire once, when the tip has moved 3 mm along push N+1
+      auto midPush = [&](int n, bool& once) {
+        if (n < 0 || pushes_ != n + 1 || once || norm(xy - low_origin_) < 0.003) return false;
+        return once = true;
+      };
+      if (midPush(c_.faults.drop_link_after_pushes, drop_now_)) drop = true;
+      if (midPush(c_.faults.garbage_after_pushes, garbage_now_)) garbage = true;
+      if (midPush(c_.faults.oversized_after_pushes, oversized_now_)) oversized = true;
+      if (midPush(c_.faults.restart_after_pushes, restart_now_)) {
+        powerOffLocked();
+        restart = true;
       }
     } else if (!low && low_) {
       low_ = false;
@@ -477,6 +561,19 @@ void VirtualRig::tickOnce(double t) {
     if (!out.empty()) out.push_back(statusLocked());
   }
   for (const RigMessage& m : out) sendToClient(m);
+  if (restart) {
+    restart_requested_ = true;  // the accept thread closes the port and opens it again
+    dropLink("the rig restarted");
+    return;
+  }
+  if (garbage) {
+    // what a confused bridge or line noise might send: none of it is a protocol message
+    for (const char* line : {"\x01\x02\x7f garbage %%% \x1b[0m", "{\"type\": \"status\", \"joints\": [0, 1", "[1, 2, 3]",
+                             "{\"type\": \"no-such-message\", \"id\": 7}", "{\"type\": \"done\", \"id\": \"seven\"}",
+                             "null", "{}"})
+      sendRawToClient(line);
+  }
+  if (oversized) sendRawToClient("{\"type\": \"status\", \"pad\": \"" + std::string(kRigMaxLineBytes + 1024, 'x') + "\"}");
   if (drop) {
     // what the rig said before the tip moved (the push's acceptance) has reached the client, as it
     // would have on a real link: the loss is in the middle of the push, not before it

@@ -4,7 +4,10 @@
 // the pusher tip is below the pushed object's top, its xy motion each tick is a push of the rig's
 // own pushing simulator; camera frames are rendered from below the table by the synthetic camera,
 // stamped with the rig's clock. Simulated time may run faster than wall time (time_scale). Faults
-// can be injected: a dropped link, delayed lines, stale frames, a rejected command.
+// can be injected: a dropped link, delayed lines, stale frames, a rejected command, garbage and
+// oversized lines, a restart (as a power cycle of the rig's computer: the link is cut, the port is
+// closed for restart_ms, the motion is aborted and the arm holds where it is, the rig's clock, frame
+// counter, command counter, fault notes and e-stop start afresh; the object stays where it lies).
 #include "core/arm/controller.h"
 #include "core/arm/push_motion.h"
 #include "core/push/push.h"
@@ -13,6 +16,7 @@
 #include "core/vision/synthetic.h"
 
 #include <atomic>
+#include <chrono>
 #include <memory>
 #include <mutex>
 #include <random>
@@ -27,9 +31,14 @@ struct RigFaults {
   int delay_ms = 0;                 // every line the rig sends leaves this much later
   int stale_frames_after = -1;      // >= 0: from frame N+1 on, the camera repeats frame N (old stamp)
   int reject_command = -1;          // >= 1: the N-th trajectory or joint command is rejected
+  int garbage_after_pushes = -1;    // >= 0: in the middle of push N+1 the rig sends lines that are not the protocol
+  int oversized_after_pushes = -1;  // >= 0: in the middle of push N+1 the rig sends one line over kRigMaxLineBytes
+  int restart_after_pushes = -1;    // >= 0: in the middle of push N+1 the rig restarts (below)
+  int restart_ms = 500;             // how long a restart keeps the port closed (wall ms)
 };
 /// Parses one --fault spec ("drop-link-after-pushes=N", "delay-ms=N", "stale-frames-after=N",
-/// "reject-command=N") into `f`. Throws InputError naming the spec.
+/// "reject-command=N", "garbage-after-pushes=N", "oversized-line-after-pushes=N",
+/// "restart-after-pushes=N", "restart-ms=N") into `f`. Throws InputError naming the spec.
 void parseRigFault(const std::string& spec, RigFaults& f);
 
 /// The default start joints: the toolbox's nominal pose with q3 within its travel (tip above the table).
@@ -85,6 +94,12 @@ class VirtualRig {
   int64_t trajectoriesAccepted() const { return trajectories_; }
   int64_t pushes() const { return pushes_; }
   int64_t framesServed() const { return frames_; }
+  int64_t restarts() const { return restarts_; }
+  /// `error` messages the client sent (its answers to lines it could not use).
+  int64_t errorsFromClient() const { return client_errors_; }
+  /// Wall time the last restart took the port down and up again (none: both zero).
+  std::chrono::steady_clock::time_point restartDown() const;
+  std::chrono::steady_clock::time_point restartUp() const;
   /// Trajectories accepted when the first stale frame went out (-1: none went out yet).
   int64_t trajectoriesAtFirstStaleFrame() const { return trajectories_at_stale_; }
   std::vector<std::string> faults() const;
@@ -110,6 +125,9 @@ class VirtualRig {
   void addFaultLocked(const std::string& f, const std::string& detail, bool notify = true);
   void abortLocked(const std::string& why, bool notify = true);
   void sendToClient(const RigMessage& m);
+  void sendRawToClient(std::string line);
+  void powerOffLocked();  // on the sim thread, mu_ held
+  void restartNow();      // on the accept thread
 
   VirtualRigConfig c_;
   std::unique_ptr<TcpListener> listener_;
@@ -129,7 +147,9 @@ class VirtualRig {
   std::deque<Pending> pending_;
   size_t segs_enqueued_ = 0;
   int64_t commands_ = 0;         // trajectories and joint commands received
-  bool drop_now_ = false;
+  bool drop_now_ = false, garbage_now_ = false, oversized_now_ = false, restart_now_ = false;
+  bool restarting_ = false;
+  std::chrono::steady_clock::time_point restart_down_{}, restart_up_{};
   struct StaleFrame {
     bool have = false;
     std::vector<uint8_t> png, raw;
@@ -141,6 +161,10 @@ class VirtualRig {
   mutable std::mutex client_mu_;  // guards client_ (the link itself is thread-safe)
   std::shared_ptr<RigLink> client_;
   std::atomic<bool> running_{false};
+  std::atomic<bool> restart_requested_{false};
+  int port_ = 0;                  // fixed at construction: a restart listens on the same port
+  std::atomic<int64_t> restarts_{0}, client_errors_{0};
+  std::atomic<int64_t> tick_base_{0};  // the tick the rig's clock counts from (a restart sets it)
   std::atomic<int64_t> trajectories_at_stale_{-1};
   std::atomic<int64_t> ticks_{0}, connections_{0}, trajectories_{0}, pushes_{0}, frames_{0};
   std::thread accept_th_, sim_th_;

@@ -137,7 +137,14 @@ void Session::enqueue(std::function<void()> job) {
 template <class F> auto Session::callSync(F f) -> decltype(f()) {
   using R = decltype(f());
   if (std::this_thread::get_id() == thread_.get_id()) return f();
-  auto task = std::make_shared<std::packaged_task<R()>>(std::move(f));
+  auto task = std::make_shared<std::packaged_task<R()>>([this, f = std::move(f)]() mutable -> R {
+    try {
+      return f();
+    } catch (const std::exception& e) {
+      settleAfterFailure(e.what());
+      throw;
+    }
+  });
   std::future<R> fut = task->get_future();
   enqueue([task] { (*task)(); });
   try {
@@ -181,6 +188,11 @@ void Session::onSnapshot(std::function<void(std::shared_ptr<const Snapshot>)> f)
 
 // ---------------------------------------------------------------------------------------------
 // Snapshots
+
+void Session::settleAfterFailure(const std::string& why) {
+  const std::string& st = st_->status;
+  if (st == "building" || st == "planning" || st == "running") publish("error", why);
+}
 
 void Session::publish(const std::string& status, const std::string& message) {
   State& s = *st_;
@@ -581,6 +593,7 @@ void Session::setBackend(const std::string& name, const nlohmann::json& options)
     }
   }
   if (!options.is_object()) throw InputError("", "/options", "backend options must be an object");
+  if (name == "rig") rigConfigFromOptions(options);  // a bad address is refused now, not at the first step
   callSync([&] {
     st_->backend = name;
     st_->backend_options = options;

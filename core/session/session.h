@@ -174,6 +174,9 @@ class Session {
   void ensureEngine();
   void invalidate(bool cspace, bool controllers);
   void publish(const std::string& status, const std::string& message = "");
+  /// After a command failed on the worker: a status left at building/planning/running (which
+  /// refuses other commands) becomes "error" with the reason, so cancel, reset and a backend switch work.
+  void settleAfterFailure(const std::string& why);
   void dropLiveWorld();
   nlohmann::json doExecute(const nlohmann::json& cmd);
 

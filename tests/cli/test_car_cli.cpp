@@ -19,7 +19,7 @@ TEST(CarCli, JsonHasTheFiguresOfTheIssue) {
 
 TEST(CarCli, RmaxAndPathsFlags) {
   Result r = runLcnp("car dead-end-turn --rmax 0 --json --paths");
-  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_EQ(r.code, 1) << r.err;  // no path: the task failed (exit 1), the figures are still printed
   auto j = nlohmann::json::parse(r.out);
   EXPECT_FALSE(j["found"].get<bool>());  // no turning around without reversing
   EXPECT_EQ(j["rmax"].get<int>(), 0);

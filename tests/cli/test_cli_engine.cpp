@@ -81,3 +81,33 @@ TEST(CliRun, BadInputExitsTwo) {
   EXPECT_EQ(runLcnp("plan peg-in-hole --search sideways").code, 2);
   EXPECT_EQ(runLcnp("run peg-in-hole --params '{\"k\": \"four\"}'").code, 2);
 }
+
+// Scripts can see failure: a run that does not reach its goal exits 1, a rig fault 3 (its message
+// says what the arm did), and --help documents the codes.
+TEST(CliRun, FailedRunExitsOneAndSaysWhy) {
+  Result r = runLcnp("run peg-in-hole --seed 3 --max-steps 2 --json");
+  EXPECT_EQ(r.code, 1) << r.err;
+  json j = json::parse(r.out);
+  EXPECT_FALSE(j["success"].get<bool>());
+  EXPECT_TRUE(j["failure"].is_string());
+  Result t = runLcnp("run peg-in-hole --seed 3 --max-steps 2");
+  EXPECT_EQ(t.code, 1);
+  EXPECT_NE(t.out.find("FAILED"), std::string::npos) << t.out;
+  // several seeds: the worst outcome
+  EXPECT_EQ(runLcnp("run peg-in-hole --seeds 2 --max-steps 2").code, 1);
+}
+
+TEST(CliRun, UnreachableRigExitsThreeWithTheArmsState) {
+  Result r = runLcnp("run open-table --task l-translate --rig 127.0.0.1:1 --params '{\"max_steps\": 3}'");
+  EXPECT_EQ(r.code, 3) << r.out << r.err;
+  EXPECT_NE(r.out.find("failure: world fault: rig link down"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("cannot connect to 127.0.0.1:1"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("no push"), std::string::npos) << r.out;
+}
+
+TEST(CliRun, HelpDocumentsTheExitCodes) {
+  Result r = runLcnp("run --help");
+  ASSERT_EQ(r.code, 0);
+  for (const char* s : {"Exit codes: 0 the task succeeded", "1 the task", "2 bad input", "3 a rig fault"})
+    EXPECT_NE(r.out.find(s), std::string::npos) << s;
+}

@@ -118,8 +118,8 @@ TEST(RigCli, PrintsWhereItListensAndSpeaksTheProtocol) {
   int rc = exitCodeOf({LCNP_CLI, "run", "open-table", "--task", "l-translate", "--backend", "rig", "--rig",
                        "127.0.0.1:" + std::to_string(port), "--json"},
                       &out);
-  // the rig serves one client at a time: this one is still connected
-  EXPECT_EQ(rc, 0) << out;
+  // the rig serves one client at a time: this one is still connected, so the run stops with a rig fault (3)
+  EXPECT_EQ(rc, 3) << out;
   EXPECT_NE(out.find("busy"), std::string::npos) << out;
   c.disconnect("done");
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
