@@ -50,7 +50,8 @@ inline std::vector<FaultKind> faultKinds() {
   add("delay 700 ms", "delay-ms=700", true, "stale camera frame", false, true);
   add("stale frames", "stale-frames-after=3", true, "stale camera frame", false, true);
   add("rejected command", "reject-command=2", true, "the rig rejected the push", false, false);
-  add("rig restarted mid-run", "restart-after-pushes=2", true, "rig link lost mid-push", true, false);
+  // a power cut does not flush: the push's ack may be lost with the link
+  add("rig restarted mid-run", "restart-after-pushes=2", true, "rig link lost", true, false);
   add("garbage lines", "garbage-after-pushes=2", false, "", false, false);
   add("oversized line", "oversized-line-after-pushes=2", true, "a line over 8 MiB", true, false);
   add("second client", "", false, "busy", false, false, true);
@@ -124,6 +125,7 @@ inline TrialResult runTrial(const FaultKind& k, int seed, Session& s, const Tria
       RigClient other("127.0.0.1", rig->port());
       auto e = other.connect(1000);
       refusal = e ? *e : "accepted (a second client took the rig)";
+      if (const size_t said = refusal.find("(the rig said:"); said != std::string::npos) refusal = refusal.substr(said);
     });
   }
   RunMetrics m = s.run();

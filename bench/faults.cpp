@@ -29,7 +29,7 @@ std::string commonReason(const std::vector<TrialResult>& rs) {
   for (const TrialResult& r : rs) {
     std::string key = r.reason.empty() ? "(none)" : r.reason;
     if (key.rfind("world fault: ", 0) == 0) key = key.substr(13);
-    ++n[key.substr(0, std::min(key.size(), size_t(90)))];
+    ++n[key.substr(0, std::min(key.size(), size_t(150)))];
   }
   std::string best;
   int most = 0;
@@ -100,7 +100,7 @@ int main(int argc, char** argv) {
     }
     const std::string name = k.name + (k.spec.empty() ? " (another RigClient during push 2)" : " (`" + k.spec + "`)");
     std::printf("| %s | %d | %d | %d | %d | %s | %d/%d | %s | %s | %.1f |\n", name.c_str(), trials, stopped, carried, expected,
-                cut(commonReason(rs), 100).c_str(), arm, trials, stale_kind ? std::to_string(stale).c_str() : "-",
+                cut(commonReason(rs), 150).c_str(), arm, trials, stale_kind ? std::to_string(stale).c_str() : "-",
                 reconn_n ? (std::to_string(reconn) + "/" + std::to_string(reconn_n)).c_str() : "- (link stayed up)",
                 secs / trials);
     std::fflush(stdout);

@@ -47,10 +47,10 @@ std::optional<std::string> HardwareWorld::connectWithin(int timeout_ms) {
   for (;;) {
     const int left = int(std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count());
     auto e = client_->connect(std::max(left, 1));
-    // a refused connection or one closed before the hello (a rig starting up) is worth another
-    // try; a rig that said why (busy) or speaks another protocol will say the same again
-    const bool answered = e && (e->find("(the rig said:") != std::string::npos || e->find("speaks protocol") != std::string::npos);
-    if (!e || answered || e->rfind("cannot resolve", 0) == 0 || left <= 100) return e;
+    // a refused connection, one closed before the hello (a rig starting up) or "busy" (a rig that
+    // has not yet noticed our last link is gone) is worth another try; another protocol is final
+    const bool final = e && (e->find("speaks protocol") != std::string::npos || e->rfind("cannot resolve", 0) == 0);
+    if (!e || final || left <= 100) return e;
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
 }

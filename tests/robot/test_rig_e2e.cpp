@@ -204,10 +204,10 @@ TEST(RigEndToEnd, BadRigOptionsAreInputErrors) {
   Session s;
   s.loadScene("open-table");
   EXPECT_NO_THROW(s.setBackend("rig", {{"address", "127.0.0.1:1"}}));
-  s.setBackend("rig", {{"address", "nowhere"}});
-  EXPECT_THROW(s.run(), InputError);
-  s.setBackend("rig", {{"adress", "127.0.0.1:7650"}});
-  EXPECT_THROW(s.run(), InputError);
+  // refused when chosen (not at the first step, which left the session stuck)
+  EXPECT_THROW(s.setBackend("rig", {{"address", "nowhere"}}), InputError);
+  EXPECT_THROW(s.setBackend("rig", {{"adress", "127.0.0.1:7650"}}), InputError);
+  EXPECT_EQ(s.snapshot()->backend, "rig");  // the last good choice holds
   auto names = Session::backends();
   EXPECT_NE(std::find(names.begin(), names.end(), "rig"), names.end());
 }

@@ -148,7 +148,7 @@ TEST(WriteFileAtomic, SurvivesSigkillAtRandomPoints) {
   writeFileAtomic(p, new_text);
   const double save_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   std::mt19937 rng(20);
-  std::uniform_real_distribution<double> when(0.0, 1.5 * save_us);
+  std::uniform_real_distribution<double> when(0.0, 3 * save_us);  // a killed child's save runs slower than this warm one
 
   int old_seen = 0, new_seen = 0, partial = 0, temps_left = 0, temps_after_next_save = 0;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
@@ -192,7 +192,7 @@ TEST(WriteFileAtomic, SurvivesSigkillAtRandomPoints) {
   temps_after_next_save += tempsIn(d);
   std::printf("kill test: %d writers killed (SIGKILL, uniform over 0..%.0f us; one save of 1 MiB takes %.0f us): "
               "old %d, new %d, partial %d; temps left by killed writers %d, after the next save %d\n",
-              trials, 1.5 * save_us, save_us, old_seen, new_seen, partial, temps_left, temps_after_next_save);
+              trials, 3 * save_us, save_us, old_seen, new_seen, partial, temps_left, temps_after_next_save);
   EXPECT_EQ(trials, 100);
   EXPECT_EQ(partial, 0);
   EXPECT_EQ(old_seen + new_seen, trials);
