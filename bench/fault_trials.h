@@ -12,6 +12,7 @@
 #include <atomic>
 #include <chrono>
 #include <functional>
+#include <ostream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -29,6 +30,9 @@ struct FaultKind {
   bool link_drops = false;     // the link goes down: the next run must reconnect
   bool stale = false;          // sensing goes stale: no push may follow
 };
+
+// gtest prints a parameter with this (its ctest name stays readable).
+inline void PrintTo(const FaultKind& k, std::ostream* os) { *os << k.name; }
 
 inline std::vector<FaultKind> faultKinds() {
   std::vector<FaultKind> v;
