@@ -8,6 +8,10 @@ foreach(src ${bench_srcs})
     message(STATUS "bench_${name} skipped: OMPL not found")
     continue()
   endif()
+  if(name STREQUAL "polygon" AND NOT CGAL_FOUND)
+    message(STATUS "bench_${name} skipped: CGAL not found")
+    continue()
+  endif()
   add_executable(bench_${name} ${src})
   target_include_directories(bench_${name} PRIVATE ${LCNP_SOURCE_DIR})
   if(name STREQUAL "cspace")
@@ -17,6 +21,8 @@ foreach(src ${bench_srcs})
     target_link_libraries(bench_${name} PRIVATE lcnp_plan)  # C-space + planner against OMPL
   elseif(name STREQUAL "car")
     target_link_libraries(bench_${name} PRIVATE lcnp_car)  # the car domain alone against OMPL
+  elseif(name STREQUAL "polygon")
+    target_link_libraries(bench_${name} PRIVATE lcnp_geom)  # polygon validity alone
   elseif(name STREQUAL "push")
     target_link_libraries(bench_${name} PRIVATE lcnp_push)  # the pushing simulator alone
   else()
@@ -27,7 +33,7 @@ foreach(src ${bench_srcs})
     target_include_directories(bench_${name} PRIVATE ${LCNP_OMPL_INCLUDE_DIRS})
     target_link_libraries(bench_${name} PRIVATE ${LCNP_OMPL_LIBS})  # found once, top-level CMakeLists.txt
   endif()
-  if(name STREQUAL "cspace" AND CGAL_FOUND)
+  if((name STREQUAL "cspace" OR name STREQUAL "polygon") AND CGAL_FOUND)
     target_link_libraries(bench_${name} PRIVATE CGAL::CGAL)
   endif()
 endforeach()

@@ -19,7 +19,7 @@ if [ -z "${LCNP_SKIP_APT:-}" ]; then
   $SUDO apt-get update -qq
   echo "[setup] installing Debian packages"
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends \
-    build-essential cmake pkg-config ccache git \
+    build-essential cmake pkg-config ccache git clang \
     libimgui-dev libglfw3-dev libgl-dev libegl-dev libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev \
     libboost-dev libopencv-dev libcivetweb-dev civetweb nlohmann-json3-dev libnanoflann-dev \
     libgtest-dev libgmock-dev libbenchmark-dev libstb-dev libompl-dev openmpi-bin libopenmpi-dev \

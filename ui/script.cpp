@@ -1,5 +1,6 @@
 #include "ui/script.h"
 
+#include "core/scene/json_read.h"
 #include "core/util/error.h"
 #include "core/util/files.h"
 #include "ui/studio.h"
@@ -127,8 +128,7 @@ int keyCode(const std::string& k) {
 } // namespace
 
 std::vector<ScriptAction> loadScript(const std::string& file) {
-  nlohmann::json j = nlohmann::json::parse(readFile(file), nullptr, false);
-  if (j.is_discarded()) throw InputError(file, "", "not valid JSON");
+  nlohmann::json j = jsonread::parseFile(file);
   if (j.is_object() && j.contains("actions")) j = j["actions"];
   if (!j.is_array()) throw InputError(file, "", "a script is a JSON list of actions");
   std::vector<ScriptAction> out;

@@ -1,5 +1,6 @@
 #include "ui/settings.h"
 
+#include "core/scene/json_read.h"
 #include "core/util/files.h"
 
 #include <nlohmann/json.hpp>
@@ -44,9 +45,12 @@ std::string configDir() {
 Settings loadSettings(const std::string& dir) {
   Settings s;
   if (dir.empty()) return s;
-  std::ifstream in(std::filesystem::path(dir) / "settings.json");
-  if (!in) return s;
-  nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  nlohmann::json j;
+  try {
+    j = jsonread::parseFile((std::filesystem::path(dir) / "settings.json").string());
+  } catch (const InputError&) {
+    return s;  // missing or damaged settings: the defaults
+  }
   if (!j.is_object()) return s;
   auto get = [&](const char* k, auto& v) {
     if (j.contains(k)) try { v = j[k].get<std::decay_t<decltype(v)>>(); } catch (...) {}

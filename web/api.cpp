@@ -4,6 +4,7 @@
 #include "core/car/car_scene.h"
 #include "core/exec/runlog.h"
 #include "core/render/slice_png.h"
+#include "core/scene/json_read.h"
 #include "core/scene/scene_io.h"
 #include "core/util/error.h"
 #include "core/util/files.h"
@@ -75,9 +76,9 @@ json parseBody(const Request& r) {
   if (r.body.find_first_not_of(" \t\r\n") == std::string::npos) return json::object();
   json j;
   try {
-    j = json::parse(r.body);
-  } catch (const json::parse_error& e) {
-    fail(400, std::string("malformed JSON: ") + e.what());
+    j = jsonread::parseText(r.body, "");
+  } catch (const InputError& e) {
+    fail(400, formatInputError("", e.json_path, e.reason));
   }
   if (!j.is_object()) fail(400, "the request body must be a JSON object, not " + std::string(j.type_name()));
   return j;

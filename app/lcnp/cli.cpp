@@ -1,4 +1,5 @@
 #include "app/lcnp/cli.h"
+#include "core/cspace/grid.h"
 #include "core/util/error.h"
 
 #include <cctype>
@@ -104,7 +105,6 @@ const std::string& sceneArgument(const Args& a) {
 
 std::array<int, 3> parseGridFlag(const std::string& s) {
   constexpr int kMaxGridXY = 4096, kMaxGridT = 3600;
-  constexpr double kMaxCells = 64.0 * 1024 * 1024;
   const std::string bad = "--grid expects NXxNYxNT with positive whole numbers (e.g. 128x128x60), got '" + s + "'";
   std::array<int, 3> v{};
   size_t pos = 0;
@@ -121,7 +121,7 @@ std::array<int, 3> parseGridFlag(const std::string& s) {
     }
   }
   if (pos != s.size()) throw InputError("", "", bad);
-  if (v[0] > kMaxGridXY || v[1] > kMaxGridXY || v[2] > kMaxGridT || double(v[0]) * v[1] * v[2] > kMaxCells)
+  if (v[0] > kMaxGridXY || v[1] > kMaxGridXY || v[2] > kMaxGridT || gridSizeProblem(v[0], v[1], v[2]))
     throw InputError("", "", "--grid " + s + " is too large (at most " + std::to_string(kMaxGridXY) + " per side, " +
                                  std::to_string(kMaxGridT) + " slices, 64 Mi cells)");
   return v;

@@ -1,5 +1,6 @@
 #include "app/lcnp/cli_session.h"
 #include "core/util/error.h"
+#include "core/scene/json_read.h"
 
 namespace lcnp::cli {
 
@@ -16,9 +17,9 @@ nlohmann::json paramsFlag(const Args& a) {
   if (!p) return nullptr;
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(*p);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError("", "", std::string("--params expects a JSON object: ") + e.what());
+    j = jsonread::parseText(*p, "");
+  } catch (const InputError& e) {
+    throw InputError("", "", "--params expects a JSON object: " + formatInputError("", e.json_path, e.reason));
   }
   if (!j.is_object()) throw InputError("", "", "--params expects a JSON object");
   return j;

@@ -3,6 +3,7 @@
 #include "app/lcnp/cli.h"
 #include "app/lcnp/cli_session.h"
 #include "core/experiment/batch.h"
+#include "core/scene/json_read.h"
 #include "core/util/error.h"
 
 #ifdef LCNP_HAVE_MPI
@@ -242,7 +243,7 @@ int tasks(const cli::Args& a) {
                 {"interrupted", interrupted},
                 {"params", spec.params}};
   std::vector<std::string> files = writeBatchReport(out, gathered, extra);
-  json summary = json::parse(std::ifstream(out + "/summary.json"));
+  json summary = jsonread::parseFile(out + "/summary.json");
   if (a.json()) {
     summary["files"] = files;
     cli::printJson(summary);

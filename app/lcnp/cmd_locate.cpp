@@ -1,6 +1,7 @@
 // lcnp locate: find the models of a library in one camera image (§5.3.2) and print their poses.
 #include "app/lcnp/cli.h"
 #include "core/scene/scene_io.h"
+#include "core/scene/json_read.h"
 #include "core/util/error.h"
 #include "core/util/files.h"
 #include "core/vision/frame_source.h"
@@ -23,13 +24,11 @@ double msSince(std::chrono::steady_clock::time_point t0) {
 
 // --camera FILE: a JSON file holding the camera object itself or a document with a "camera" key.
 Calibration readCameraFile(const std::string& path) {
-  std::string text = readFile(path);
+  std::string text = jsonread::readBounded(path);
   try {
-    json j = json::parse(text);
+    json j = jsonread::parseText(text, path);
     if (j.is_object() && j.contains("camera")) return parseCalibration(j["camera"].dump());
     return parseCalibration(text);
-  } catch (const json::parse_error& e) {
-    throw InputError(path, "", std::string("malformed JSON: ") + e.what());
   } catch (const InputError& e) {
     throw InputError(path, e.json_path, e.reason);
   }

@@ -2,6 +2,7 @@
 #ifdef LCNP_HAVE_WEB
 #include "app/lcnp/cli.h"
 #include "core/car/car_scene.h"
+#include "core/scene/json_read.h"
 #include "core/scene/scene_io.h"
 #include "core/util/error.h"
 #include "core/util/files.h"
@@ -59,15 +60,14 @@ int run(const cli::Args& a) {
     nlohmann::json body;
     if (library) body["scene_id"] = o.default_scene;
     else
-      body["scene"] = nlohmann::json::parse(
-          readFile(car ? resolveCarScenePath(o.default_scene) : resolveScenePath(o.default_scene)), nullptr, false);
+      body["scene"] = jsonread::parseFile(car ? resolveCarScenePath(o.default_scene) : resolveScenePath(o.default_scene));
     r.body = body.dump();
     web::Response resp = server.api().handle(r);
     if (resp.status != 201) {
       std::fprintf(stderr, "lcnp serve: --scene %s: %s\n", o.default_scene.c_str(), resp.body.c_str());
       return 2;
     }
-    std::printf("session %s (%s)\n", nlohmann::json::parse(resp.body)["id"].get<std::string>().c_str(), o.default_scene.c_str());
+    std::printf("session %s (%s)\n", jsonread::parseText(resp.body, "answer")["id"].get<std::string>().c_str(), o.default_scene.c_str());
   }
   // Handlers first: a client that reads the URL may signal us at once.
   std::signal(SIGINT, onServeSignal);

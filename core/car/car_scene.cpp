@@ -113,7 +113,7 @@ CarScene parseCarSceneText(const std::string& text, const std::string& file) {
   return parseCarScene(jsonread::parseText(text, file), file);
 }
 
-CarScene loadCarScene(const std::string& path) { return parseCarSceneText(readFile(path), path); }
+CarScene loadCarScene(const std::string& path) { return parseCarSceneText(jsonread::readBounded(path), path); }
 
 json carSceneToJson(const CarScene& s) {
   auto pose = [](const Pose2& p) { return json{{"x", p.x}, {"y", p.y}, {"theta_deg", radToDeg(p.theta)}}; };
@@ -174,9 +174,12 @@ std::string resolveCarScenePath(const std::string& arg) {
 bool isCarSceneRef(const std::string& arg) {
   std::error_code ec;
   if (fs::is_regular_file(arg, ec)) {
-    std::ifstream in(arg);
-    nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-    return j.is_object() && j.value("format", std::string()) == "lcnp-car-scene/1";
+    try {
+      const nlohmann::json j = jsonread::parseFile(arg);
+      return j.is_object() && j.value("format", std::string()) == "lcnp-car-scene/1";
+    } catch (const InputError&) {
+      return false;  // the scene loader then says what is wrong with it
+    }
   }
   if (arg.empty() || arg.find('/') != std::string::npos || arg.find("..") != std::string::npos) return false;
   std::string name = arg;

@@ -1,6 +1,7 @@
 #include "core/cspace/cspace.h"
 
 #include "core/cspace/raster.h"
+#include "core/util/error.h"
 
 #include <algorithm>
 #include <chrono>
@@ -36,7 +37,8 @@ void rotateInto(const Trace& in, double c, double s, Trace& out) {
 
 OccupancyGrid buildOccupancy(const Polygon& objectLocal, const std::vector<Polygon>& obstacles, const GridSpec& spec,
                              const std::function<bool(int, int)>& progress) {
-  if (spec.nx <= 0 || spec.ny <= 0 || spec.nt <= 0) throw std::invalid_argument("buildOccupancy: grid sizes must be positive");
+  // Refused before allocating: a grid too large for the machine is bad input, not a crash.
+  if (auto why = gridSizeProblem(spec.nx, spec.ny, spec.nt)) throw InputError("", "/grid", *why);
   if (!(spec.workspace.xmax > spec.workspace.xmin && spec.workspace.ymax > spec.workspace.ymin))
     throw std::invalid_argument("buildOccupancy: empty workspace");
   OccupancyGrid grid(spec);

@@ -6,6 +6,7 @@
 
 namespace lcnp {
 
+
 double GridSpec::dtheta() const { return kTwoPi / nt; }
 
 Cell GridSpec::cellOfIndex(size_t idx) const {

@@ -2,6 +2,7 @@
 // The 2+1D occupancy grid of DESIGN.md's grid convention.
 // Cell (i, j, k) has centre (xmin + (i+½)Δx, ymin + (j+½)Δy, k·2π/nt); θ wraps around.
 #include "core/geom/polygon.h"
+#include "core/scene/grid_limits.h"
 
 #include <cstdint>
 #include <optional>

@@ -1,4 +1,5 @@
 #include "core/exec/runlog.h"
+#include "core/scene/json_read.h"
 
 #include "core/util/error.h"
 #include "core/util/files.h"
@@ -70,9 +71,9 @@ std::vector<LogRecord> parseJsonLines(const std::string& text, const std::string
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     nlohmann::json j;
     try {
-      j = nlohmann::json::parse(line);
-    } catch (const nlohmann::json::exception& e) {
-      throw InputError(file, "line " + std::to_string(n), std::string("not JSON: ") + e.what());
+      j = jsonread::parseText(line, file);
+    } catch (const InputError& e) {
+      throw InputError(file, "line " + std::to_string(n) + e.json_path, "not JSON: " + e.reason);
     }
     out.push_back(logRecordFromJson(j, file, n));
   }
@@ -83,6 +84,8 @@ void writeRunLog(const std::string& path, const std::vector<LogRecord>& records)
   writeFileAtomic(path, toJsonLines(records));
 }
 
-std::vector<LogRecord> readRunLog(const std::string& path) { return parseJsonLines(readFile(path), path); }
+std::vector<LogRecord> readRunLog(const std::string& path) {
+  return parseJsonLines(jsonread::readBounded(path, kMaxRunLogBytes), path);
+}
 
 } // namespace lcnp

@@ -11,6 +11,9 @@
 
 namespace lcnp {
 
+/// Largest run log read (bytes): a real run writes a few hundred kilobytes.
+constexpr size_t kMaxRunLogBytes = size_t(64) << 20;
+
 struct LogRecord {
   int cycle = 0;
   double t = 0;                      // seconds since the run started

@@ -1,4 +1,5 @@
 #include "core/geom/polygon.h"
+#include "core/geom/segment_sweep.h"
 
 #include <algorithm>
 #include <limits>
@@ -153,31 +154,67 @@ double pointSegmentDistance(Vec2 p, Vec2 a, Vec2 b) { return norm(p - closestOnS
 
 double pointSegmentDistanceSquared(Vec2 p, Vec2 a, Vec2 b) { return norm2(p - closestOnSegment(p, a, b)); }
 
+namespace {
+
+// Adjacent edges i → i+1 of a loop may only share their common vertex: reject one folding back
+// along the other (collinear and pointing the same way from the shared vertex).
+std::optional<std::string> foldBack(const Loop& loop) {
+  const size_t n = loop.size();
+  for (size_t i = 0; i < n; ++i) {
+    const size_t j = (i + 1) % n;
+    Vec2 p = loop[i], shared = loop[j], q = loop[(j + 1) % n];
+    if (orientSign(p, shared, q) == 0 && dot(p - shared, q - shared) > 0)
+      return "edges " + std::to_string(std::min(i, j)) + " and " + std::to_string(std::max(i, j)) + " overlap";
+  }
+  return std::nullopt;
+}
+
+// The edges of some loops as one segment list, remembering where each came from.
+struct EdgeSet {
+  std::vector<Segment2> segs;
+  std::vector<std::pair<int, size_t>> from;  // (loop, edge index in it)
+  std::vector<size_t> loop_size;
+  void add(const Loop& l, int tag) {
+    for (size_t i = 0; i < l.size(); ++i) {
+      segs.push_back({l[i], l[(i + 1) % l.size()]});
+      from.emplace_back(tag, i);
+    }
+    loop_size.push_back(l.size());
+  }
+  // Edges that follow each other in one loop always share a vertex and do not count.
+  bool adjacent(size_t i, size_t j) const {
+    if (from[i].first != from[j].first) return false;
+    const size_t n = loop_size[size_t(from[i].first)];
+    const size_t a = from[i].second, b = from[j].second;
+    return (a + 1) % n == b || (b + 1) % n == a;
+  }
+  std::optional<std::pair<size_t, size_t>> meeting() const {
+    return findMeetingPair(segs, [this](size_t i, size_t j) {
+      return !adjacent(i, j) && segmentsIntersect(segs[i].a, segs[i].b, segs[j].a, segs[j].b);
+    });
+  }
+};
+
+} // namespace
+
 std::optional<std::string> loopProblem(const Loop& loop) {
   const size_t n = loop.size();
   if (n < 3) return "a loop needs at least 3 vertices, got " + std::to_string(n);
+  if (n > kMaxPolygonVertices)
+    return "a loop has " + std::to_string(n) + " vertices, more than the " + std::to_string(kMaxPolygonVertices) +
+           " accepted";
   for (size_t i = 0; i < n; ++i)
     if (!std::isfinite(loop[i].x) || !std::isfinite(loop[i].y))
       return "vertex " + std::to_string(i) + " is not a finite number";
   for (size_t i = 0; i < n; ++i)
     if (norm(loop[(i + 1) % n] - loop[i]) <= 1e-12)
       return "vertices " + std::to_string(i) + " and " + std::to_string((i + 1) % n) + " coincide";
-  for (size_t i = 0; i < n; ++i) {
-    for (size_t j = i + 1; j < n; ++j) {
-      bool adjacent = (j == i + 1) || (i == 0 && j == n - 1);
-      Vec2 a = loop[i], b = loop[(i + 1) % n], c = loop[j], d = loop[(j + 1) % n];
-      if (adjacent) {
-        // Adjacent edges may only share their common vertex: reject folding back on each other.
-        Vec2 shared = (j == i + 1) ? b : a;
-        Vec2 p = (j == i + 1) ? a : b, q = (j == i + 1) ? d : c;
-        if (orientSign(p, shared, q) == 0 && dot(p - shared, q - shared) > 0)
-          return "edges " + std::to_string(i) + " and " + std::to_string(j) + " overlap";
-        continue;
-      }
-      if (segmentsIntersect(a, b, c, d))
-        return "the loop intersects itself (edges " + std::to_string(i) + " and " + std::to_string(j) + " meet)";
-    }
-  }
+  if (auto f = foldBack(loop)) return f;
+  EdgeSet edges;
+  edges.add(loop, 0);
+  if (auto m = edges.meeting())
+    return "the loop intersects itself (edges " + std::to_string(edges.from[m->first].second) + " and " +
+           std::to_string(edges.from[m->second].second) + " meet)";
   if (std::abs(signedArea(loop)) <= 1e-14) return "the loop has zero area";
   return std::nullopt;
 }
@@ -189,21 +226,48 @@ static bool loopsCross(const Loop& p, const Loop& q) {
   return false;
 }
 
-std::optional<std::string> polygonProblem(const Polygon& poly) {
-  if (auto r = loopProblem(poly.outer)) return "outer loop: " + *r;
-  for (size_t h = 0; h < poly.holes.size(); ++h) {
-    const std::string tag = "hole " + std::to_string(h) + ": ";
-    if (auto r = loopProblem(poly.holes[h])) return tag + *r;
-    if (loopsCross(poly.outer, poly.holes[h])) return tag + "crosses or touches the outer loop";
-    for (Vec2 v : poly.holes[h])
-      if (!pointInLoop(poly.outer, v)) return tag + "lies outside the outer loop";
-    for (size_t g = 0; g < h; ++g) {
-      if (loopsCross(poly.holes[g], poly.holes[h]) || pointInLoop(poly.holes[g], poly.holes[h][0]) ||
-          pointInLoop(poly.holes[h], poly.holes[g][0]))
-        return tag + "overlaps hole " + std::to_string(g);
-    }
+std::optional<PolygonIssue> polygonIssue(const Polygon& poly) {
+  if (poly.holes.size() > kMaxPolygonHoles)
+    return PolygonIssue{-1, "the polygon has " + std::to_string(poly.holes.size()) + " holes, more than the " +
+                                std::to_string(kMaxPolygonHoles) + " accepted"};
+  size_t total = poly.outer.size();
+  for (const Loop& h : poly.holes) total += h.size();
+  if (total > kMaxPolygonVertices)
+    return PolygonIssue{-1, "the polygon has " + std::to_string(total) + " vertices, more than the " +
+                                std::to_string(kMaxPolygonVertices) + " accepted"};
+  if (auto r = loopProblem(poly.outer)) return PolygonIssue{-1, "outer loop: " + *r};
+  for (size_t h = 0; h < poly.holes.size(); ++h)
+    if (auto r = loopProblem(poly.holes[h])) return PolygonIssue{int(h), *r};
+  if (poly.holes.empty()) return std::nullopt;
+  // Each loop is simple; now any two loops meeting (one sweep over all their edges).
+  EdgeSet edges;
+  edges.add(poly.outer, 0);
+  for (size_t h = 0; h < poly.holes.size(); ++h) edges.add(poly.holes[h], int(h) + 1);
+  if (auto m = edges.meeting()) {
+    const int a = std::min(edges.from[m->first].first, edges.from[m->second].first);
+    const int b = std::max(edges.from[m->first].first, edges.from[m->second].first);
+    if (a == 0) return PolygonIssue{b - 1, "crosses or touches the outer loop"};
+    return PolygonIssue{b - 1, "overlaps hole " + std::to_string(a - 1)};
   }
+  // No loops meet, so a loop lies inside another exactly when one of its vertices does.
+  std::vector<Box2> box(poly.holes.size());
+  for (size_t h = 0; h < poly.holes.size(); ++h) {
+    box[h] = bounds(poly.holes[h]);
+    if (!pointInLoop(poly.outer, poly.holes[h][0])) return PolygonIssue{int(h), "lies outside the outer loop"};
+  }
+  for (size_t h = 0; h < poly.holes.size(); ++h)
+    for (size_t g = 0; g < h; ++g) {
+      const bool hInG = box[g].contains(poly.holes[h][0]) && pointInLoop(poly.holes[g], poly.holes[h][0]);
+      const bool gInH = box[h].contains(poly.holes[g][0]) && pointInLoop(poly.holes[h], poly.holes[g][0]);
+      if (hInG || gInH) return PolygonIssue{int(h), "overlaps hole " + std::to_string(g)};
+    }
   return std::nullopt;
+}
+
+std::optional<std::string> polygonProblem(const Polygon& poly) {
+  auto i = polygonIssue(poly);
+  if (!i) return std::nullopt;
+  return i->hole < 0 ? i->reason : "hole " + std::to_string(i->hole) + ": " + i->reason;
 }
 
 static bool anyEdgesCross(const Polygon& a, const Polygon& b) {

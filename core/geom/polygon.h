@@ -53,10 +53,23 @@ double pointSegmentDistance(Vec2 p, Vec2 a, Vec2 b);
 /// Its square, without the square root (for tests against a radius in inner loops).
 double pointSegmentDistanceSquared(Vec2 p, Vec2 a, Vec2 b);
 
+/// Most vertices a polygon may have (all its loops together), and most holes. Validity is checked in
+/// O(n log n) (a sweep, core/geom/segment_sweep.h), but what uses a polygon afterwards (convolution,
+/// contact search) is not; a million-vertex polygon is refused at once.
+constexpr size_t kMaxPolygonVertices = 100000;
+constexpr size_t kMaxPolygonHoles = 1000;
+
 /// A loop is simple when no two non-adjacent edges meet and no edge is degenerate.
-/// Returns a reason when it is not (e.g. "edges 1 and 3 cross").
+/// Returns a reason when it is not (e.g. "edges 1 and 3 meet"). O(n log n).
 std::optional<std::string> loopProblem(const Loop& loop);
-/// Checks every loop, that holes lie inside the outer loop and loops do not cross each other.
+/// What is wrong with a polygon, and where: hole -1 is the outer loop or the polygon as a whole.
+struct PolygonIssue {
+  int hole = -1;
+  std::string reason;
+};
+/// Checks the caps, every loop, that holes lie inside the outer loop and no two loops meet.
+std::optional<PolygonIssue> polygonIssue(const Polygon& poly);
+/// polygonIssue as one message ("outer loop: …", "hole 2: overlaps hole 0").
 std::optional<std::string> polygonProblem(const Polygon& poly);
 
 /// Do the two polygons' interiors overlap (edge crossing or containment)? Touching counts.

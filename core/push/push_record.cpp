@@ -1,4 +1,5 @@
 #include "core/push/push_record.h"
+#include "core/scene/json_read.h"
 
 #include "core/util/error.h"
 #include "core/util/files.h"
@@ -48,12 +49,7 @@ std::vector<std::vector<double>> rows(const json& j, const char* key, size_t wid
 } // namespace
 
 PushRecord parsePushRecord(const std::string& text, const std::string& file) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw InputError(file, "", std::string("malformed JSON: ") + e.what());
-  }
+  const json j = jsonread::parseText(text, file);
   if (!j.is_object()) throw InputError(file, "", "expected a JSON object");
   PushRecord r;
   r.file = file;
@@ -79,7 +75,7 @@ PushRecord parsePushRecord(const std::string& text, const std::string& file) {
   return r;
 }
 
-PushRecord readPushRecord(const std::string& path) { return parsePushRecord(readFile(path), path); }
+PushRecord readPushRecord(const std::string& path) { return parsePushRecord(jsonread::readBounded(path), path); }
 
 std::vector<std::string> listPushRecords(const std::string& dir) {
   namespace fs = std::filesystem;

@@ -1,4 +1,5 @@
 #include "core/push/support.h"
+#include "core/scene/json_read.h"
 #include "core/util/error.h"
 #include "core/util/files.h"
 
@@ -126,14 +127,11 @@ SupportSet makeSupport(const Polygon& poly, const SupportModel& model, std::mt19
   return hullSupport(poly);
 }
 
-SupportModel readSupportFile(const std::string& path) {
+SupportModel readSupportFile(const std::string& path) { return parseSupportText(jsonread::readBounded(path), path); }
+
+SupportModel parseSupportText(const std::string& text, const std::string& path) {
   using nlohmann::json;
-  json j;
-  try {
-    j = json::parse(readFile(path));
-  } catch (const json::parse_error& e) {
-    throw InputError(path, "", std::string("malformed JSON: ") + e.what());
-  }
+  const json j = jsonread::parseText(text, path);
   if (!j.is_object() || !j.contains("points") || !j["points"].is_array())
     throw InputError(path, "/points", "a support file needs a \"points\" list of [x, y]");
   SupportModel s;

@@ -41,6 +41,8 @@ SupportSet explicitSupport(const std::vector<Vec2>& points, const std::vector<do
 /// Reads a support FILE {"points": [[x, y], ...], "weights": [...]} (object frame) as a Points model;
 /// InputError names the file, the JSON path and the reason.
 SupportModel readSupportFile(const std::string& path);
+/// The same from the file's text (`path` names it in messages).
+SupportModel parseSupportText(const std::string& text, const std::string& path);
 
 SupportSet makeSupport(const Polygon& poly, const SupportModel& model, std::mt19937_64& rng);
 

@@ -1,5 +1,6 @@
 #include "core/robot/rig_link.h"
 
+#include "core/scene/json_read.h"
 #include "core/util/error.h"
 
 #include <arpa/inet.h>
@@ -280,15 +281,23 @@ void RigLink::readLoop() {
     }
     last_rx_ns_ = nowNs();
     if (line.empty()) continue;
+    // Every bad line is a protocol error answered with its reason, never the end of the process:
+    // a line that does not parse, and one the handler cannot act on (it threw), alike.
     RigMessage m;
     try {
       m = parseRigLine(line);
-    } catch (const InputError& e) {
+    } catch (const std::exception& e) {
       ++malformed_;
       send(RigError{e.what()});
       continue;
     }
-    if (on_message_) on_message_(m);
+    if (!on_message_) continue;
+    try {
+      on_message_(m);
+    } catch (const std::exception& e) {
+      ++malformed_;
+      send(RigError{"cannot act on the " + rigMessageType(m) + " line: " + jsonread::printable(e.what())});
+    }
   }
 }
 

@@ -1,8 +1,10 @@
 #include "core/robot/rig_protocol.h"
+#include "core/scene/json_read.h"
 
 #include "core/util/error.h"
 
 #include <array>
+#include <cstdint>
 #include <cmath>
 
 namespace lcnp {
@@ -33,9 +35,16 @@ double num(const json& j, const char* key, double def) { return j.contains(key) 
 int64_t integer(const json& j, const char* key) {
   const json& v = field(j, key);
   if (!v.is_number_integer()) bad(std::string("/") + key, "expects an integer");
+  if (v.is_number_unsigned() && v.get<uint64_t>() > uint64_t(INT64_MAX)) bad(std::string("/") + key, "out of range");
   return v.get<int64_t>();
 }
 int64_t integer(const json& j, const char* key, int64_t def) { return j.contains(key) ? integer(j, key) : def; }
+// An int field: in [lo, hi] before it is narrowed (2^32 + 1 must not become 1).
+int intIn(const json& j, const char* key, int64_t def, int64_t lo, int64_t hi) {
+  const int64_t v = integer(j, key, def);
+  if (v < lo || v > hi) bad(std::string("/") + key, "must lie in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return int(v);
+}
 
 std::string str(const json& j, const char* key) {
   const json& v = field(j, key);
@@ -168,22 +177,23 @@ json rigToJson(const RigMessage& m) {
   return j;
 }
 
-std::string encodeRigLine(const RigMessage& m) { return rigToJson(m).dump(); }
+// Reasons may quote a peer's bytes: invalid UTF-8 is replaced rather than thrown on.
+std::string encodeRigLine(const RigMessage& m) { return jsonread::dumpSafe(rigToJson(m)); }
 
 RigMessage rigFromJson(const json& j) {
   if (!j.is_object()) bad("", "a message is a JSON object");
   const std::string type = str(j, "type");
   if (type == "hello") {
     RigHello m;
-    m.protocol = int(integer(j, "protocol"));
+    if (!j.contains("protocol")) bad("/protocol", "missing");
+    m.protocol = intIn(j, "protocol", 0, 0, 1000000);
     m.name = str(j, "name", "");
     m.role = str(j, "role", "");
     m.rate_hz = num(j, "rate_hz", 0.0);
     m.time_scale = num(j, "time_scale", 1.0);
     if (!(m.time_scale > 0)) bad("/time_scale", "must be positive");
-    m.heartbeat_ms = int(integer(j, "heartbeat_ms", kRigHeartbeatMs));
-    m.timeout_ms = int(integer(j, "timeout_ms", kRigLinkTimeoutMs));
-    if (m.heartbeat_ms <= 0 || m.timeout_ms <= 0) bad("/timeout_ms", "heartbeat and timeout must be positive");
+    m.heartbeat_ms = intIn(j, "heartbeat_ms", kRigHeartbeatMs, 1, 3600000);
+    m.timeout_ms = intIn(j, "timeout_ms", kRigLinkTimeoutMs, 1, 3600000);
     m.t = num(j, "t", 0.0);
     if (j.contains("joints")) m.joints = jointsOf(j["joints"], "/joints");
     return m;
@@ -211,6 +221,8 @@ RigMessage rigFromJson(const json& j) {
     m.target = jointsOf(field(j, "target"), "/target");
     if (j.contains("interp")) m.interp = interpOf(j["interp"], "/interp");
     m.speed = num(j, "speed", 1.0);
+    // A tiny speed scales the rates to nothing: the segment cannot be planned (it threw once).
+    if (!(m.speed >= kRigMinSpeed && m.speed <= 1)) bad("/speed", "must lie in [0.001, 1]");
     return m;
   }
   if (type == "ack") return RigAck{integer(j, "id"), num(j, "duration", 0.0)};
@@ -222,7 +234,7 @@ RigMessage rigFromJson(const json& j) {
     m.t = num(j, "t");
     m.joints = jointsOf(field(j, "joints"), "/joints");
     m.moving = boolean(j, "moving", false);
-    m.queue = int(integer(j, "queue", 0));
+    m.queue = intIn(j, "queue", 0, 0, INT32_MAX);
     m.active_id = integer(j, "active_id", -1);
     m.progress = num(j, "progress", 0.0);
     m.estop = boolean(j, "estop", false);
@@ -251,9 +263,10 @@ RigMessage rigFromJson(const json& j) {
     m.index = integer(j, "index", 0);
     m.stamp_s = num(j, "stamp_s");
     m.t = num(j, "t", m.stamp_s);
-    m.width = int(integer(j, "width"));
-    m.height = int(integer(j, "height"));
-    if (m.width <= 0 || m.height <= 0 || m.width > 16384 || m.height > 16384) bad("/width", "frame size out of range");
+    if (!j.contains("width")) bad("/width", "missing");
+    if (!j.contains("height")) bad("/height", "missing");
+    m.width = intIn(j, "width", 0, 1, 16384);
+    m.height = intIn(j, "height", 0, 1, 16384);
     m.encoding = str(j, "encoding");
     if (m.encoding != "png" && m.encoding != "gray8") bad("/encoding", "expects \"png\" or \"gray8\"");
     m.data = str(j, "data");
@@ -278,9 +291,9 @@ RigMessage rigFromJson(const json& j) {
 RigMessage parseRigLine(const std::string& line) {
   json j;
   try {
-    j = json::parse(line);
-  } catch (const json::parse_error& e) {
-    bad("", std::string("not JSON: ") + e.what());
+    j = jsonread::parseText(line, kLine, kRigMaxLineBytes);
+  } catch (const InputError& e) {
+    bad(e.json_path, "not JSON: " + e.reason);
   }
   return rigFromJson(j);
 }

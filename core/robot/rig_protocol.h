@@ -21,6 +21,7 @@ constexpr int kRigHeartbeatMs = 200;     // each side sends a heartbeat at least
 constexpr int kRigLinkTimeoutMs = 1000;  // nothing heard for this long: the link is lost
 constexpr int kRigDefaultPort = 7650;
 constexpr size_t kRigMaxLineBytes = 8u << 20;  // a longer line is a protocol error
+constexpr double kRigMinSpeed = 1e-3;          // joint_command speed lies in [kRigMinSpeed, 1]
 
 /// Both sides open with it: the rig's carries its clock, rate and joints.
 struct RigHello {
@@ -117,7 +118,8 @@ nlohmann::json rigToJson(const RigMessage& m);
 /// One line, without the newline.
 std::string encodeRigLine(const RigMessage& m);
 /// Parses one line. Throws InputError (file "rig line", the JSON path, the reason) when it is not
-/// JSON, has no known type, or a field is missing, of the wrong kind or not finite.
+/// JSON (or nests deeper than jsonread::kMaxJsonDepth), has no known type, or a field is missing, of
+/// the wrong kind, not finite or out of range; never anything else.
 RigMessage parseRigLine(const std::string& line);
 RigMessage rigFromJson(const nlohmann::json& j);
 

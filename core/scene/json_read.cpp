@@ -1,9 +1,11 @@
 #include "core/scene/json_read.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cctype>
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <sstream>
 
 namespace lcnp::jsonread {
@@ -32,11 +34,115 @@ static std::string tail(const char* what) {
   return s;
 }
 
-json parseText(const std::string& text, const std::string& file) {
+std::string printable(const std::string& s) {
+  std::string out;
+  out.reserve(s.size());
+  auto hex = [&](unsigned char c) {
+    static const char* d = "0123456789abcdef";
+    out += "\\x";
+    out += d[c >> 4];
+    out += d[c & 15];
+  };
+  for (size_t i = 0; i < s.size();) {
+    const unsigned char c = s[i];
+    if (c < 0x20 || c == 0x7f) {
+      hex(c);
+      ++i;
+      continue;
+    }
+    if (c < 0x80) {
+      out += char(c);
+      ++i;
+      continue;
+    }
+    // A well-formed UTF-8 sequence (no overlong forms, no surrogates) is kept whole.
+    size_t n = c >= 0xc2 && c <= 0xdf ? 2 : c >= 0xe0 && c <= 0xef ? 3 : c >= 0xf0 && c <= 0xf4 ? 4 : 0;
+    bool ok = n > 0 && i + n <= s.size();
+    for (size_t k = 1; ok && k < n; ++k) ok = (static_cast<unsigned char>(s[i + k]) & 0xc0) == 0x80;
+    if (ok && n == 3) {
+      const unsigned char c1 = s[i + 1];
+      ok = !(c == 0xe0 && c1 < 0xa0) && !(c == 0xed && c1 >= 0xa0);
+    }
+    if (ok && n == 4) {
+      const unsigned char c1 = s[i + 1];
+      ok = !(c == 0xf0 && c1 < 0x90) && !(c == 0xf4 && c1 >= 0x90);
+    }
+    if (!ok) {
+      hex(c);
+      ++i;
+      continue;
+    }
+    out.append(s, i, n);
+    i += n;
+  }
+  return out;
+}
+
+std::string dumpSafe(const json& j, int indent) { return j.dump(indent, ' ', false, json::error_handler_t::replace); }
+
+namespace {
+
+// Thrown from the parser callback when the nesting gets too deep (caught in parseText).
+struct TooDeep {
+  std::string path;
+};
+
+// Follows the parser's position as a JSON pointer, for the too-deep message. The parser calls back
+// once per event with the depth of the container it is in; nothing here recurses.
+class DepthGuard {
+ public:
+  bool operator()(int depth, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start:
+      case json::parse_event_t::array_start:
+        if (depth >= kMaxJsonDepth) throw TooDeep{path()};
+        frames_.push_back({event == json::parse_event_t::array_start, 0, {}});
+        break;
+      case json::parse_event_t::key:
+        if (!frames_.empty()) frames_.back().key = parsed.is_string() ? parsed.get<std::string>() : "";
+        break;
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        if (!frames_.empty()) frames_.pop_back();
+        next();
+        break;
+      case json::parse_event_t::value:
+        next();
+        break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool array;
+    size_t index;
+    std::string key;
+  };
+  void next() {
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+  }
+  std::string path() const {
+    std::string p;
+    for (const Frame& f : frames_) p = f.array ? child(p, f.index) : child(p, f.key);
+    return p;
+  }
+  std::vector<Frame> frames_;
+};
+
+} // namespace
+
+json parseText(const std::string& text, const std::string& file, size_t max_bytes) {
+  if (text.size() > max_bytes)
+    throw InputError(file, "", "the JSON text is " + std::to_string(text.size()) + " bytes, more than the " +
+                                   std::to_string(max_bytes) + " bytes read at most");
   try {
-    return json::parse(text);
+    return json::parse(text, DepthGuard{});
+  } catch (const TooDeep& e) {
+    throw InputError(file, printable(e.path),
+                     "the JSON nests deeper than " + std::to_string(kMaxJsonDepth) + " levels of arrays and objects");
   } catch (const json::parse_error& e) {
-    std::string reason = tail(e.what());
+    std::string reason = printable(tail(e.what()));
     // "parse error at line L, column C: ..." already carries the position; otherwise add it.
     if (reason.find("line ") == std::string::npos) {
       size_t line, col;
@@ -58,9 +164,26 @@ json parseText(const std::string& text, const std::string& file) {
                  " (not a finite number)";
       }
     }
-    throw InputError(file, "", "malformed JSON: " + reason);
+    throw InputError(file, "", "malformed JSON: " + printable(reason));
+  } catch (const json::exception& e) {
+    throw InputError(file, "", "malformed JSON: " + printable(tail(e.what())));
   }
 }
+
+std::string readBounded(const std::string& path, size_t max_bytes) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", std::string("cannot open file: ") + std::strerror(errno));
+  std::string text;
+  char buf[1 << 16];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    text.append(buf, size_t(in.gcount()));
+    if (text.size() > max_bytes)
+      throw InputError(path, "", "the file is larger than " + std::to_string(max_bytes) + " bytes (the most read)");
+  }
+  return text;
+}
+
+json parseFile(const std::string& path, size_t max_bytes) { return parseText(readBounded(path, max_bytes), path, max_bytes); }
 
 std::string child(const std::string& path, const std::string& key) {
   std::string k;

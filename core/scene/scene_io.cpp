@@ -1,6 +1,7 @@
 // Scene JSON (docs/scene-format.md): parse with typed reads that name the JSON pointer of every
 // problem, then semantic checks shared with validateScene (ids, references, workspace).
 #include "core/scene/scene_io.h"
+#include "core/scene/grid_limits.h"
 #include "core/scene/json_read.h"
 #include "core/scene/scene_read.h"
 #include "core/scene/shape_files.h"
@@ -20,11 +21,18 @@ namespace {
 
 constexpr int kMaxGridXY = 4096;
 constexpr int kMaxGridT = 3600;
-constexpr double kMaxCells = 64.0 * 1024 * 1024;  // one byte each: 64 MiB
 constexpr double kWorkspaceSlack = 1e-9;          // metres; vertices exactly on the border are inside
 
 Loop readLoop(const Reader& r, const json& j, const std::string& path) {
   r.array(j, path);
+  // The caps before reading a point: a million vertices are refused at once.
+  if (j.size() > kMaxPolygonVertices)
+    r.fail(path, "a loop has " + std::to_string(j.size()) + " vertices, more than the " +
+                     std::to_string(kMaxPolygonVertices) + " accepted");
+  r.vertices += j.size();
+  if (r.vertices > jsonread::kMaxDocumentVertices)
+    r.fail(path, "the polygons hold more than " + std::to_string(jsonread::kMaxDocumentVertices) +
+                     " vertices in all (the most accepted)");
   Loop loop;
   for (size_t i = 0; i < j.size(); ++i) loop.push_back(r.point(j[i], child(path, i)));
   // A closed ring (last vertex repeating the first, as GeoJSON writes it) is the same loop.
@@ -33,21 +41,13 @@ Loop readLoop(const Reader& r, const json& j, const std::string& path) {
   return loop;
 }
 
-// "hole 0: reason" → "reason" (polygonProblem's tag for a one-hole polygon).
-std::string stripHoleTag(const std::string& s) {
-  auto p = s.find(": ");
-  return s.rfind("hole ", 0) == 0 && p != std::string::npos ? s.substr(p + 2) : s;
-}
-
-// Hole placement: inside the outer loop, not crossing it nor each other. Loops are already simple.
+// Hole placement: inside the outer loop, not meeting it nor each other. Loops are already simple.
 void checkHoles(const Reader& r, const Polygon& p, const std::string& path) {
-  for (size_t h = 0; h < p.holes.size(); ++h) {
-    const std::string hp = child(child(path, "holes"), h);
-    if (auto prob = polygonProblem(Polygon{p.outer, {p.holes[h]}})) r.fail(hp, stripHoleTag(*prob));
-    for (size_t g = 0; g < h; ++g)
-      if (polygonProblem(Polygon{p.outer, {p.holes[g], p.holes[h]}}))
-        r.fail(hp, "overlaps hole " + std::to_string(g));
-  }
+  if (p.holes.empty()) return;
+  auto issue = polygonIssue(p);
+  if (!issue) return;
+  if (issue->hole < 0) r.fail(path, issue->reason);
+  r.fail(child(child(path, "holes"), size_t(issue->hole)), issue->reason);
 }
 
 Polygon readPolygon(const Reader& r, const json& j, const std::string& path) {
@@ -56,6 +56,9 @@ Polygon readPolygon(const Reader& r, const json& j, const std::string& path) {
   p.outer = readLoop(r, r.require(j, path, "outer"), child(path, "outer"));
   if (const json* hs = r.optional(j, "holes")) {
     r.array(*hs, child(path, "holes"));
+    if (hs->size() > kMaxPolygonHoles)
+      r.fail(child(path, "holes"), "a polygon has " + std::to_string(hs->size()) + " holes, more than the " +
+                                       std::to_string(kMaxPolygonHoles) + " accepted");
     for (size_t h = 0; h < hs->size(); ++h) p.holes.push_back(readLoop(r, (*hs)[h], child(child(path, "holes"), h)));
   }
   checkHoles(r, p, path);
@@ -187,9 +190,7 @@ void checkSemantics(const Scene& s, const std::string& file) {
     if (!std::isfinite(v)) r.fail("/workspace", "the workspace bounds must be finite numbers");
   if (!(w.xmax > w.xmin) || !(w.ymax > w.ymin))
     r.fail("/workspace", "needs xmin < xmax and ymin < ymax ([xmin, ymin, xmax, ymax])");
-  if (s.grid.nx <= 0 || s.grid.ny <= 0 || s.grid.nt <= 0) r.fail("/grid", "grid sizes must be positive");
-  if (double(s.grid.nx) * s.grid.ny * s.grid.nt > kMaxCells)
-    r.fail("/grid", "the grid has more than " + std::to_string(int64_t(kMaxCells)) + " cells");
+  if (auto why = gridSizeProblem(s.grid.nx, s.grid.ny, s.grid.nt)) r.fail("/grid", *why);
 
   std::set<std::string> bodies;
   for (size_t i = 0; i < s.obstacles.size(); ++i) {
@@ -347,7 +348,7 @@ Scene parseSceneText(const std::string& text, const std::string& file) {
   return parseScene(jsonread::parseText(text, file), file);
 }
 
-Scene loadScene(const std::string& path) { return parseSceneText(readFile(path), path); }
+Scene loadScene(const std::string& path) { return parseSceneText(jsonread::readBounded(path), path); }
 
 void validateScene(const Scene& s) { checkSemantics(s, s.source_file); }
 
@@ -398,7 +399,7 @@ json sceneToJson(const Scene& s) {
   j["errors"] = {{"push_direction_deg", clean(radToDeg(s.errors.push_direction), 1e-9)},
                  {"position", s.errors.position},
                  {"theta_deg", clean(radToDeg(s.errors.theta), 1e-9)}};
-  if (!s.camera_json.empty()) j["camera"] = json::parse(s.camera_json);
+  if (!s.camera_json.empty()) j["camera"] = jsonread::parseText(s.camera_json, s.source_file);
   return j;
 }
 

@@ -65,7 +65,7 @@ std::string unknownShapeReason(const std::string& id) {
 
 ShapeFile readShapeFile(const std::string& path, const std::string& expectedId) {
   jsonread::Reader r{path};
-  json j = jsonread::parseText(readFile(path), path);
+  json j = jsonread::parseFile(path);
   r.object(j, "", {"id", "polygon", "description", "tags"}, true);
   ShapeFile s;
   s.id = r.id(r.require(j, "", "id"), "/id");

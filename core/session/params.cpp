@@ -159,10 +159,22 @@ nlohmann::json checked(const ParamSpec& s, const nlohmann::json& v) {
 }
 } // namespace
 
+// The grid sizes' product is capped (core/cspace/grid.h), not only each size.
+static void checkGridSize(const Params& p) {
+  if (auto why = gridSizeProblem(p.integer("grid_nx"), p.integer("grid_ny"), p.integer("grid_nt")))
+    throw InputError("", "/grid_nt", *why);
+}
+
 void Params::set(const std::string& name, const nlohmann::json& value) {
   const ParamSpec* s = findParam(name);
   if (!s) throw InputError("", "/" + name, "unknown parameter");
-  values_[name] = checked(*s, value);
+  nlohmann::json v = checked(*s, value);
+  if (name.rfind("grid_n", 0) == 0) {
+    Params next = *this;
+    next.values_[name] = v;
+    checkGridSize(next);
+  }
+  values_[name] = std::move(v);
 }
 
 const nlohmann::json& Params::get(const std::string& name) const {
@@ -184,7 +196,12 @@ nlohmann::json Params::toJson() const {
 void Params::fromJson(const nlohmann::json& j) {
   if (!j.is_object()) throw InputError("", "", "parameters must be a JSON object");
   Params tmp = *this;
-  for (auto it = j.begin(); it != j.end(); ++it) tmp.set(it.key(), it.value());
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const ParamSpec* s = findParam(it.key());
+    if (!s) throw InputError("", "/" + it.key(), "unknown parameter");
+    tmp.values_[it.key()] = checked(*s, it.value());
+  }
+  checkGridSize(tmp);  // the three sizes together, once all are set
   *this = tmp;
 }
 

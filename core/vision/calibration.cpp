@@ -1,4 +1,5 @@
 #include "core/vision/calibration.h"
+#include "core/scene/json_read.h"
 #include "core/util/error.h"
 
 #include <nlohmann/json.hpp>
@@ -119,9 +120,9 @@ static Vec2 pair(const json& j, const std::string& path) {
 Calibration parseCalibration(const std::string& text) {
   json j;
   try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw InputError("", "/camera", std::string("malformed JSON: ") + e.what());
+    j = jsonread::parseText(text, "");
+  } catch (const InputError& e) {
+    throw InputError("", "/camera" + e.json_path, e.reason);
   }
   if (!j.is_object()) throw InputError("", "/camera", "expected an object");
   for (auto it = j.begin(); it != j.end(); ++it)

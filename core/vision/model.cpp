@@ -192,6 +192,10 @@ static Loop outlineOf(const cv::Mat& gray, float ref_x, float ref_y) {
 Model buildModel(const cv::Mat& gray_in, const std::string& name, const ModelParams& p) {
   if (gray_in.empty() || gray_in.cols < 8 || gray_in.rows < 8)
     throw InputError(name, "", "model image is empty or smaller than 8 × 8 pixels");
+  if (gray_in.cols > kMaxModelSide || gray_in.rows > kMaxModelSide)
+    throw InputError(name, "", "model image is " + std::to_string(gray_in.cols) + " × " + std::to_string(gray_in.rows) +
+                                   " pixels, larger than the " + std::to_string(kMaxModelSide) + " × " +
+                                   std::to_string(kMaxModelSide) + " accepted");
   cv::Mat gray;
   if (gray_in.type() != CV_8U) gray_in.convertTo(gray, CV_8U); else gray = gray_in;
   Model M;

@@ -58,6 +58,10 @@ struct Model {
   Loop outline;                  // object outline relative to the reference point (pixels, rows down)
 };
 
+/// Largest model image side (pixels): a model is one object as the camera sees it (tens to hundreds
+/// of pixels); building one takes time and memory in proportion to its area.
+constexpr int kMaxModelSide = 2048;
+
 /// Builds a model from an image of one dark object on a bright background; the reference point is
 /// the image centre ((w − 1)/2, (h − 1)/2). Throws InputError (naming `name`) when the image has
 /// no usable edge.
