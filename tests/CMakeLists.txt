@@ -109,6 +109,9 @@ if(TARGET lcnp_web)
       ENVIRONMENT "${LCNP_TEST_ENV};ASAN_OPTIONS=detect_leaks=1:abort_on_error=0;UBSAN_OPTIONS=print_stacktrace=1")
   endif()
 
+  # libFuzzer targets (clang, a separate small project) and their bounded ctest runs.
+  add_subdirectory(fuzz)
+
   # The browser client in headless Chromium (tests/browser/run.mjs, playwright-core from npm ci).
   find_program(LCNP_NODE node)
   if(LCNP_NODE AND EXISTS /usr/bin/chromium AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/browser/node_modules/playwright-core)

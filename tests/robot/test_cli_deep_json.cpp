@@ -16,7 +16,7 @@
 
 namespace {
 
-struct Run {
+struct Outcome {
   int code = -1;
   std::string out;
   double seconds = 0;
@@ -27,11 +27,11 @@ std::string temp(const std::string& name) {
 }
 
 // Runs a command line (no shell metacharacters in our arguments) with stdout and stderr captured.
-Run run(const std::string& cmd) {
+Outcome run(const std::string& cmd) {
   const std::string out = temp("out.txt");
   auto t0 = std::chrono::steady_clock::now();
   const int st = std::system((cmd + " >" + out + " 2>&1 </dev/null").c_str());
-  Run r;
+  Outcome r;
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   std::ifstream in(out);
@@ -55,7 +55,7 @@ TEST(CliDeepJson, FiftyThousandLevelsExitTwoInLcnpAndLcnpRig) {
                                  std::string(50000, ']') + "}");
   for (const std::string& cmd : {std::string(LCNP_CLI) + " cspace " + deep, std::string(LCNP_CLI) + " plan " + deep,
                                  std::string(LCNP_RIG) + " --port 0 --scene " + deep}) {
-    Run r = run(cmd);
+    Outcome r = run(cmd);
     EXPECT_EQ(r.code, 2) << cmd << "\n" << r.out;
     EXPECT_NE(r.out.find(deep), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("/camera/0/0"), std::string::npos) << r.out;
@@ -73,7 +73,7 @@ TEST(CliDeepJson, AHundredMegabytesAndAMillionVerticesExitTwoQuickly) {
     for (int i = 0; i < 100; ++i) out << chunk;
     out << "]}";
   }
-  Run r = run(std::string(LCNP_CLI) + " cspace " + big);
+  Outcome r = run(std::string(LCNP_CLI) + " cspace " + big);
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("larger than"), std::string::npos) << r.out;
   EXPECT_LT(r.seconds, 5.0);

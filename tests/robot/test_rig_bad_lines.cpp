@@ -98,7 +98,10 @@ TEST(RigBadLines, TheVirtualRigAnswersEachAndKeepsServing) {
   std::string err;
   LineSocket raw = connectTcp(host, port, 1000, &err);
   ASSERT_TRUE(raw.valid()) << err;
-  ASSERT_TRUE(raw.sendLine(encodeRigLine(RigHello{kRigProtocolVersion, "test", "client"}), 500));
+  RigHello hello;
+  hello.name = "test";
+  hello.role = "client";
+  ASSERT_TRUE(raw.sendLine(encodeRigLine(hello), 500));
   const auto lines = badLines();
   for (const BadLine& b : lines) ASSERT_TRUE(raw.sendLine(b.line, 1000)) << b.name;
   const auto errs = errorsFor(raw, lines.size());
