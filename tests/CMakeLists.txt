@@ -89,27 +89,9 @@ if(TARGET lcnp_web)
   lcnp_test_suite(web LIBS lcnp_web)
   add_dependencies(test_web lcnp)  # tests/web/test_serve_cli.cpp runs `lcnp serve`
 
-  # The request and scene parsers' fuzz under AddressSanitizer + UBSan: the web routing and the scene
-  # reader are compiled again with the sanitizers (the rest of the core is linked as built; the
-  # sanitizers' runtime still checks every allocation). Small: six translation units.
-  option(LCNP_WEB_FUZZ_ASAN "Build and run the web/scene parser fuzz test under ASan+UBSan" ON)
-  if(LCNP_WEB_FUZZ_ASAN AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-    file(GLOB scene_srcs CONFIGURE_DEPENDS ${LCNP_SOURCE_DIR}/core/scene/*.cpp)
-    add_executable(test_web_fuzz_asan ${CMAKE_CURRENT_SOURCE_DIR}/web/test_fuzz.cpp
-      ${LCNP_SOURCE_DIR}/web/api.cpp ${LCNP_SOURCE_DIR}/web/sessions.cpp ${scene_srcs})
-    target_include_directories(test_web_fuzz_asan PRIVATE ${LCNP_SOURCE_DIR})
-    target_compile_options(test_web_fuzz_asan PRIVATE -O1 -g1 -fno-omit-frame-pointer
-      -fsanitize=address,undefined -fno-sanitize-recover=undefined)
-    target_link_options(test_web_fuzz_asan PRIVATE -fsanitize=address,undefined)
-    target_link_libraries(test_web_fuzz_asan PRIVATE lcnp_core lcnp_view ${OpenCV_LIBS} GTest::gtest_main)
-    target_compile_definitions(test_web_fuzz_asan PRIVATE LCNP_TEST_ASSETS="${LCNP_SOURCE_DIR}/assets"
-      LCNP_WEB_STATIC_DIR="${LCNP_SOURCE_DIR}/web/static")
-    add_test(NAME web.fuzz_asan COMMAND test_web_fuzz_asan)
-    set_tests_properties(web.fuzz_asan PROPERTIES TIMEOUT 300
-      ENVIRONMENT "${LCNP_TEST_ENV};ASAN_OPTIONS=detect_leaks=1:abort_on_error=0;UBSAN_OPTIONS=print_stacktrace=1")
-  endif()
-
-  # libFuzzer targets (clang, a separate small project) and their bounded ctest runs.
+  # libFuzzer targets (clang, a separate small project) and their bounded ctest runs. They replace
+  # the former web.fuzz_asan test (the API and the scene reader under ASan + UBSan): fuzz.api covers it
+  # with coverage guidance; tests/web/test_fuzz.cpp still runs, uninstrumented, in the web suite.
   add_subdirectory(fuzz)
 
   # The browser client in headless Chromium (tests/browser/run.mjs, playwright-core from npm ci).

@@ -1,6 +1,9 @@
 #include "core/exec/runlog.h"
 #include "core/scene/json_read.h"
 
+#include <climits>
+#include <cmath>
+
 #include "core/util/error.h"
 #include "core/util/files.h"
 
@@ -28,20 +31,29 @@ nlohmann::json toJson(const LogRecord& r) {
 }
 
 LogRecord logRecordFromJson(const nlohmann::json& j, const std::string& file, int line) {
+  // A whole number within int's range: get<int>() of a float such as 1e308 is undefined behaviour
+  // (found by the run-log fuzz target).
+  auto integer = [&](const nlohmann::json& v, const std::string& key) {
+    const bool whole = v.is_number_integer() || (v.is_number_float() && std::floor(v.get<double>()) == v.get<double>());
+    if (!whole || v.get<double>() < INT_MIN || v.get<double>() > INT_MAX)
+      throw InputError(file, "line " + std::to_string(line) + "/" + key, "expected a whole number within int range, got " + v.dump());
+    return v.is_number_integer() ? int(v.get<int64_t>()) : int(v.get<double>());
+  };
+  auto optionalInt = [&](const char* key, int def) { return j.contains(key) ? integer(j[key], key) : def; };
   try {
     LogRecord r;
-    r.cycle = j.at("cycle").get<int>();
+    r.cycle = integer(j.at("cycle"), "cycle");
     r.t = j.at("t").get<double>();
-    r.plan = j.value("plan", 0);
-    r.segment = j.at("segment").get<int>();
+    r.plan = optionalInt("plan", 0);
+    r.segment = integer(j.at("segment"), "segment");
     r.target = poseOf(j.at("target"));
     r.sensed = poseOf(j.at("sensed"));
     const auto& c = j.at("cell");
-    r.cell = {c.at(0).get<int>(), c.at(1).get<int>(), c.at(2).get<int>()};
-    r.context = j.at("context").get<int>();
-    r.controller = j.at("controller").get<int>();
-    r.entry = j.value("entry", -1);
-    r.action = j.at("action").get<int>();
+    r.cell = {integer(c.at(0), "cell/0"), integer(c.at(1), "cell/1"), integer(c.at(2), "cell/2")};
+    r.context = integer(j.at("context"), "context");
+    r.controller = integer(j.at("controller"), "controller");
+    r.entry = optionalInt("entry", -1);
+    r.action = integer(j.at("action"), "action");
     r.outcome = j.at("outcome").get<std::string>();
     if (j.contains("true") && !j["true"].is_null()) r.true_pose = poseOf(j["true"]);
     if (j.contains("push") && !j["push"].is_null()) {

@@ -30,6 +30,13 @@ struct ApiHarness {
     web::Response r = api.handle(mk);
     mustHold(r.status == 201, "cannot create the fuzz session: " + r.body);
     id = jsonread::parseText(r.body, "answer")["id"].get<std::string>();
+    // The first C-space, facets and slice take seconds under ASan: once here, not inside an input's timeout.
+    for (const char* sub : {"/build_cspace", "/facets", "/slice", "/state"}) {
+      web::Request w;
+      w.method = std::string(sub) == "/build_cspace" ? "POST" : "GET";
+      w.path = "/api/sessions/" + id + sub;
+      api.handle(w);
+    }
   }
   static web::ServerOptions options() {
     web::ServerOptions o;

@@ -9,7 +9,7 @@ bin=$1 dir=$2 target=$3 runs=$4 work=$5
 [ -x "$bin" ] || { echo "run_target.sh: $bin is not built" >&2; exit 1; }
 rm -rf "$work/corpus" "$work/artifacts"
 mkdir -p "$work/corpus" "$work/artifacts"
-args=(-runs="$runs" -seed=1 -timeout=10 -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1
+args=(-runs="$runs" -seed=1 -timeout=30 -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1
       -artifact_prefix="$work/artifacts/")
 [ -f "$dir/dict/$target.dict" ] && args+=(-dict="$dir/dict/$target.dict")
 [ -n "${MAX_TIME:-}" ] && args+=(-max_total_time="$MAX_TIME")

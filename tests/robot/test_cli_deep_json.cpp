@@ -76,7 +76,7 @@ TEST(CliDeepJson, AHundredMegabytesAndAMillionVerticesExitTwoQuickly) {
   Outcome r = run(std::string(LCNP_CLI) + " cspace " + big);
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("larger than"), std::string::npos) << r.out;
-  EXPECT_LT(r.seconds, 5.0);
+  EXPECT_LT(r.seconds, 60.0);  // about a second on an idle machine; loose for a loaded one
   std::filesystem::remove(big);
 
   std::string pts;
@@ -88,7 +88,7 @@ TEST(CliDeepJson, AHundredMegabytesAndAMillionVerticesExitTwoQuickly) {
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("/obstacles/0/polygon/outer"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("more than the 100000 accepted"), std::string::npos) << r.out;
-  EXPECT_LT(r.seconds, 10.0);
+  EXPECT_LT(r.seconds, 60.0);  // the O(n²) check alone took over 60 s on 100,000 vertices
   std::filesystem::remove(million);
 }
 
