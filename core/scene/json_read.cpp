@@ -174,9 +174,10 @@ std::string readBounded(const std::string& path, size_t max_bytes) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", std::string("cannot open file: ") + std::strerror(errno));
   std::string text;
-  char buf[1 << 16];
-  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
-    text.append(buf, size_t(in.gcount()));
+  // On the heap: readers run on web worker threads whose stacks are small (civetweb's).
+  std::vector<char> buf(size_t(1) << 16);
+  while (in.read(buf.data(), std::streamsize(buf.size())) || in.gcount() > 0) {
+    text.append(buf.data(), size_t(in.gcount()));
     if (text.size() > max_bytes)
       throw InputError(path, "", "the file is larger than " + std::to_string(max_bytes) + " bytes (the most read)");
   }
