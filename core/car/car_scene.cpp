@@ -118,7 +118,7 @@ CarScene parseCarSceneText(const std::string& text, const std::string& file) {
   return parseCarScene(jsonread::parseText(text, file), file);
 }
 
-CarScene loadCarScene(const std::string& path) { return parseCarSceneText(readFile(path), path); }
+CarScene loadCarScene(const std::string& path) { return parseCarSceneText(jsonread::readBounded(path), path); }
 
 json carSceneToJson(const CarScene& s) {
   auto pose = [](const Pose2& p) { return json{{"x", p.x}, {"y", p.y}, {"theta_deg", radToDeg(p.theta)}}; };
@@ -185,8 +185,12 @@ std::string carLibraryPath(const std::string& name) { return assetDir() + "/car/
 bool isCarSceneRef(const std::string& arg) {
   std::error_code ec;
   if (fs::is_regular_file(arg, ec)) {
-    std::ifstream in(arg);
-    return isCarSceneJson(nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false));
+    try {
+      const nlohmann::json j = jsonread::parseFile(arg);
+      return isCarSceneJson(j);
+    } catch (const InputError&) {
+      return false;  // the scene loader then says what is wrong with it
+    }
   }
   const std::string name = libraryName(arg);
   if (name.empty() || fs::is_regular_file(assetDir() + "/environments/" + name + ".json", ec)) return false;
