@@ -62,7 +62,7 @@ inline std::vector<FaultKind> faultKinds() {
   return v;
 }
 
-constexpr int kGarbageLines = 7;  // what garbage-after-pushes sends (virtual_rig.cpp)
+constexpr int kGarbageLines = 10;  // what garbage-after-pushes sends (virtual_rig.cpp)
 
 struct TrialResult {
   bool stopped = false;        // a world fault ended the run

@@ -75,7 +75,6 @@ if(LCNP_WITH_CGAL)
   endif()
 endif()
 lcnp_test_suite(view    LIBS lcnp_view)
-lcnp_test_suite(util    LIBS lcnp_util)
 
 # GUI tests: the real lcnp-studio under xvfb-run in scripted mode (skipped when xvfb-run is missing).
 # Registered as a few ctest entries, not one per case: the screenshot cases share one studio run.

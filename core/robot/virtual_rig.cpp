@@ -570,7 +570,11 @@ void VirtualRig::tickOnce(double t) {
     // what a confused bridge or line noise might send: none of it is a protocol message
     for (const char* line : {"\x01\x02\x7f garbage %%% \x1b[0m", "{\"type\": \"status\", \"joints\": [0, 1", "[1, 2, 3]",
                              "{\"type\": \"no-such-message\", \"id\": 7}", "{\"type\": \"done\", \"id\": \"seven\"}",
-                             "null", "{}"})
+                             "null", "{}",
+                             // lines that aborted a process before the line parser caught everything:
+                             // a number out of double range, invalid UTF-8, a speed out of range
+                             "{\"type\": \"status\", \"t\": 1e999}", "\"ok\xc3\"",
+                             "{\"type\": \"joint_command\", \"id\": 9, \"speed\": 1e-300}"})
       sendRawToClient(line);
   }
   if (oversized) sendRawToClient("{\"type\": \"status\", \"pad\": \"" + std::string(kRigMaxLineBytes + 1024, 'x') + "\"}");
