@@ -120,20 +120,7 @@ std::string loadAverage() {
   return a + " " + b + " " + c;
 }
 
-int rawConnect(int port) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  timeval tv{1, 0};
-  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(uint16_t(port));
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-    ::close(fd);
-    return -1;
-  }
-  return fd;
-}
+int rawConnect(int port) { return webtest::connectLoopback(port, 1); }
 
 // A WebSocket client reading (and counting) the state frames of one session until `stop`.
 void wsReader(int port, const std::string& id, const std::atomic<bool>& stop, std::atomic<long>& frames,

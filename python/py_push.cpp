@@ -26,27 +26,7 @@ Polygon polygonArg(pyb::handle h, const std::string& where) {
   return polygonFromJson(j, "", where);
 }
 
-json poseJson(const Pose2& p) { return json::array({p.x, p.y, radToDeg(p.theta)}); }
-
-pyb::dict replayDict(const ReplayResult& r) {
-  json j = {{"file", r.file},
-            {"shape", r.shape},
-            {"start_pose", poseJson(r.start)},
-            {"predicted_final_pose", poseJson(r.predicted_final)},
-            {"measured_final_pose", poseJson(r.measured_final)},
-            {"final_position_error_mm", r.final_position_error_mm},
-            {"final_angle_error_deg", r.final_angle_error_deg},
-            {"push_distance_mm", r.push_distance_mm},
-            {"relative_position_error", r.relative_position_error},
-            {"mean_position_error_mm", r.mean_position_error_mm},
-            {"max_position_error_mm", r.max_position_error_mm},
-            {"mean_angle_error_deg", r.mean_angle_error_deg},
-            {"tip_shift_mm", r.tip_shift_mm},
-            {"simulated_mode", r.mode},
-            {"simulated_slipped_off", r.slipped_off},
-            {"follow_tip_position_error_mm", r.follow_tip_position_error_mm}};
-  return toPython(j);
-}
+pyb::dict replayDict(const ReplayResult& r) { return toPython(replayResultJson(r)); }
 
 std::mt19937_64& defaultRng() {
   thread_local std::mt19937_64 rng(1);

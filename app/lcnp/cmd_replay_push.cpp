@@ -14,28 +14,6 @@ using nlohmann::json;
 
 namespace {
 
-json poseJson(const Pose2& p) { return json::array({p.x, p.y, radToDeg(p.theta)}); }
-
-json resultJson(const ReplayResult& r) {
-  return {{"file", r.file},
-          {"shape", r.shape},
-          {"start_pose", poseJson(r.start)},
-          {"predicted_final_pose", poseJson(r.predicted_final)},
-          {"measured_final_pose", poseJson(r.measured_final)},
-          {"final_position_error_mm", r.final_position_error_mm},
-          {"final_angle_error_deg", r.final_angle_error_deg},
-          {"push_distance_mm", r.push_distance_mm},
-          {"relative_position_error", r.relative_position_error},
-          {"relative_angle_error_deg_per_cm", r.relative_angle_error_deg_per_cm},
-          {"mean_position_error_mm", r.mean_position_error_mm},
-          {"max_position_error_mm", r.max_position_error_mm},
-          {"mean_angle_error_deg", r.mean_angle_error_deg},
-          {"tip_shift_mm", r.tip_shift_mm},
-          {"simulated_mode", r.mode},
-          {"simulated_slipped_off", r.slipped_off},
-          {"follow_tip_position_error_mm", r.follow_tip_position_error_mm}};
-}
-
 json statsJson(const ErrorStats& s) {
   return {{"n", s.n},
           {"median_position_error_mm", s.median_position_mm},
@@ -97,7 +75,7 @@ int run(const cli::Args& a) {
   if (!dir) {
     const ReplayResult& r = results[0];
     if (a.json()) {
-      cli::printJson(resultJson(r));
+      cli::printJson(replayResultJson(r));
       return 0;
     }
     std::printf("%s (%s): push %.1f mm\n", r.file.c_str(), r.shape.c_str(), r.push_distance_mm);
@@ -122,7 +100,7 @@ int run(const cli::Args& a) {
   summary["support_radius_factor"] = opt.support_radius_factor;
   if (a.json()) {
     json pushes = json::array();
-    for (const ReplayResult& r : results) pushes.push_back(resultJson(r));
+    for (const ReplayResult& r : results) pushes.push_back(replayResultJson(r));
     cli::printJson({{"pushes", pushes}, {"summary", summary}});
     return 0;
   }

@@ -159,4 +159,27 @@ Calibration calibrateReplay(const std::vector<PushRecord>& records, const std::v
   return best;
 }
 
+static nlohmann::json replayPoseJson(const Pose2& p) { return nlohmann::json::array({p.x, p.y, radToDeg(p.theta)}); }
+
+nlohmann::json replayResultJson(const ReplayResult& r) {
+  return {{"file", r.file},
+          {"shape", r.shape},
+          {"start_pose", replayPoseJson(r.start)},
+          {"predicted_final_pose", replayPoseJson(r.predicted_final)},
+          {"measured_final_pose", replayPoseJson(r.measured_final)},
+          {"final_position_error_mm", r.final_position_error_mm},
+          {"final_angle_error_deg", r.final_angle_error_deg},
+          {"push_distance_mm", r.push_distance_mm},
+          {"relative_position_error", r.relative_position_error},
+          {"relative_angle_error_deg_per_cm", r.relative_angle_error_deg_per_cm},
+          {"mean_position_error_mm", r.mean_position_error_mm},
+          {"max_position_error_mm", r.max_position_error_mm},
+          {"mean_angle_error_deg", r.mean_angle_error_deg},
+          {"tip_shift_mm", r.tip_shift_mm},
+          {"simulated_mode", r.mode},
+          {"simulated_slipped_off", r.slipped_off},
+          {"follow_tip_position_error_mm", r.follow_tip_position_error_mm}};
+}
+
+
 } // namespace lcnp

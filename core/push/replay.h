@@ -6,6 +6,8 @@
 #include "core/push/push_record.h"
 #include "core/push/support.h"
 
+#include <nlohmann/json.hpp>
+
 #include <string>
 #include <vector>
 
@@ -54,6 +56,8 @@ SupportSet replaySupport(const Loop& outline, const ReplayOptions& opt);
 
 /// Replays one record. Throws InputError when it cannot be simulated (e.g. the probe too large).
 ReplayResult replayPush(const PushRecord& rec, const ReplayOptions& opt = {});
+/// One replay's figures as JSON (poses [x m, y m, θ deg]), as `lcnp replay-push --json` and Python give them.
+nlohmann::json replayResultJson(const ReplayResult& r);
 
 struct ErrorStats {
   int n = 0;

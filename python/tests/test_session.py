@@ -137,7 +137,7 @@ def test_pause_from_another_thread_stops_the_run_and_run_continues_it():
 
 def test_cancel_from_another_thread_stops_a_long_build():
     s = lcnp.Session("peg-in-hole")
-    s.set_params({"grid_nx": 384, "grid_ny": 384, "grid_nt": 720})  # seconds of work uncancelled
+    s.set_params({"grid_nx": 288, "grid_ny": 288, "grid_nt": 720})  # seconds of work uncancelled (under the 64 Mi-cell cap)
     t = threading.Timer(0.2, s.cancel)
     t.start()
     with pytest.raises(lcnp.Cancelled):

@@ -14,6 +14,25 @@
 
 namespace webtest {
 
+/// A TCP connection to 127.0.0.1:port with a receive timeout (and, when rcvbuf > 0, a receive buffer
+/// set before connecting, so the window it announces stays that small); -1 when it fails.
+inline int connectLoopback(int port, int timeout_s, int rcvbuf = 0) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  if (fd < 0) return -1;
+  if (rcvbuf > 0) setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf);
+  timeval tv{timeout_s, 0};
+  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(uint16_t(port));
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+    ::close(fd);
+    return -1;
+  }
+  return fd;
+}
+
 struct HttpResult {
   int status = 0;  // 0 = no answer (connection failed or closed)
   std::map<std::string, std::string> headers;  // lower-case names

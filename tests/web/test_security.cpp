@@ -53,20 +53,7 @@ std::string reason(const HttpResult& r) {
 }
 
 // A raw TCP connection to the server (for half-open clients and WebSocket handshakes).
-int connectRaw(int port) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  timeval tv{5, 0};
-  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(uint16_t(port));
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-    ::close(fd);
-    return -1;
-  }
-  return fd;
-}
+int connectRaw(int port) { return webtest::connectLoopback(port, 5); }
 
 // Sends a WebSocket upgrade on `fd` and returns the answer's status line and headers (up to the blank
 // line; the body of a refusal follows).

@@ -172,22 +172,14 @@ namespace {
 // and then never reads: the server's frames pile up in the socket buffers until its writes block.
 // Returns the socket, or -1 when the upgrade did not answer 101.
 int stalledClient(int port, const std::string& target) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  const int rcvbuf = 4096;  // before connect, so the window it announces stays small
-  setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf);
-  timeval tv{5, 0};
-  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(uint16_t(port));
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  const int fd = webtest::connectLoopback(port, 5, 4096);
+  if (fd < 0) return -1;
   const std::string req = "GET " + target + " HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port) +
                           "\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
                           "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n\r\n";
   std::string head;
   char c;
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0 &&
-      ::send(fd, req.data(), req.size(), MSG_NOSIGNAL) == ssize_t(req.size()))
+  if (::send(fd, req.data(), req.size(), MSG_NOSIGNAL) == ssize_t(req.size()))
     while (head.find("\r\n\r\n") == std::string::npos && ::recv(fd, &c, 1, 0) == 1) head += c;
   if (head.rfind("HTTP/1.1 101", 0) != 0) {
     ::close(fd);
