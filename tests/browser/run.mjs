@@ -71,9 +71,14 @@ function startServer() {
       const m = out.match(/LCNP Studio web client: (http:\/\/\S+)\/\?token=([0-9a-f]{32})\n/);
       if (m) { clearTimeout(timer); resolve({ proc, url: m[1], token: m[2] }); }
     });
-    proc.on('exit', (code) => reject(new Error('lcnp serve exited with ' + code + ': ' + out)));
+    proc.on('exit', (code, signal) => {
+      serverExit = `code ${code}, signal ${signal}`;  // after the start too: a crash is then named
+      console.error(`[serve] lcnp serve exited (${serverExit})`);
+      reject(new Error('lcnp serve exited with ' + code + ': ' + out));
+    });
   });
 }
+let serverExit = '';  // set when the server process has ended
 
 let base = '';
 let token = '';  // from the URL lcnp serve printed; every /api request carries it
@@ -82,7 +87,18 @@ const auth = () => ({ Authorization: 'Bearer ' + token });
 const pageUrl = (query = '') => `${base}/?token=${token}${query ? '&' + query : ''}`;
 async function api(method, p, body) {
   const headers = { ...auth(), ...(body ? { 'Content-Type': 'application/json' } : {}) };
-  const r = await fetch(base + p, { method, headers, body: body ? JSON.stringify(body) : undefined });
+  const send = () => fetch(base + p, { method, headers, body: body ? JSON.stringify(body) : undefined });
+  let r;
+  try {
+    r = await send();
+  } catch (e) {
+    // A dead server fails the test by name; a live one may have closed a pooled keep-alive
+    // connection just as it was reused (seen once under a loaded CI): one retry, said in the log.
+    await sleep(300);
+    if (serverExit) throw new Error(`${method} ${p}: the server died (${serverExit})`);
+    console.error(`[api] ${method} ${p}: ${e.cause ? e.cause.code || e.cause.message : e.message}; retrying once`);
+    r = await send();
+  }
   const text = await r.text();
   let j = null;
   try { j = JSON.parse(text); } catch (e) { j = text; }
