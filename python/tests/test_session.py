@@ -137,8 +137,8 @@ def test_pause_from_another_thread_stops_the_run_and_run_continues_it():
 
 def test_cancel_from_another_thread_stops_a_long_build():
     s = lcnp.Session("peg-in-hole")
-    s.set_params({"grid_nx": 288, "grid_ny": 288, "grid_nt": 720})  # seconds of work uncancelled (under the 64 Mi-cell cap)
-    t = threading.Timer(0.2, s.cancel)
+    s.set_params({"grid_nx": 320, "grid_ny": 320, "grid_nt": 640})  # ~0.2 s of work uncancelled (just under the 64 Mi-cell cap)
+    t = threading.Timer(0.02, s.cancel)
     t.start()
     with pytest.raises(lcnp.Cancelled):
         s.build_cspace()  # had it run to the end, it would have returned the grid
