@@ -7,6 +7,7 @@
 #include "core/robot/rig_client.h"
 #include "core/robot/virtual_rig.h"
 #include "core/scene/scene_io.h"
+#include "tests/robot/rig_test_util.h"
 #include "core/session/session.h"
 
 #include <atomic>
@@ -86,14 +87,7 @@ inline bool saysArmState(const std::string& why) {
   return false;
 }
 
-inline bool eventually(const std::function<bool()>& pred, int ms) {
-  const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(ms);
-  while (std::chrono::steady_clock::now() < end) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return pred();
-}
+using test::eventually;  // tests/robot/rig_test_util.h
 
 struct TrialSetup {
   std::string scene = "open-table";

@@ -45,6 +45,19 @@ struct ApiHarness {
     o.static_dir = LCNP_WEB_STATIC_DIR;
     return o;
   }
+  /// Answers r as the server would (an over-long body is cut and flagged), checks the contract.
+  web::Response handleChecked(web::Request& r) {
+    r.body_too_large = r.body.size() > api.options().max_body;
+    if (r.body_too_large) r.body.clear();
+    web::Response resp;
+    try {
+      resp = api.handle(r);
+    } catch (const std::exception& e) {
+      finding(std::string("Api::handle threw: ") + e.what());
+    }
+    check(r, resp);
+    return resp;
+  }
   /// Checks the answer's contract: a status in [200, 600), never 500, and JSON under /api/.
   void check(const web::Request& r, const web::Response& resp) {
     mustHold(resp.status >= 200 && resp.status < 600, "status " + std::to_string(resp.status));

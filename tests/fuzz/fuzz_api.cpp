@@ -31,14 +31,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     head = q == std::string::npos ? "" : head.substr(q + 1);
   }
   r.query = head;
-  r.body_too_large = r.body.size() > h.api.options().max_body;
-  if (r.body_too_large) r.body.clear();
-  web::Response resp;
-  try {
-    resp = h.api.handle(r);
-  } catch (const std::exception& e) {
-    fuzz::finding(std::string("Api::handle threw: ") + e.what());
-  }
-  h.check(r, resp);
+  h.handleChecked(r);
   return 0;
 }

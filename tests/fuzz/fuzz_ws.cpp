@@ -12,15 +12,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   r.path = "/api/sessions/" + h.id + "/command";
   r.body = fuzz::text(data, size);
   if (fuzz::unsafeForFuzzing(r.body)) return -1;
-  r.body_too_large = size > h.api.options().max_body;
-  if (r.body_too_large) r.body.clear();
-  web::Response resp;
-  try {
-    resp = h.api.handle(r);
-  } catch (const std::exception& e) {
-    fuzz::finding(std::string("Api::handle threw: ") + e.what());
-  }
-  h.check(r, resp);
+  const web::Response resp = h.handleChecked(r);
   const nlohmann::json body = nlohmann::json::parse(resp.body, nullptr, false);
   const nlohmann::json reply =
       resp.status < 300 ? nlohmann::json{{"type", "result"}, {"result", body}}
