@@ -15,6 +15,18 @@ struct ExperimentOptions {
   bool quick = false;    // reduced mode for the tests: fewer seeds, tasks and settings
   int jobs = 0;          // threads for batch parts; 0 = every core
   std::function<void(const std::string&)> log;  // progress lines (may be empty)
+  std::string profile = "default";  // the parameter profile the runs use (issue #15); named in every result
+};
+
+/// One line of the thesis-results table (docs/thesis-results.md): a number the thesis reports and ours
+/// for the same quantity, measured by the experiment that returns it.
+struct ThesisRow {
+  std::string figure;    // where the thesis reports it, e.g. "§4.2.6, Fig. 4-32"
+  std::string quantity;  // what is compared, e.g. "walls after which no new controller appears"
+  std::string thesis;    // the thesis's number as it states it, e.g. "about 3"
+  std::string ours;      // our measured value with its unit, e.g. "3"
+  int seeds = 0;         // seeds behind `ours` (0 = deterministic)
+  std::string note;      // the measured reason when ours differs from the thesis (may be empty)
 };
 
 struct ExperimentResult {
@@ -22,6 +34,7 @@ struct ExperimentResult {
   nlohmann::json figures = nlohmann::json::object();  // the numbers behind the plots
   std::vector<std::string> files;                      // plots and result.json written
   std::string headline;                                 // one line: the figure to compare with the thesis
+  std::vector<ThesisRow> rows;                          // its lines of the thesis-results table
 };
 
 struct Experiment {

@@ -46,7 +46,13 @@ ExperimentResult runExperiment(const Experiment& e, const ExperimentOptions& opt
     const std::string path = opt.out_dir + "/result.json";
     r.files.push_back(path);
     nlohmann::json j = {{"name", e.name},       {"title", e.title},   {"thesis", e.thesis}, {"claim", e.claim},
-                        {"headline", r.headline}, {"figures", r.figures}, {"files", r.files}, {"quick", opt.quick}};
+                        {"headline", r.headline}, {"figures", r.figures}, {"files", r.files}, {"quick", opt.quick},
+                        {"profile", opt.profile}};
+    nlohmann::json rows = nlohmann::json::array();
+    for (const ThesisRow& row : r.rows)
+      rows.push_back({{"figure", row.figure}, {"quantity", row.quantity}, {"thesis", row.thesis},
+                      {"ours", row.ours},     {"seeds", row.seeds},       {"note", row.note}});
+    j["rows"] = rows;
     writeFileAtomic(path, j.dump(2) + "\n");
   }
   return r;
