@@ -76,7 +76,7 @@ bool Studio::openCar(const std::string& path, std::string* error) {
   try {
     engine_.openCar(path);  // through the Session: validated there, nothing changes on bad input
     auto snap = engine_.snapshot();
-    if (snap->domain != "car" || !snap->car_scene) throw InputError(path, "", "the Session did not take the car scene");
+    if (snap->domain != SessionDomain::Car || !snap->car_scene) throw InputError(path, "", "the Session did not take the car scene");
     if (replay_) stopReplay();
     history_.clear();
     selected_.clear();
@@ -122,7 +122,7 @@ bool Studio::runCar() {
 // the status line follows the posted run: planning…, then succeeded / failed with the reason
 void Studio::carFollowRun() {
   auto snap = engine_.snapshot();
-  if (snap->domain != "car") return;
+  if (snap->domain != SessionDomain::Car) return;
   auto r = snap->car_run;
   if (r && r != car_reported_) {
     car_reported_ = r;
@@ -134,12 +134,12 @@ void Studio::carFollowRun() {
     else
       std::snprintf(buf, sizeof buf, "car: failed — %s", r->reason.empty() ? "(no reason given)" : r->reason.c_str());
     status_ = buf;
-  } else if (car_waiting_ && snap->status == "planning") {
+  } else if (car_waiting_ && snap->status == SessionStatus::Planning) {
     status_ = "planning… (k–δ table, backchaining, tracking under noise)";
-  } else if (car_waiting_ && snap->status == "error") {
+  } else if (car_waiting_ && snap->status == SessionStatus::Error) {
     car_waiting_ = false;
     status_ = "car: failed — " + snap->message;
-  } else if (car_waiting_ && snap->status == "idle" && snap->message == "cancelled") {
+  } else if (car_waiting_ && snap->status == SessionStatus::Idle && snap->message == "cancelled") {
     car_waiting_ = false;
     status_ = "car: cancelled";
   }
@@ -251,7 +251,7 @@ void Studio::carSceneHeader() {
 void Studio::carPanel() {
   auto snap = engine_.snapshot();
   auto r = engine_.carRun();
-  const bool planning = snap->status == "planning" || (car_waiting_ && engine_.session().busy());
+  const bool planning = snap->status == SessionStatus::Planning || (car_waiting_ && engine_.session().busy());
   ImGui::BeginDisabled(planning);
   if (ImGui::Button(planning ? "planning…" : "Plan & track  (T)", {-70, 0})) runCar();
   ImGui::EndDisabled();
@@ -260,7 +260,7 @@ void Studio::carPanel() {
   if (ImGui::Button("Cancel", {-1, 0})) engine_.session().cancel();
   ImGui::EndDisabled();
   if (planning) ImGui::ProgressBar(-1.0f * float(ImGui::GetTime()), {-1, 0}, "planning…");
-  ImGui::TextWrapped("status: %s%s%s", snap->status.c_str(), snap->message.empty() ? "" : " — ", snap->message.c_str());
+  ImGui::TextWrapped("status: %s%s%s", statusName(snap->status), snap->message.empty() ? "" : " — ", snap->message.c_str());
 
   if (ImGui::CollapsingHeader("Last run", ImGuiTreeNodeFlags_DefaultOpen)) {
     if (!r) {
@@ -548,7 +548,7 @@ nlohmann::json Studio::carGeometry() const {
   j["layers"] = {{"path", car_layers_.path}, {"outlines", car_layers_.outlines}, {"track", car_layers_.track},
                  {"holonomic", car_layers_.holonomic}, {"plain", car_layers_.plain}};
   j["playing"] = car_play_;
-  j["busy"] = engine_.snapshot()->status == "planning";
+  j["busy"] = engine_.snapshot()->status == SessionStatus::Planning;
   if (auto r = engine_.carRun()) {
     j["run"] = carRunToJson(*r, true);
     j["scrub"] = carScrub();

@@ -118,8 +118,8 @@ void EngineAdapter::poll() {
   }
   // paced runs: one step at a time, at `speed` steps per second
   if (running_) {
-    const std::string& st = snap_->status;
-    if (st == "succeeded" || st == "failed" || st == "error") {
+    const SessionStatus st = snap_->status;
+    if (st == SessionStatus::Succeeded || st == SessionStatus::Failed || st == SessionStatus::Error) {
       running_ = false;
     } else if (speed > 0 && !session_.busy() && nowSeconds() - last_step_ >= 1.0 / speed) {
       last_step_ = nowSeconds();
@@ -152,11 +152,11 @@ bool EngineAdapter::waitCSpace(double timeout_s) {
 CSpaceStatus EngineAdapter::status() const {
   CSpaceStatus s;
   s.error = error_;
-  if (snap_->status == "error" && s.error.empty()) s.error = snap_->message;
+  if (snap_->status == SessionStatus::Error && s.error.empty()) s.error = snap_->message;
   if (pending_) {
     s.building = true;
     s.phase = "waiting";
-  } else if (snap_->status == "building") {
+  } else if (snap_->status == SessionStatus::Building) {
     s.building = true;
     s.phase = "slices";
     s.progress = float(snap_->progress);
@@ -210,6 +210,32 @@ void EngineAdapter::reset() {
   takeSnapshot();
 }
 
+std::string EngineAdapter::command(const nlohmann::json& cmd, double timeout_s) {
+  running_ = false;
+  std::string why;
+  try {
+    const CommandSpec& spec = commandOf(cmd);
+    if (spec.lane == CommandLane::Immediate) {
+      session_.execute(cmd);
+      takeSnapshot();
+      return "";
+    }
+    if (!waitIdle(timeout_s)) return "the engine stayed busy";  // hands over a pending edit too
+    const uint64_t before = session_.snapshot()->version;
+    session_.submit(cmd);
+    if (!waitIdle(timeout_s)) {
+      session_.pause();
+      why = "\"" + spec.name + "\" did not finish in time";
+    } else if (snap_->version != before && snap_->status == SessionStatus::Error) {
+      why = snap_->message;
+    }
+  } catch (const std::exception& e) {
+    why = e.what();
+  }
+  poll();
+  return why;
+}
+
 void EngineAdapter::openCar(const std::string& path_or_name) {
   running_ = false;
   session_.cancel();
@@ -224,23 +250,6 @@ void EngineAdapter::runCar() {
   error_.clear();
   session_.postRunCar();
   takeSnapshot();
-}
-
-bool EngineAdapter::stepNow(int n) {
-  if (pending_) pushScene();
-  running_ = false;
-  for (int i = 0; i < n; ++i) {
-    const std::string& st = session_.snapshot()->status;
-    if (st == "succeeded" || st == "failed") return false;
-    try {
-      session_.step();
-    } catch (const std::exception& e) {
-      error_ = e.what();
-      return false;
-    }
-  }
-  poll();
-  return true;
 }
 
 } // namespace lcnp::ui

@@ -72,8 +72,10 @@ class EngineAdapter {
   void reset();
   bool running() const { return running_; }
   float speed = 8.0f;
-  /// Synchronous steps for scripts; false when the run has finished before n steps.
-  bool stepNow(int n);
+  /// Runs a Session command (core/session/command.h) as the script's engine actions do: a pending
+  /// edit is handed over first, the command is queued on the worker once it is free and waited for
+  /// (at most timeout_s; a run still going is paused then). Returns "" or why it failed.
+  std::string command(const nlohmann::json& cmd, double timeout_s);
 
   // ---- the car domain (§4.3): a car scene is loaded through the Session, which turns to "car"
   /// Loads a car scene file or name (Session::loadScene); throws InputError on bad input, leaving
@@ -81,7 +83,7 @@ class EngineAdapter {
   void openCar(const std::string& path_or_name);
   /// Posts the car run (Session::postRunCar): planning and tracking on the worker.
   void runCar();
-  bool carDomain() const { return snap_->domain == "car"; }
+  bool carDomain() const { return snap_->domain == SessionDomain::Car; }
   /// The car scene shown (null in the pushing domain) and its last run (null before one).
   std::shared_ptr<const CarScene> carScene() const { return carDomain() ? snap_->car_scene : nullptr; }
   std::shared_ptr<const CarRunResult> carRun() const { return carDomain() ? snap_->car_run : nullptr; }

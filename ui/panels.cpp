@@ -416,7 +416,7 @@ void Studio::backendPanel() {
   }
   if (ImGui::Button("Use this backend", {-1, 0})) applyBackend(backend_choice_, address_buf_);
   if (!backend_error_.empty()) ImGui::TextColored(kError, "%s", backend_error_.c_str());
-  if (snap->status == "error" || snap->status == "failed" || snap->message.find("world fault") != std::string::npos)
+  if (snap->status == SessionStatus::Error || snap->status == SessionStatus::Failed || snap->message.find("world fault") != std::string::npos)
     if (!snap->message.empty()) {
       ImGui::PushStyleColor(ImGuiCol_Text, kError);
       ImGui::TextWrapped("%s", snap->message.c_str());

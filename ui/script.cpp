@@ -1,5 +1,6 @@
 #include "ui/script.h"
 
+#include "core/session/command.h"
 #include "core/util/error.h"
 #include "core/util/files.h"
 #include "ui/studio.h"
@@ -35,7 +36,6 @@ const std::map<std::string, Spec>& specs() {
       {"set_theta", {{{"deg", T::Num, true}}, "θ of the slice view and the 3-D slice plane"}},
       {"set_task", {{{"task", T::Any, true}}, "task id or index"}},
       {"wait_cspace", {{{"timeout_s", T::Num, false}}, "wait until the C-space is built"}},
-      {"plan", {{{"search", T::Str, false}}, "plan the task (bfs or best); waits for the C-space"}},
       {"frames", {{{"n", T::Num, true}}, "render n frames"}},
       {"screenshot", {{{"file", T::Str, true}}, "write a PNG of the window (after two more frames)"}},
       {"select", {{{"id", T::Str, true}}, "pick an obstacle or object"}},
@@ -63,10 +63,6 @@ const std::map<std::string, Spec>& specs() {
                  "scripted mouse: window pixels, left button, one wheel event; stays until changed"}},
       {"zoom", {{{"view", T::Str, true}, {"centre", T::Any, true}, {"scale", T::Num, true}},
                 "centre a 2-D view (table or slice) on [x, y] or on \"cell\" (the current cell), at pixels per metre"}},
-      {"step", {{{"n", T::Num, false}}, "n sense–context–act cycles of the run (default 1)"}},
-      {"run", {{{"timeout_s", T::Num, false}}, "run the task to its end (or the timeout)"}},
-      {"pause", {{}, "pause a run"}},
-      {"reset", {{}, "drop the run; the next step starts from the start"}},
       {"wait_idle", {{{"timeout_s", T::Num, false}}, "wait until the engine has no work"}},
       {"tool", {{{"tool", T::Str, true}}, "editor tool: select, place, wall or polygon"}},
       {"key", {{{"key", T::Str, true}, {"ctrl", T::Bool, false}, {"shift", T::Bool, false}},
@@ -124,6 +120,22 @@ int keyCode(const std::string& k) {
   return -1;
 }
 
+// The engine actions: the Session's commands that leave the scene alone (the studio's editor makes
+// scene edits itself) and that no UI action of the same name shadows. They run through the table.
+const CommandSpec* forwardedCommand(const std::string& name) {
+  const CommandSpec* c = findCommand(name);
+  return c && !c->edits_scene && !specs().count(name) ? c : nullptr;
+}
+
+// The action as its command: {"cmd": name, args…} without the script's own keys.
+nlohmann::json commandArgs(const nlohmann::json& action) {
+  nlohmann::json c = action;
+  c.erase("action");
+  c.erase("timeout_s");
+  c["cmd"] = action["action"];
+  return c;
+}
+
 } // namespace
 
 std::vector<ScriptAction> loadScript(const std::string& file) {
@@ -139,7 +151,18 @@ std::vector<ScriptAction> loadScript(const std::string& file) {
       throw InputError(file, at, "each action is an object with an \"action\" name");
     std::string name = a["action"];
     auto it = specs().find(name);
-    if (it == specs().end()) throw InputError(file, at + "/action", "unknown action \"" + name + "\"");
+    if (it == specs().end()) {
+      const CommandSpec* c = forwardedCommand(name);
+      if (!c) throw InputError(file, at + "/action", "unknown action \"" + name + "\"");
+      if (a.contains("timeout_s") && !a["timeout_s"].is_number()) throw InputError(file, at + "/timeout_s", "wrong type");
+      try {
+        checkArgs(*c, commandArgs(a));
+      } catch (const InputError& e) {
+        throw InputError(file, at + e.json_path, e.reason);
+      }
+      out.push_back({name, a, file + ": action " + std::to_string(i) + " (" + name + ")"});
+      continue;
+    }
     for (const Field& f : it->second.fields) {
       if (!a.contains(f.name)) {
         if (f.required) throw InputError(file, at, std::string("missing \"") + f.name + "\"");
@@ -166,7 +189,10 @@ std::string scriptHelp() {
     for (const Field& f : spec.fields) s += std::string(" ") + (f.required ? "" : "[") + f.name + (f.required ? "" : "]");
     s += "\n      " + std::string(spec.help) + "\n";
   }
-  return s;
+  s += "  Session commands (lcnp describe), with their arguments and an optional timeout_s (default 120):\n     ";
+  for (const CommandSpec& c : commandSpecs())
+    if (forwardedCommand(c.name)) s += " " + c.name;
+  return s + "\n";
 }
 
 bool ScriptPlayer::beforeFrame(Studio& st) {
@@ -210,17 +236,18 @@ bool ScriptPlayer::beforeFrame(Studio& st) {
           if (st.scene().tasks[t].id == j["task"].get<std::string>()) idx = int(t);
       if (idx < 0 || idx >= int(st.scene().tasks.size())) return fail("no such task");
       st.setTask(idx);
-    } else if ((n == "wait_cspace" || n == "plan" || n == "step" || n == "run") && st.carMode()) {
+    } else if (const CommandSpec* c = forwardedCommand(n)) {
+      // a pushing command waits for the studio's C-space (its slices and facets) as the views do
+      if (c->domain == CommandDomain::Push && c->lane == CommandLane::Long && !st.carMode() &&
+          !st.engine().waitCSpace(120))
+        return fail("C-space not built: " + st.engine().status().error);
+      const std::string why = st.engine().command(commandArgs(j), j.value("timeout_s", 120.0));
+      if (!why.empty()) return fail(why);
+    } else if (n == "wait_cspace" && st.carMode()) {
       return fail("car scene: \"" + n + "\" is for pushing scenes (use car_run)");
     } else if (n == "wait_cspace") {
       if (!st.engine().waitCSpace(j.value("timeout_s", 120.0)))
         return fail("C-space not built: " + st.engine().status().error);
-    } else if (n == "plan") {
-      SearchKind kind = SearchKind::BreadthFirst;
-      if (j.contains("search") && !parseSearchKind(j["search"], kind)) return fail("unknown search");
-      if (!st.engine().waitCSpace(120)) return fail("C-space not built: " + st.engine().status().error);
-      st.plan(kind);
-      if (!st.engine().waitIdle(120)) return fail("planning did not finish");
     } else if (n == "frames") {
       wait_frames_ = std::max(0, j["n"].get<int>());
       return true;
@@ -308,21 +335,6 @@ bool ScriptPlayer::beforeFrame(Studio& st) {
         return fail("centre is [x, y] or \"cell\"");
       }
       if (!st.setView2D(j["view"], c, j["scale"].get<double>())) return fail("view is table or slice, scale > 0");
-    } else if (n == "step") {
-      if (!st.engine().waitCSpace(120)) return fail("C-space not built: " + st.engine().status().error);
-      st.engine().stepNow(std::max(1, j.value("n", 1)));
-      if (!st.engine().status().error.empty()) return fail(st.engine().status().error);
-    } else if (n == "run") {
-      st.engine().speed = 0;
-      st.engine().run();
-      if (!st.engine().waitIdle(j.value("timeout_s", 120.0))) {
-        st.engine().pause();
-        return fail("the run did not finish in time");
-      }
-    } else if (n == "pause") {
-      st.engine().pause();
-    } else if (n == "reset") {
-      st.engine().reset();
     } else if (n == "wait_idle") {
       if (!st.engine().waitIdle(j.value("timeout_s", 120.0))) return fail("the engine stayed busy");
     } else if (n == "tool") {

@@ -872,7 +872,7 @@ nlohmann::json Studio::viewGeometry() const {
                  {"size", {facet_size_.x, facet_size_.y}}, {"triangles", facets_.triangleCount()}};
   auto snap = engine_.snapshot();
   if (snap->has_run) {
-    nlohmann::json r = {{"status", snap->status}, {"context", snap->context}, {"controller", snap->controller},
+    nlohmann::json r = {{"status", statusName(snap->status)}, {"context", snap->context}, {"controller", snap->controller},
                         {"table_size", snap->table_size}, {"segment", snap->segment},
                         {"cell", {snap->cell.i, snap->cell.j, snap->cell.k}},
                         {"sensed", {snap->sensed.x, snap->sensed.y, snap->sensed.theta}},
@@ -922,7 +922,7 @@ nlohmann::json Studio::viewGeometry() const {
     j["param_errors"] = e;
   }
   j["backend"] = {{"active", snap->backend}, {"choice", backend_choice_}, {"address", std::string(address_buf_)},
-                  {"error", backend_error_}, {"status", snap->status}, {"message", snap->message}};
+                  {"error", backend_error_}, {"status", statusName(snap->status)}, {"message", snap->message}};
   j["arm"] = {{"visible", arm_frame_ == frame_no_}, {"origin", {arm_origin_.x, arm_origin_.y}}, {"size", {arm_size_.x, arm_size_.y}},
               {"estop", {estop_min_.x, estop_min_.y, estop_max_.x, estop_max_.y}}, {"estops", estops_},
               {"status", arm_override_ ? *arm_override_ : arm_status_}, {"preview", arm_preview_}};

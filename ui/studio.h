@@ -7,7 +7,6 @@
 //   run_frame.cpp       what the run overlay shows, from the live snapshot or a replayed record
 //   camera_feed.cpp     Session::camera() on a background std::async, the last result kept
 //   car_view.cpp        the car domain (§4.3): car scene view, Car panel, its scrubber and run
-//   car_drawing.cpp     what the car view draws, as plain data (scene + last run)
 //   editor.cpp          scene edits and the undo/redo stack (scene snapshots)
 //   facet_renderer.cpp  OpenGL 3.3 core rendering of the 3-D view into a texture
 //   script.cpp          scripted UI actions for tests (--script)
@@ -17,7 +16,7 @@
 #include "core/view/cspace_view.h"
 #include "core/view/scene_view.h"
 #include "ui/camera_feed.h"
-#include "ui/car_drawing.h"
+#include "core/view/car_drawing.h"
 #include "ui/editor.h"
 #include "ui/engine_adapter.h"
 #include "ui/facet_renderer.h"

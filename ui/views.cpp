@@ -720,7 +720,7 @@ void Studio::runPanel() {
   ImGui::SetNextItemWidth(-110);
   ImGui::SliderFloat("steps/s", &engine_.speed, 0, 60, engine_.speed <= 0 ? "full speed" : "%.0f");
   ImGui::Checkbox("slice follows the state", &settings_.follow);
-  ImGui::Text("status: %s%s%s", snap->status.c_str(), snap->message.empty() ? "" : " — ", snap->message.c_str());
+  ImGui::Text("status: %s%s%s", statusName(snap->status), snap->message.empty() ? "" : " — ", snap->message.c_str());
   if (snap->has_run) {
     const RunMetrics& m = snap->metrics;
     ImGui::Text("pushes %d, cycles %d, replans %d", m.steps, m.cycles, m.replans);

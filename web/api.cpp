@@ -1,18 +1,11 @@
 #include "web/api.h"
 
-#include "core/car/car_model.h"
 #include "core/car/car_scene.h"
-#include "core/exec/runlog.h"
-#include "core/render/slice_png.h"
 #include "core/scene/scene_io.h"
 #include "core/util/error.h"
 #include "core/util/files.h"
-#include "core/view/view_json.h"
-
-#include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -130,120 +123,57 @@ json sessionSummary(const SessionEntry& e) {
   auto snap = e.session->snapshot();
   const double idle = std::chrono::duration<double>(std::chrono::steady_clock::now() - e.last_used).count();
   json name = snap->scene ? json(snap->scene->name) : snap->car_scene ? json(snap->car_scene->name) : json();
-  return {{"id", e.id}, {"domain", snap->domain}, {"scene", name}, {"task", snap->task_id},
-          {"status", snap->status}, {"version", snap->version}, {"idle_s", idle}};
+  return {{"id", e.id}, {"domain", domainName(snap->domain)}, {"scene", name}, {"task", snap->task_id},
+          {"status", statusName(snap->status)}, {"version", snap->version}, {"idle_s", idle}};
 }
 
-// Routes and commands of one domain only: the other domain's session answers 409 naming the way out.
-void requirePushDomain(const Session& s, const std::string& what) {
-  auto snap = s.snapshot();
-  if (snap->domain != "car") return;
-  fail(409, "the session holds a car scene ('" + (snap->car_scene ? snap->car_scene->name : std::string()) + "'): " +
-                what + " is for pushing scenes; use POST .../car_run, or load a pushing scene");
-}
-
-void requireCarDomain(const Session& s, const std::string& what) {
-  if (s.snapshot()->domain == "car") return;
-  fail(409, what + " is for car scenes (docs/car.md): create the session with a car scene_id, or "
-                   "{\"cmd\": \"load\", \"path\": NAME} one (car scenes: " + joinNames(libraryCarScenes()) + ")");
-}
-
-bool pushOnlyCommand(const std::string& cmd) {
-  return cmd == "build_cspace" || cmd == "plan" || cmd == "step" || cmd == "run" || cmd == "improve" || cmd == "reset";
-}
-
-// Commands that must not queue behind running work (the worker is busy with the run itself).
-// The e-stop and the backend status above all: they must reach a running hardware World at once.
-bool immediateCommand(const std::string& cmd) {
-  return cmd == "pause" || cmd == "cancel" || cmd == "snapshot" || cmd == "estop" || cmd == "backend_status";
-}
-
-json runImmediate(Session& s, const json& c) {
-  const std::string cmd = c["cmd"].get<std::string>();
-  if (cmd == "pause") s.pause();
-  else if (cmd == "cancel") s.cancel();
-  else if (cmd == "estop") s.emergencyStop();
-  else if (cmd == "backend_status") return {{"ok", true}, {"status", s.backendStatus()}};
-  else return stateJson(s, c.value("scene", true));
-  return {{"ok", true}};
-}
-
-// Parses "i,j,k" (integers) into a cell; false when malformed.
-bool parseCell(const std::string& v, Cell& c) {
-  int* out[3] = {&c.i, &c.j, &c.k};
-  size_t pos = 0;
-  for (int n = 0; n < 3; ++n) {
-    const size_t end = n < 2 ? v.find(',', pos) : v.size();
-    if (end == std::string::npos) return false;
-    const std::string part = v.substr(pos, end - pos);
-    char* e = nullptr;
-    errno = 0;
-    const long x = std::strtol(part.c_str(), &e, 10);
-    if (part.empty() || *e != '\0' || errno == ERANGE || x < -1000000 || x > 1000000) return false;
-    *out[n] = int(x);
-    pos = end + 1;
-  }
-  return true;
-}
-
-// Runs one Session command for a remote client: only library scenes may be loaded by name (a
-// remote client must not make the server read arbitrary files), long work is refused while busy.
-bool working(const Session& s);
-
-json executeCommand(Session& s, const json& command) {
-  if (!command.is_object() || !command.contains("cmd") || !command["cmd"].is_string())
-    fail(400, "a command is an object with a string \"cmd\"");
+// A remote client may load library scenes by name only (it must not make the server read
+// arbitrary files): the name becomes the library file; anything else is a 404.
+json remoteCommand(const json& command) {
   json c = command;
-  const std::string cmd = c["cmd"].get<std::string>();
-  if (immediateCommand(cmd)) return runImmediate(s, c);
-  if ((cmd == "load" || cmd == "load_car") && !(c.contains("scene") && c["scene"].is_object())) {
-    if (!c.contains("path") || !c["path"].is_string())
-      fail(400, cmd + " needs \"scene\" (object) or \"path\" (library name)");
+  const std::string cmd = c.value("cmd", std::string());
+  if ((cmd == "load" || cmd == "load_car") && c.contains("path") && !c.contains("scene")) {
+    if (!c["path"].is_string()) fail(400, cmd + " needs \"scene\" (object) or \"path\" (library name)");
     const std::string name = c["path"].get<std::string>();
     const bool push = cmd == "load" && isLibraryScene(name);
     if (!push && !isLibraryCarScene(name)) fail(404, "unknown library scene '" + name + "' (" + availableScenes() + ")");
-    if (!push) c = {{"cmd", "load_car"}, {"path", libraryCarScenePath(name)}, {"async", c.value("async", false)}};
+    if (!push) {
+      c["cmd"] = "load_car";
+      c["path"] = libraryCarScenePath(name);
+    }
   }
-  if (pushOnlyCommand(cmd)) requirePushDomain(s, cmd);
-  if (cmd == "car_run") requireCarDomain(s, cmd);
-  if (c.value("async", false)) {
-    if (cmd == "run") s.postRun();
-    else s.post(c);
-    return {{"ok", true}, {"queued", true}};
-  }
-  if (working(s)) fail(409, "the session is busy (" + s.snapshot()->status + "); pause or cancel it first");
-  return s.execute(c);
+  return c;
 }
 
-// Long work is going on the session's worker (a run, a C-space build, a plan): a synchronous command
-// would block this HTTP thread until it ends, so it is refused instead.
-bool working(const Session& s) {
-  const std::string& st = s.snapshot()->status;
-  return st == "running" || st == "building" || st == "planning";
-}
-
-bool finished(const std::string& status) { return status == "succeeded" || status == "failed"; }
-
-// GET /scene in the car domain: the scene file and what the client draws, in metres: the workspace
-// rectangle, every obstacle as a polygon (walls as their rectangles), the car body in the car frame.
-json carSceneDrawing(const CarScene& sc) {
-  json obstacles = json::array();
-  for (const Obstacle& o : sc.obstacles) {
-    json p = polygonToJson(o.polygon);
-    p["id"] = o.id;
-    obstacles.push_back(p);
+// A query string as a command's arguments, read by its schema: numbers, whole numbers, bools
+// (0, 1, true, false) and strings; keys the command does not take (a token, a cache buster) are left out.
+json queryArgs(const std::string& query, const CommandSpec& spec) {
+  json args = json::object();
+  for (const ArgSpec& a : spec.args) {
+    bool has = false;
+    const std::string v = queryParam(query, a.name, &has);
+    if (!has) continue;
+    char* end = nullptr;
+    switch (a.type) {
+      case ArgType::Number:
+      case ArgType::Integer: {
+        const double d = std::strtod(v.c_str(), &end);
+        if (v.empty() || *end != '\0' || !std::isfinite(d) || (a.type == ArgType::Integer && d != std::floor(d)))
+          fail(400, a.name + " must be a number");
+        args[a.name] = a.type == ArgType::Integer ? json(static_cast<long long>(d)) : json(d);
+        break;
+      }
+      case ArgType::Bool:
+        if (v != "0" && v != "1" && v != "true" && v != "false") fail(400, a.name + " must be 0 or 1");
+        args[a.name] = v == "1" || v == "true";
+        break;
+      default: args[a.name] = v;
+    }
   }
-  const Box2& w = sc.workspace;
-  return {{"domain", "car"},
-          {"car_scene", carSceneToJson(sc)},
-          {"drawing",
-           {{"workspace", {w.xmin, w.ymin, w.xmax, w.ymax}},
-            {"obstacles", obstacles},
-            {"car", polygonToJson(carPolygon(sc.car))},
-            {"min_turn_radius", sc.car.minTurnRadius()}}}};
+  return args;
 }
 
-Response pngResponse(const std::vector<uchar>& buf) {
+Response pngResponse(const std::vector<uint8_t>& buf) {
   Response r;
   r.content_type = "image/png";
   r.body.assign(buf.begin(), buf.end());
@@ -263,12 +193,6 @@ std::string contentType(const fs::path& p) {
 }
 
 } // namespace
-
-json stateJson(const Session& s, bool with_scene) {
-  json j = toJson(*s.snapshot(), with_scene);
-  j["backend_status"] = s.backendStatus();
-  return j;
-}
 
 Response jsonResponse(int status, const json& j) {
   Response r;
@@ -297,6 +221,95 @@ bool Api::authorized(const Request& r) const {
   return found && constantTimeEquals(q, opt_.token);
 }
 
+const char* answerName(Answer a) {
+  switch (a) {
+    case Answer::Json: return "json";
+    case Answer::Queued: return "queued";
+    case Answer::Image: return "png";
+    case Answer::JsonLines: return "jsonl";
+    case Answer::Server: return "server";
+  }
+  return "?";
+}
+
+// The API: the server's own routes, then one row per Session command a client reaches by a path.
+const std::vector<Route>& Api::routes() {
+  static const std::vector<Route> table = {
+      {"GET", "/api/health", "", Answer::Server, "the server's state and the World backends it knows", &Api::health},
+      {"GET", "/api/scenes", "", Answer::Server, "the library's pushing scenes and car scenes", &Api::scenes},
+      {"GET", "/api/commands", "", Answer::Server, "the Session's command table and these routes", &Api::commands},
+      {"GET", "/api/sessions", "", Answer::Server, "every live session's summary", &Api::listSessions},
+      {"POST", "/api/sessions", "", Answer::Server, "creates a session from a scene (201)", &Api::createSession},
+      {"GET", "/api/sessions/{id}", "", Answer::Server, "one session's summary", &Api::sessionInfo},
+      {"DELETE", "/api/sessions/{id}", "", Answer::Server, "deletes a session (cancels its work)", &Api::deleteSession},
+      {"POST", "/api/sessions/{id}/command", "", Answer::Server,
+       "any Session command {\"cmd\", …}; \"async\": true queues it", &Api::command},
+      {"POST", "/api/sessions/{id}/build_cspace", "build_cspace", Answer::Json, ""},
+      {"POST", "/api/sessions/{id}/plan", "plan", Answer::Json, ""},
+      {"POST", "/api/sessions/{id}/step", "step", Answer::Json, ""},
+      {"POST", "/api/sessions/{id}/run", "run", Answer::Queued, ""},
+      {"POST", "/api/sessions/{id}/pause", "pause", Answer::Json, ""},
+      {"POST", "/api/sessions/{id}/cancel", "cancel", Answer::Json, ""},
+      {"POST", "/api/sessions/{id}/reset", "reset", Answer::Json, ""},
+      {"POST", "/api/sessions/{id}/car_run", "car_run", Answer::Queued, ""},
+      {"GET", "/api/sessions/{id}/state", "snapshot", Answer::Json, "", nullptr, R"({"scene": false})"},
+      {"GET", "/api/sessions/{id}/scene", "drawing", Answer::Json, ""},
+      {"GET", "/api/sessions/{id}/slice", "slice", Answer::Image, ""},
+      {"GET", "/api/sessions/{id}/next_segment", "next_segment", Answer::Json, ""},
+      {"GET", "/api/sessions/{id}/context", "context", Answer::Json, ""},
+      {"GET", "/api/sessions/{id}/facets", "facets", Answer::Json, ""},
+      {"GET", "/api/sessions/{id}/log", "run_log", Answer::JsonLines, ""},
+      {"GET", "/api/sessions/{id}/backend", "backends", Answer::Json, ""},
+      {"POST", "/api/sessions/{id}/backend", "set_backend", Answer::Json, ""},
+      {"POST", "/api/sessions/{id}/estop", "estop", Answer::Json, ""},
+      {"GET", "/api/sessions/{id}/camera", "camera", Answer::Json, ""},
+      {"GET", "/api/sessions/{id}/camera.png", "camera_png", Answer::Image, ""},
+      {"GET", "/api/sessions/{id}/ws", "", Answer::Server, "the session's WebSocket (an Upgrade request)",
+       &Api::webSocketOnly},
+  };
+  return table;
+}
+
+namespace {
+std::string routeHelp(const Route& rt) {
+  if (*rt.help || !*rt.command) return rt.help;
+  const CommandSpec* c = findCommand(rt.command);
+  return c ? c->help : "";
+}
+
+// The route's path pattern matches the request's path; {id} takes one segment.
+bool matches(const std::vector<std::string>& pattern, const std::vector<std::string>& parts, std::string& id) {
+  if (pattern.size() != parts.size()) return false;
+  for (size_t i = 0; i < parts.size(); ++i) {
+    if (pattern[i] == "{id}") id = parts[i];
+    else if (pattern[i] != parts[i]) return false;
+  }
+  return true;
+}
+} // namespace
+
+json routesJson() {
+  json out = json::array();
+  for (const Route& rt : Api::routes())
+    out.push_back({{"method", rt.method}, {"path", rt.path}, {"command", rt.command}, {"answer", answerName(rt.answer)},
+                   {"help", routeHelp(rt)}});
+  return out;
+}
+
+std::string routesMarkdown() {
+  std::string md = "| method | path | command | arguments | answer | what |\n|---|---|---|---|---|---|\n";
+  for (const Route& rt : Api::routes()) {
+    std::string cmd, args;
+    if (const CommandSpec* c = *rt.command ? findCommand(rt.command) : nullptr) {
+      cmd = "`" + c->name + "`";
+      for (const ArgSpec& a : c->args) args += (args.empty() ? "" : ", ") + (a.required ? a.name : "[" + a.name + "]");
+    }
+    md += "| " + std::string(rt.method) + " | `" + rt.path + "` | " + cmd + " | " + args + " | " + answerName(rt.answer) +
+          " | " + routeHelp(rt) + " |\n";
+  }
+  return md;
+}
+
 Response Api::handle(const Request& r) {
   try {
     return route(r);
@@ -305,8 +318,13 @@ Response Api::handle(const Request& r) {
     if (e.status == 405) resp.headers["Allow"] = allowedFor(e.why);
     return resp;
   } catch (const InputError& e) {
-    // bad input names where: the file (a posted scene is "<posted scene>"), the JSON pointer, the reason
-    return jsonResponse(400, {{"error", e.what()}, {"file", e.file}, {"json_path", e.json_path}, {"reason", e.reason}});
+    // The one place the Session's typed errors become statuses: the other domain's command, long
+    // work going, data not there yet → 409; other bad input → 400. Each names where: the file (a
+    // posted scene is "<posted scene>"), the JSON pointer, the reason.
+    const bool conflict = dynamic_cast<const DomainError*>(&e) || dynamic_cast<const BusyError*>(&e) ||
+                          dynamic_cast<const NotReadyError*>(&e);
+    return jsonResponse(conflict ? 409 : 400,
+                        {{"error", e.what()}, {"file", e.file}, {"json_path", e.json_path}, {"reason", e.reason}});
   } catch (const json::exception& e) {
     return errorResponse(400, std::string("bad JSON value: ") + e.what());
   } catch (const std::exception& e) {
@@ -325,40 +343,102 @@ Response Api::route(const Request& r) {
       return resp;
     }
     if (r.body_too_large) fail(413, "request body larger than " + std::to_string(opt_.max_body) + " bytes");
-    return api(r, r.path.size() > 4 ? r.path.substr(5) : "");
+    return api(r);
   }
   if (r.body_too_large) fail(413, "request body larger than " + std::to_string(opt_.max_body) + " bytes");
   return staticFile(r);
 }
 
-Response Api::api(const Request& r, const std::string& rest) {
-  const auto parts = splitPath(rest);
-  if (parts.empty()) fail(404, "no route /api/ (see /api/health)");
-  if (parts[0] == "health" && parts.size() == 1) {
-    requireMethod(r, {"GET"});
-    return jsonResponse(200, {{"ok", true}, {"sessions", reg_.size()}, {"max_sessions", reg_.capacity()},
-                              {"backends", Session::backends()}});
+// Looks the path up in the table: unknown path → 404, unknown session → 404, other method → 405.
+Response Api::api(const Request& r) {
+  const auto parts = splitPath(r.path);
+  std::string id, allowed;
+  const Route* hit = nullptr;
+  for (const Route& rt : routes()) {
+    std::string rid;
+    if (!matches(splitPath(rt.path), parts, rid)) continue;
+    id = rid;
+    allowed += (allowed.empty() ? "" : ", ") + std::string(rt.method);
+    if (r.method == rt.method) hit = &rt;
   }
-  if (parts[0] == "scenes" && parts.size() == 1) {
-    requireMethod(r, {"GET"});
-    // "scenes": the pushing environments (as always); "car_scenes": the car-parking scenes (docs/car.md)
-    return jsonResponse(200, {{"scenes", listEnvironments()}, {"car_scenes", libraryCarScenes()}});
-  }
-  if (parts[0] == "sessions") {
-    if (parts.size() == 1) {
-      requireMethod(r, {"GET", "POST"});
-      if (r.method == "POST") return createSession(r);
-      reg_.expire();
-      json list = json::array();
-      for (auto& e : reg_.list()) list.push_back(sessionSummary(*e));
-      return jsonResponse(200, {{"sessions", list}});
-    }
-    if (parts.size() <= 3) return sessionRoute(r, parts[1], parts.size() == 3 ? parts[2] : "");
-  }
-  fail(404, "no route " + r.path);
+  if (allowed.empty()) fail(404, "no route " + r.path + " (GET /api/commands lists them)");
+  std::shared_ptr<SessionEntry> e;
+  if (!id.empty() && !(e = reg_.get(id))) fail(404, "unknown session '" + id + "'");
+  if (!hit) throw HttpError{405, "method " + r.method + " not allowed here (allowed: " + allowed + ")"};
+  if (hit->answer == Answer::Server) return (this->*hit->serve)(r, id);
+  return runCommand(*hit, r, *e->session, id);
 }
 
-Response Api::createSession(const Request& r) {
+Response Api::runCommand(const Route& rt, const Request& r, Session& s, const std::string& id) {
+  const CommandSpec& spec = commandOf({{"cmd", rt.command}});
+  json args = r.method == "GET" ? queryArgs(r.query, spec) : parseBody(r);
+  const json fixed = json::parse(rt.fixed);
+  for (auto it = fixed.begin(); it != fixed.end(); ++it)
+    if (!args.contains(it.key())) args[it.key()] = *it;
+  args["cmd"] = rt.command;
+  if (rt.answer == Answer::Queued) return jsonResponse(202, s.submit(args));
+  const json result = s.execute(args);
+  if (rt.answer == Answer::JsonLines) {
+    Response resp;
+    resp.content_type = "application/x-ndjson";
+    resp.body = result.value("jsonl", std::string());
+    resp.headers["Content-Disposition"] = "attachment; filename=\"run-" + id + ".jsonl\"";
+    resp.headers["Cache-Control"] = "no-store";
+    return resp;
+  }
+  if (rt.answer == Answer::Image && result.contains("png") && result["png"].is_binary()) {
+    Response resp = pngResponse(result["png"].get_binary());
+    resp.headers["Cache-Control"] = "no-store";
+    return resp;
+  }
+  return jsonResponse(200, result);
+}
+
+Response Api::health(const Request&, const std::string&) {
+  return jsonResponse(200, {{"ok", true}, {"sessions", reg_.size()}, {"max_sessions", reg_.capacity()},
+                            {"backends", Session::backends()}});
+}
+
+Response Api::scenes(const Request&, const std::string&) {
+  // "scenes": the pushing environments (as always); "car_scenes": the car-parking scenes (docs/car.md)
+  return jsonResponse(200, {{"scenes", listEnvironments()}, {"car_scenes", libraryCarScenes()}});
+}
+
+Response Api::commands(const Request&, const std::string&) {
+  return jsonResponse(200, {{"commands", commandSpecsJson()}, {"routes", routesJson()}});
+}
+
+Response Api::listSessions(const Request&, const std::string&) {
+  reg_.expire();
+  json list = json::array();
+  for (auto& e : reg_.list()) list.push_back(sessionSummary(*e));
+  return jsonResponse(200, {{"sessions", list}});
+}
+
+Response Api::sessionInfo(const Request&, const std::string& id) {
+  auto e = reg_.get(id);
+  if (!e) fail(404, "unknown session '" + id + "'");
+  return jsonResponse(200, sessionSummary(*e));
+}
+
+Response Api::deleteSession(const Request&, const std::string& id) {
+  reg_.remove(id);
+  return jsonResponse(200, {{"ok", true}, {"deleted", id}});
+}
+
+Response Api::command(const Request& r, const std::string& id) {
+  auto e = reg_.get(id);
+  if (!e) fail(404, "unknown session '" + id + "'");
+  const json c = remoteCommand(parseBody(r));
+  Session& s = *e->session;
+  return jsonResponse(200, c.value("async", false) ? s.submit(c) : s.execute(c));
+}
+
+Response Api::webSocketOnly(const Request&, const std::string&) {
+  fail(400, "this route is a WebSocket: connect with an Upgrade: websocket request");
+}
+
+Response Api::createSession(const Request& r, const std::string&) {
   const json body = parseBody(r);
   const bool inline_scene = body.contains("scene"), named = body.contains("scene_id");
   if (inline_scene == named) fail(400, "give exactly one of \"scene\" (a scene object) or \"scene_id\" (a library name)");
@@ -384,286 +464,14 @@ Response Api::createSession(const Request& r) {
   if (body.contains("params")) s->setParams(body["params"]);
   if (body.contains("task")) {
     if (!body["task"].is_string()) fail(400, "\"task\" must be a string");
-    if (s->snapshot()->domain == "car") fail(400, "\"task\": a car scene has no tasks (its start and goal are the scene's)");
+    if (s->snapshot()->domain == SessionDomain::Car) fail(400, "\"task\": a car scene has no tasks (its start and goal are the scene's)");
     s->selectTask(body["task"].get<std::string>());
   }
   auto snap = s->snapshot();
   const std::string id = reg_.add(std::move(s));
   if (id.empty()) fail(429, "too many live sessions (" + std::to_string(reg_.capacity()) + "); delete one first");
   const std::string name = snap->scene ? snap->scene->name : snap->car_scene ? snap->car_scene->name : "";
-  return jsonResponse(201, {{"id", id}, {"domain", snap->domain}, {"scene", name}, {"task", snap->task_id}});
-}
-
-Response Api::sessionRoute(const Request& r, const std::string& id, const std::string& sub) {
-  auto e = reg_.get(id);
-  if (!e) fail(404, "unknown session '" + id + "'");
-  Session& s = *e->session;
-  if (sub.empty()) {
-    requireMethod(r, {"GET", "DELETE"});
-    if (r.method == "DELETE") {
-      reg_.remove(id);
-      return jsonResponse(200, {{"ok", true}, {"deleted", id}});
-    }
-    return jsonResponse(200, sessionSummary(*e));
-  }
-  if (sub == "command") {
-    requireMethod(r, {"POST"});
-    return jsonResponse(200, executeCommand(s, parseBody(r)));
-  }
-  if (sub == "plan" || sub == "reset" || sub == "build_cspace" || sub == "pause" || sub == "cancel") {
-    requireMethod(r, {"POST"});
-    parseBody(r);  // rejects a malformed body even where none is needed
-    return jsonResponse(200, executeCommand(s, {{"cmd", sub}}));
-  }
-  if (sub == "step") {
-    requireMethod(r, {"POST"});
-    const json body = parseBody(r);
-    long n = 1;
-    if (body.contains("n")) {
-      if (!body["n"].is_number_integer()) fail(400, "\"n\" must be an integer");
-      n = body["n"].get<long>();
-      if (n < 1 || n > opt_.max_steps_per_request)
-        fail(400, "\"n\" must be in [1, " + std::to_string(opt_.max_steps_per_request) + "]");
-    }
-    json records = json::array();
-    long done = 0;
-    for (; done < n; ++done) {
-      if (done > 0 && finished(s.snapshot()->status)) break;
-      json res = executeCommand(s, {{"cmd", "step"}});
-      records.push_back(res["record"]);
-    }
-    auto snap = s.snapshot();
-    return jsonResponse(200, {{"ok", true}, {"steps", done}, {"status", snap->status}, {"records", records}});
-  }
-  if (sub == "run") {
-    // Asynchronous: the run goes on the session's worker; follow it in /state or the WebSocket.
-    requireMethod(r, {"POST"});
-    parseBody(r);
-    requirePushDomain(s, "run");
-    if (working(s)) fail(409, "the session is busy (" + s.snapshot()->status + ")");
-    s.postRun();
-    return jsonResponse(202, {{"ok", true}, {"queued", true}});
-  }
-  if (sub == "car_run") {
-    // Asynchronous like /run: the car scene is planned and tracked on the session's worker (§4.3);
-    // the figures and the poses arrive in /state's "car_run" (and on the WebSocket).
-    requireMethod(r, {"POST"});
-    const json body = parseBody(r);
-    for (auto it = body.begin(); it != body.end(); ++it)
-      if (it.key() != "params") fail(400, "unknown key \"" + it.key() + "\" (car_run takes an optional \"params\")");
-    if (body.contains("params") && !body["params"].is_object()) fail(400, "\"params\" must be an object {name: value}");
-    requireCarDomain(s, "car_run");
-    if (working(s)) fail(409, "the session is busy (" + s.snapshot()->status + ")");
-    if (body.contains("params")) s.setParams(body["params"]);  // all or none; bad ones are a 400
-    s.postRunCar();
-    return jsonResponse(202, {{"ok", true}, {"queued", true}});
-  }
-  if (sub == "state") {
-    requireMethod(r, {"GET"});
-    bool found = false;
-    const std::string sc = queryParam(r.query, "scene", &found);
-    return jsonResponse(200, stateJson(s, found && (sc == "1" || sc == "true")));
-  }
-  if (sub == "scene") {
-    requireMethod(r, {"GET"});
-    auto snap = s.snapshot();
-    if (snap->domain == "car" && snap->car_scene) return jsonResponse(200, carSceneDrawing(*snap->car_scene));
-    if (!snap->scene) fail(409, "the session has no scene");
-    SceneViewOptions vo;
-    for (size_t t = 0; t < snap->scene->tasks.size(); ++t)
-      if (snap->scene->tasks[t].id == snap->task_id) vo.task = int(t);
-    if (snap->has_run && snap->true_pose) vo.current = *snap->true_pose;
-    json j = {{"scene", sceneToJson(*snap->scene)}, {"task_id", snap->task_id}, {"drawing", toJson(drawScene(*snap->scene, vo))},
-              {"palette", paletteJson()}};
-    j["path"] = snap->path ? toJson(drawPath(snap->path->waypoints)) : json::array();
-    return jsonResponse(200, j);
-  }
-  if (sub == "slice") {
-    requireMethod(r, {"GET"});
-    bool has_theta = false, has_format = false;
-    const std::string ts = queryParam(r.query, "theta_deg", &has_theta);
-    std::string format = queryParam(r.query, "format", &has_format);
-    if (!has_format) format = "png";
-    if (format != "png" && format != "json") fail(400, "format must be png or json");
-    requirePushDomain(s, "the C-space slice");
-    double theta_deg = 0;
-    if (has_theta) {
-      char* end = nullptr;
-      theta_deg = std::strtod(ts.c_str(), &end);
-      if (ts.empty() || *end != '\0' || !std::isfinite(theta_deg)) fail(400, "theta_deg must be a number (degrees)");
-    }
-    auto snap = s.snapshot();
-    if (!snap->occupancy || !snap->scene)
-      fail(409, "no C-space yet: POST /api/sessions/" + id + "/build_cspace (or /plan) first");
-    const OccupancyGrid& g = *snap->occupancy;
-    const int k = g.spec.sliceOf(degToRad(theta_deg));
-    std::vector<Polygon> obstacles;
-    for (const Obstacle& o : snap->scene->obstacles) obstacles.push_back(o.polygon);
-    SliceDrawing d = drawSlice(g, k, snap->object, obstacles);
-    if (format == "json") {
-      json j = toJson(d);
-      if (snap->has_run) j["context"] = toJson(contextHighlight(g, snap->cell));
-      return jsonResponse(200, j);
-    }
-    SliceView v;
-    v.grid = &g;
-    v.k = k;
-    v.obstacles = obstacles;
-    v.boundary = d.boundary;
-    v.object = snap->object;
-    v.title = snap->scene->name + ": object " + snap->task.object;
-    std::vector<uchar> buf;
-    if (!cv::imencode(".png", renderSlice(v), buf)) fail(500, "PNG encoding failed");
-    return pngResponse(buf);
-  }
-  if (sub == "next_segment") {
-    // The planner interface's query (§5.3.3): for a reported object pose, the segment of the nominal
-    // path the pushed object must follow next (from the nearest path cell; exact when on the path).
-    requireMethod(r, {"GET"});
-    auto number = [&](const char* k, bool required) {
-      bool has = false;
-      const std::string v = queryParam(r.query, k, &has);
-      if (!has && !required) return 0.0;
-      char* end = nullptr;
-      const double d = std::strtod(v.c_str(), &end);
-      if (!has || v.empty() || *end != '\0' || !std::isfinite(d)) fail(400, std::string(k) + " must be a number");
-      return d;
-    };
-    const Pose2 pose{number("x", true), number("y", true), degToRad(number("theta_deg", false))};
-    requirePushDomain(s, "next_segment");
-    auto snap = s.snapshot();
-    if (!snap->path || !snap->path->found || !snap->occupancy) fail(409, "no nominal path yet: POST /plan first");
-    const PlannedPath& path = *snap->path;
-    const GridSpec& g = snap->occupancy->spec;
-    const std::optional<Cell> c = g.cellOf(pose);
-    if (!c) fail(400, "the pose is outside the workspace");
-    size_t best = 0;
-    double best_d = 1e300;
-    for (size_t i = 0; i < path.cells.size(); ++i) {
-      const Cell& q = path.cells[i];
-      int dk = std::abs(q.k - c->k);
-      dk = std::min(dk, g.nt - dk);
-      const double d = double(q.i - c->i) * (q.i - c->i) + double(q.j - c->j) * (q.j - c->j) + double(dk) * dk;
-      if (d < best_d) best_d = d, best = i;
-    }
-    // Segment s covers path cells [sum of earlier steps, + its steps]; a shared end cell starts the next.
-    size_t seg = 0, first = 0;
-    while (seg + 1 < path.segments.size() && best >= first + size_t(path.segments[seg].steps)) first += path.segments[seg++].steps;
-    auto pj = [](const Pose2& p) { return json{{"x", p.x}, {"y", p.y}, {"theta_deg", radToDeg(p.theta)}}; };
-    json j = {{"cell", {c->i, c->j, c->k}}, {"path_cell", best}, {"on_path", best_d == 0},
-              {"distance_cells", std::sqrt(best_d)}, {"at_goal", best + 1 == path.cells.size()},
-              {"segments", path.segments.size()}};
-    if (!path.segments.empty()) {
-      const PathSegment& ps = path.segments[seg];
-      j["segment"] = seg;
-      j["dir"] = ps.dir;
-      j["from_cell"] = {ps.from.i, ps.from.j, ps.from.k};
-      j["to_cell"] = {ps.to.i, ps.to.j, ps.to.k};
-      if (seg + 1 < path.waypoints.size()) {
-        j["from"] = pj(path.waypoints[seg]);
-        j["to"] = pj(path.waypoints[seg + 1]);
-      }
-    }
-    return jsonResponse(200, j);
-  }
-  if (sub == "context") {
-    // The context highlight of the run's current cell (DESIGN.md neighbour order), with geometry.
-    // With ?cell=i,j,k: the same geometry for any cell of the grid (a replayed record's cell).
-    requireMethod(r, {"GET"});
-    bool has_cell = false;
-    const std::string cs = queryParam(r.query, "cell", &has_cell);
-    requirePushDomain(s, "the context");
-    auto snap = s.snapshot();
-    if (has_cell) {
-      Cell c;
-      if (!parseCell(cs, c)) fail(400, "cell must be three integers i,j,k");
-      if (!snap->occupancy) fail(409, "no C-space yet: POST /api/sessions/" + id + "/build_cspace (or /plan) first");
-      const GridSpec& g = snap->occupancy->spec;
-      if (c.i < 0 || c.j < 0 || c.i >= g.nx || c.j >= g.ny || c.k < 0 || c.k >= g.nt)
-        fail(400, "cell outside the grid " + std::to_string(g.nx) + "×" + std::to_string(g.ny) + "×" + std::to_string(g.nt));
-      return jsonResponse(200, toJson(contextHighlight(*snap->occupancy, c)));
-    }
-    if (!snap->occupancy || !snap->has_run) fail(409, "no run yet: the context exists once a step has run");
-    return jsonResponse(200, toJson(contextHighlight(*snap->occupancy, snap->cell)));
-  }
-  if (sub == "log") {
-    // The records published so far: never waits, so it works while a run goes (complete once idle).
-    requireMethod(r, {"GET"});
-    requirePushDomain(s, "the run log");
-    Response resp;
-    resp.content_type = "application/x-ndjson";
-    resp.body = toJsonLines(s.runLogSoFar());
-    resp.headers["Content-Disposition"] = "attachment; filename=\"run-" + id + ".jsonl\"";
-    resp.headers["Cache-Control"] = "no-store";
-    return resp;
-  }
-  if (sub == "facets") {
-    // The facet mesh of the C-space (cspace.h FacetMesh), θ in degrees as everywhere in the API.
-    requireMethod(r, {"GET"});
-    requirePushDomain(s, "the facet mesh");
-    if (working(s)) fail(409, "the session is busy (" + s.snapshot()->status + "); pause or cancel it first");
-    if (!s.snapshot()->scene) fail(409, "the session has no scene");
-    std::shared_ptr<const FacetMesh> m = s.facets();
-    if (!m) fail(409, "no facet mesh for this session");
-    json v = json::array(), t = json::array();
-    for (const auto& p : m->vertices) v.push_back({p[0], p[1], radToDeg(p[2])});
-    for (const auto& tr : m->triangles) t.push_back({tr[0], tr[1], tr[2]});
-    auto snap = s.snapshot();
-    json ws = json();
-    if (snap->scene) {
-      const Box2 b = snap->scene->workspace;
-      ws = {b.xmin, b.ymin, b.xmax, b.ymax};
-    }
-    return jsonResponse(200, {{"object", snap->task.object}, {"workspace", ws}, {"vertex_count", m->vertices.size()},
-                              {"triangle_count", m->triangles.size()}, {"vertices", v}, {"triangles", t}});
-  }
-  if (sub == "backend") {
-    // GET: the active backend, the ones available and the live World's status; POST chooses one.
-    requireMethod(r, {"GET", "POST"});
-    if (r.method == "POST") {
-      const json body = parseBody(r);
-      if (!body.contains("name") || !body["name"].is_string()) fail(400, "\"name\" must be a backend name (string)");
-      const json options = body.contains("options") ? body["options"] : json::object();
-      if (!options.is_object()) fail(400, "\"options\" must be an object, e.g. {\"address\": \"HOST:PORT\"}");
-      if (options.contains("address") && !options["address"].is_string())
-        fail(400, "\"options.address\" must be a string HOST:PORT");
-      const std::string name = body["name"].get<std::string>();
-      const auto names = Session::backends();
-      if (std::find(names.begin(), names.end(), name) == names.end())
-        fail(400, "unknown backend '" + name + "' (available: " + joinNames(names) + ")");
-      if (working(s)) fail(409, "the session is busy (" + s.snapshot()->status + "); pause or cancel it first");
-      s.setBackend(name, options);
-    }
-    return jsonResponse(200, {{"backend", s.snapshot()->backend}, {"backends", Session::backends()},
-                              {"status", s.backendStatus()}});
-  }
-  if (sub == "estop") {
-    // Never queued, never refused: stops the live World's motion and pauses the run.
-    requireMethod(r, {"POST"});
-    const bool live = s.liveWorld() != nullptr;
-    s.emergencyStop();
-    return jsonResponse(200, {{"ok", true}, {"live", live}, {"status", s.backendStatus()}});
-  }
-  if (sub == "camera" || sub == "camera.png") {
-    // The camera panel: the frame the backend sees (or the synthetic camera under the table) and,
-    // for the JSON, what the recognizer finds in it. Reads the latest snapshot: never waits.
-    requireMethod(r, {"GET"});
-    bool has_detect = false;
-    const std::string d = queryParam(r.query, "detect", &has_detect);
-    if (has_detect && d != "0" && d != "1" && d != "true" && d != "false") fail(400, "detect must be 0 or 1");
-    const bool detect = sub == "camera" && !(has_detect && (d == "0" || d == "false"));
-    requirePushDomain(s, "the camera");
-    const CameraView v = s.camera(detect);
-    if (sub == "camera") return jsonResponse(200, toJson(v));
-    if (!v.frame) fail(409, v.message.empty() ? std::string("no camera frame yet") : v.message);
-    const std::vector<uint8_t> png = framePng(v);
-    if (png.empty()) fail(500, "PNG encoding failed");
-    Response resp = pngResponse(png);
-    resp.headers["Cache-Control"] = "no-store";
-    return resp;
-  }
-  if (sub == "ws") fail(400, "this route is a WebSocket: connect with an Upgrade: websocket request");
-  fail(404, "no route " + r.path);
+  return jsonResponse(201, {{"id", id}, {"domain", domainName(snap->domain)}, {"scene", name}, {"task", snap->task_id}});
 }
 
 Response Api::staticFile(const Request& r) {

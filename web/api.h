@@ -5,6 +5,7 @@
 #include "web/sessions.h"
 
 #include <string>
+#include <vector>
 
 namespace lcnp::web {
 
@@ -18,7 +19,25 @@ struct ServerOptions {
   double idle_timeout_s = 30 * 60;
   size_t max_body = 1 << 20;          // bytes
   int threads = 8;                    // civetweb worker threads
-  int max_steps_per_request = 10000;  // bound of POST .../step {"n"}
+};
+
+class Api;
+
+/// How a route answers: the command's JSON (200), queued work (202 {"ok", "queued"}), a PNG (or the
+/// command's JSON when it answers JSON), JSON Lines as a download, or the server's own handler.
+enum class Answer { Json, Queued, Image, JsonLines, Server };
+const char* answerName(Answer a);  // "json", "queued", "png", "jsonl", "server"
+
+/// One route. A command route runs its Session command (core/session/command.h) with the body (POST)
+/// or the query (GET, read by the command's argument schema) as its arguments.
+struct Route {
+  const char* method;
+  const char* path;     // "/api/sessions/{id}/plan"; {id} is a session id
+  const char* command;  // the Session command ("" for the server's own routes)
+  Answer answer;
+  const char* help;     // "" for a command route: the command's help is shown
+  Response (Api::*serve)(const Request& r, const std::string& id) = nullptr;  // Answer::Server only
+  const char* fixed = "{}";  // arguments the route sets itself (JSON object) under the request's
 };
 
 /// True for addresses that only this machine reaches (127.x, ::1, localhost).
@@ -32,20 +51,33 @@ class Api {
   bool authorized(const Request& r) const;
   SessionRegistry& sessions() { return reg_; }
   const ServerOptions& options() const { return opt_; }
+  /// Every API route, in the order docs/web-api.md lists them.
+  static const std::vector<Route>& routes();
 
  private:
   Response route(const Request& r);
-  Response api(const Request& r, const std::string& rest);
-  Response sessionRoute(const Request& r, const std::string& id, const std::string& sub);
-  Response createSession(const Request& r);
+  Response api(const Request& r);
+  Response runCommand(const Route& rt, const Request& r, Session& s, const std::string& id);
+  // the server's own routes
+  Response health(const Request& r, const std::string& id);
+  Response scenes(const Request& r, const std::string& id);
+  Response commands(const Request& r, const std::string& id);
+  Response listSessions(const Request& r, const std::string& id);
+  Response createSession(const Request& r, const std::string& id);
+  Response sessionInfo(const Request& r, const std::string& id);
+  Response deleteSession(const Request& r, const std::string& id);
+  Response command(const Request& r, const std::string& id);
+  Response webSocketOnly(const Request& r, const std::string& id);
   Response staticFile(const Request& r);
 
   ServerOptions opt_;
   SessionRegistry reg_;
 };
 
-/// The session's state for clients: the Snapshot JSON plus "backend_status" (Session::backendStatus()).
-nlohmann::json stateJson(const Session& s, bool with_scene);
+/// The routes as JSON [{method, path, command, answer, help}] (GET /api/commands).
+nlohmann::json routesJson();
+/// The routes as the Markdown table of docs/web-api.md (`lcnp serve --routes-md`).
+std::string routesMarkdown();
 
 /// A JSON error response {"error": why}.
 Response errorResponse(int status, const std::string& why);

@@ -97,7 +97,7 @@ struct Server::Impl {
           }
           const Session& session = *cl.entry->session;
           auto snap = session.snapshot();
-          const bool running = snap->status == "running" || snap->status == "building" || snap->status == "planning";
+          const bool running = isWorking(snap->status);
           const bool changed = snap->version != cl.last_version;
           const double since = std::chrono::duration<double>(now - cl.last_sent).count();
           // The hardware's status changes on its own (link, heartbeat, arm): sent at up to 10 Hz.

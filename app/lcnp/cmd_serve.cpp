@@ -22,6 +22,10 @@ std::atomic<bool> g_stop{false};
 void onServeSignal(int) { g_stop = true; }
 
 int run(const cli::Args& a) {
+  if (a.has("--routes-md")) {  // the route table of docs/web-api.md, generated from web/api.cpp's
+    std::fputs(web::routesMarkdown().c_str(), stdout);
+    return 0;
+  }
   web::ServerOptions o;
   o.bind = a.str("--bind", "127.0.0.1");
   const long port = a.integer("--port", 8080);
@@ -92,9 +96,10 @@ cli::Register reg({"serve", "serve the REST/WebSocket API and the browser client
                    "  --scene SCENE      create a first session from this scene file or library name\n"
                    "  --max-sessions N   live sessions at most (default 16; more get 429)\n"
                    "  --idle-timeout S   seconds after which an idle session is dropped (default 1800)\n"
+                   "  --routes-md        print the API's route table (Markdown, as in docs/web-api.md) and exit\n"
                    "Stops cleanly on Ctrl-C or SIGTERM.",
                    {{"--port", 1}, {"--bind", 1}, {"--token", 1}, {"--static", 1}, {"--scene", 1},
-                    {"--max-sessions", 1}, {"--idle-timeout", 1}},
+                    {"--max-sessions", 1}, {"--idle-timeout", 1}, {"--routes-md", 0}},
                    run});
 
 } // namespace

@@ -210,11 +210,7 @@ SearchOut best(const OccupancyGrid& g, const PlanOptions& opt, double gray, bool
   };
   int ti, tj, tk;
   nb.decode(t, ti, tj, tk);
-  auto h = [&](int i, int j, int k) {
-    int dk = std::abs(k - tk);
-    dk = std::min(dk, sp.nt - dk);
-    return minStep * double(std::abs(i - ti) + std::abs(j - tj) + dk);
-  };
+  auto h = [&](int i, int j, int k) { return minStep * double(std::abs(i - ti) + std::abs(j - tj) + thetaSteps(sp, k, tk)); };
   const double inf = std::numeric_limits<double>::infinity();
   // Per-thread buffers, reused by repeated searches. Costs in double: gray costs are large and the
   // turn penalty must still count on top of them.
@@ -370,6 +366,31 @@ PlannedPath planPath(const OccupancyGrid& grid, const Pose2& start, const Pose2&
   for (size_t n = 0; n + 1 < r.segments.size(); ++n) r.waypoints.push_back(sp.cellCentre(r.segments[n].to));
   r.waypoints.push_back(goal);
   return finish();
+}
+
+int thetaSteps(const GridSpec& spec, int k, int k2) {
+  const int dk = std::abs(k - k2);
+  return std::min(dk, spec.nt - dk);
+}
+
+PathPlace placeOnPath(const PlannedPath& path, const GridSpec& spec, Cell c) {
+  PathPlace out;
+  double best = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < path.cells.size(); ++i) {
+    const Cell& q = path.cells[i];
+    const double dk = thetaSteps(spec, q.k, c.k);
+    const double d = double(q.i - c.i) * (q.i - c.i) + double(q.j - c.j) * (q.j - c.j) + dk * dk;
+    if (d < best) best = d, out.path_cell = i;
+  }
+  out.distance_cells = std::sqrt(best);
+  out.at_goal = out.path_cell + 1 == path.cells.size();
+  if (path.segments.empty()) return out;
+  // Segment s covers path cells [sum of earlier steps, + its steps]; a shared end cell starts the next.
+  size_t seg = 0, first = 0;
+  while (seg + 1 < path.segments.size() && out.path_cell >= first + size_t(path.segments[seg].steps))
+    first += path.segments[seg++].steps;
+  out.segment = int(seg);
+  return out;
 }
 
 } // namespace lcnp

@@ -74,4 +74,18 @@ std::vector<PathSegment> mergeSegments(const GridSpec& spec, const std::vector<C
 /// Direction index (0..5) taking a to its neighbour b, or -1 when they are not 6-neighbours.
 int neighbourDirection(const GridSpec& spec, Cell a, Cell b);
 
+/// Slices between k and k2 the short way round (θ wraps).
+int thetaSteps(const GridSpec& spec, int k, int k2);
+
+/// Where a reported pose stands on a nominal path (§5.3.3's planner query): the nearest path cell
+/// (squared cell distance, θ wrapping) and the segment of the path the object must follow next.
+struct PathPlace {
+  size_t path_cell = 0;       // index into path.cells
+  double distance_cells = 0;  // to that cell (0 on the path)
+  bool at_goal = false;       // the nearest cell is the last
+  int segment = -1;           // the segment covering it (-1 when the path has none)
+};
+/// Needs a found path with cells; a cell on a shared segment end belongs to the next segment.
+PathPlace placeOnPath(const PlannedPath& path, const GridSpec& spec, Cell c);
+
 } // namespace lcnp

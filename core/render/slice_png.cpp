@@ -240,10 +240,14 @@ cv::Mat renderSlice(const SliceView& v, const SliceColours& c) {
   return img;
 }
 
-void writeSlicePng(const SliceView& view, const std::string& path) {
-  cv::Mat img = renderSlice(view);
+std::vector<uint8_t> slicePng(const SliceView& view) {
   std::vector<uchar> buf;
-  if (!cv::imencode(".png", img, buf)) throw std::runtime_error(path + ": cannot encode PNG");
+  if (!cv::imencode(".png", renderSlice(view), buf)) throw std::runtime_error("cannot encode the slice as PNG");
+  return buf;
+}
+
+void writeSlicePng(const SliceView& view, const std::string& path) {
+  const std::vector<uint8_t> buf = slicePng(view);
   writeFileAtomic(path, std::string(buf.begin(), buf.end()));
 }
 

@@ -48,6 +48,8 @@ struct SliceView {
 
 /// Draws the slice (8-bit BGR).
 cv::Mat renderSlice(const SliceView& view, const SliceColours& colours = {});
+/// Renders and encodes a PNG. Throws std::runtime_error when OpenCV cannot encode it.
+std::vector<uint8_t> slicePng(const SliceView& view);
 /// Renders and writes a PNG (cv::imwrite). Throws std::runtime_error when it cannot write.
 void writeSlicePng(const SliceView& view, const std::string& path);
 

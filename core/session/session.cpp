@@ -182,7 +182,7 @@ void Session::onSnapshot(std::function<void(std::shared_ptr<const Snapshot>)> f)
 // ---------------------------------------------------------------------------------------------
 // Snapshots
 
-void Session::publish(const std::string& status, const std::string& message) {
+void Session::publish(SessionStatus status, const std::string& message) {
   State& s = *st_;
   s.status = status;
   auto snap = std::make_shared<Snapshot>();
@@ -300,7 +300,7 @@ void Session::doSetScene(Scene sc) {
   s.scene = std::make_shared<Scene>(std::move(sc));
   s.scene_view = std::make_shared<const Scene>(*s.scene);
   s.params = p;
-  s.domain = "push";
+  s.domain = SessionDomain::Push;
   s.car_scene.reset();
   s.car_run.reset();
   ++s.scene_rev;
@@ -325,7 +325,7 @@ void Session::doSelectTask(const std::string& id) {
   s.task = *t;
   s.object = *o;
   invalidate(objectChanged, objectChanged);
-  publish("idle");
+  publish(SessionStatus::Idle);
 }
 
 void Session::doBuildCSpace() {
@@ -338,7 +338,7 @@ void Session::doBuildCSpace() {
   std::vector<Polygon> obstacles;
   for (const Obstacle& o : s.scene->obstacles) obstacles.push_back(o.polygon);
   progress_ = 0;
-  publish("building");
+  publish(SessionStatus::Building);
   auto t0 = std::chrono::steady_clock::now();
   OccupancyGrid grid;
   try {
@@ -348,7 +348,7 @@ void Session::doBuildCSpace() {
     });
   } catch (const Cancelled&) {
     progress_ = 0;
-    publish("idle", "C-space build cancelled");
+    publish(SessionStatus::Idle, "C-space build cancelled");
     throw std::runtime_error("cancelled");
   }
   s.cspace_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -366,11 +366,11 @@ PlannedPath Session::doPlan() {
   PlanOptions o;
   parseSearchKind(s.params.choice("search"), o.kind);
   o.cancel = &cancel_;
-  publish("planning");
+  publish(SessionStatus::Planning);
   PlannedPath p = planPath(*s.grid, s.task.start, s.task.goal, o);
   s.path = std::make_shared<const PlannedPath>(p);
   s.plan_message = p.found ? "" : p.reason;
-  publish("idle", s.plan_message);
+  publish(SessionStatus::Idle, s.plan_message);
   return p;
 }
 
@@ -413,15 +413,15 @@ LogRecord Session::doStep() {
   State& s = *st_;
   Engine& e = *s.engine;
   if (e.finished()) {
-    publish(e.metrics().success ? "succeeded" : "failed", e.metrics().failure);
+    publish(e.metrics().success ? SessionStatus::Succeeded : SessionStatus::Failed, e.metrics().failure);
     return e.log().empty() ? LogRecord{} : e.log().back();
   }
   LogRecord r = e.step();
   auto t = s.world->truePose();
   s.trail.push_back(t ? *t : r.sensed);
   s.sensed_trail.push_back(r.sensed);
-  if (e.finished()) publish(e.metrics().success ? "succeeded" : "failed", e.metrics().failure);
-  else publish("paused");
+  if (e.finished()) publish(e.metrics().success ? SessionStatus::Succeeded : SessionStatus::Failed, e.metrics().failure);
+  else publish(SessionStatus::Paused);
   return r;
 }
 
@@ -434,10 +434,10 @@ RunMetrics Session::doRun() {
     auto t = s.world->truePose();
     s.trail.push_back(t ? *t : r.sensed);
     s.sensed_trail.push_back(r.sensed);
-    if (!e.finished()) publish("running");
+    if (!e.finished()) publish(SessionStatus::Running);
   }
-  if (e.finished()) publish(e.metrics().success ? "succeeded" : "failed", e.metrics().failure);
-  else publish("paused", cancel_.load() ? "cancelled" : "paused");
+  if (e.finished()) publish(e.metrics().success ? SessionStatus::Succeeded : SessionStatus::Failed, e.metrics().failure);
+  else publish(SessionStatus::Paused, cancel_.load() ? "cancelled" : "paused");
   return e.metrics();
 }
 
@@ -480,7 +480,7 @@ void Session::setStart(const Pose2& start) {
     if (auto why = outsideWorkspace(s.object.polygon, start, s.scene->workspace)) throw InputError("", "/start", *why);
     s.task.start = start;
     invalidate(false, false);
-    publish("idle");
+    publish(SessionStatus::Idle);
   });
 }
 
@@ -491,7 +491,7 @@ void Session::setGoal(const Pose2& goal) {
     if (auto why = outsideWorkspace(s.object.polygon, goal, s.scene->workspace)) throw InputError("", "/goal", *why);
     s.task.goal = goal;
     invalidate(false, false);
-    publish("idle");
+    publish(SessionStatus::Idle);
   });
 }
 
@@ -506,7 +506,7 @@ void Session::addObstacle(const Obstacle& o) {
     s.scene_view = std::make_shared<const Scene>(*s.scene);
     ++s.scene_rev;
     invalidate(true, true);
-    publish("idle");
+    publish(SessionStatus::Idle);
   });
 }
 
@@ -527,7 +527,7 @@ void Session::moveObstacle(const std::string& id, Vec2 d) {
     s.scene_view = std::make_shared<const Scene>(*s.scene);
     ++s.scene_rev;
     invalidate(true, true);
-    publish("idle");
+    publish(SessionStatus::Idle);
   });
 }
 
@@ -542,7 +542,7 @@ void Session::removeObstacle(const std::string& id) {
     s.scene_view = std::make_shared<const Scene>(*s.scene);
     ++s.scene_rev;
     invalidate(true, true);
-    publish("idle");
+    publish(SessionStatus::Idle);
   });
 }
 
@@ -560,7 +560,7 @@ void Session::setParams(const nlohmann::json& values) {
     s.params = p;
     // The controller library checks its own key; the run and the path start again.
     invalidate(gridChanged, false);
-    publish(s.scene ? "idle" : "empty");
+    publish(s.scene ? SessionStatus::Idle : SessionStatus::Empty);
   });
 }
 
@@ -585,14 +585,14 @@ void Session::setBackend(const std::string& name, const nlohmann::json& options)
     st_->backend = name;
     st_->backend_options = options;
     invalidate(false, false);
-    publish(st_->scene ? "idle" : "empty");
+    publish(st_->scene ? SessionStatus::Idle : SessionStatus::Empty);
   });
 }
 
 void Session::buildCSpace() {
   callSync([&] {
     doBuildCSpace();
-    publish("idle");
+    publish(SessionStatus::Idle);
   });
 }
 PlannedPath Session::plan() { return callSync([&] { return doPlan(); }); }
@@ -615,15 +615,15 @@ void Session::reset() {
     s.trail.clear();
     s.sensed_trail.clear();
     dropLiveWorld();
-    if (s.domain == "car") s.car_run.reset();  // the car's reset: forget the last run
-    publish(s.scene || s.car_scene ? "idle" : "empty");
+    if (s.domain == SessionDomain::Car) s.car_run.reset();  // the car's reset: forget the last run
+    publish(s.scene || s.car_scene ? SessionStatus::Idle : SessionStatus::Empty);
   });
 }
 
 void Session::clearControllers() {
   callSync([&] {
     invalidate(false, true);
-    publish(st_->scene ? "idle" : "empty");
+    publish(st_->scene ? SessionStatus::Idle : SessionStatus::Empty);
   });
 }
 
@@ -648,7 +648,7 @@ std::shared_ptr<const FacetMesh> Session::facets() {
       s.facets = std::make_shared<const FacetMesh>(
           facetMesh(s.object.polygon, obstacles, computeFacets(s.object.polygon, obstacles)));
     }
-    publish(s.status == "building" ? "idle" : s.status);
+    publish(s.status == SessionStatus::Building ? SessionStatus::Idle : s.status);
     return s.facets;
   });
 }
@@ -700,135 +700,61 @@ void Session::postPlan() { post({{"cmd", "plan"}}); }
 void Session::postStep() { post({{"cmd", "step"}}); }
 void Session::postRun() { post({{"cmd", "run"}}); }
 
-void Session::post(const nlohmann::json& cmd) {
-  if (cmd.is_object() && cmd.value("cmd", nlohmann::json()) == "run") pause_ = false;
-  enqueue(guarded([this, cmd] { doExecute(cmd); },
-                  [this](const std::string& why) { publish(why == "cancelled" ? "idle" : "error", why); }));
+void Session::checkCommand(const CommandSpec& spec, const nlohmann::json& cmd, SessionDomain domain) const {
+  checkArgs(spec, cmd);
+  if (spec.domain == CommandDomain::Push && domain == SessionDomain::Car) {
+    auto snap = snapshot();
+    throw DomainError("", "/cmd", "the session holds a car scene ('" + (snap->car_scene ? snap->car_scene->name : std::string()) +
+                                      "'): " + spec.name + " is for pushing scenes; use car_run, or load a pushing scene");
+  }
+  if (spec.domain == CommandDomain::Car && domain != SessionDomain::Car) {
+    std::string names;
+    for (const std::string& n : listCarScenes()) names += (names.empty() ? "" : ", ") + n;
+    throw DomainError("", "/cmd", spec.name + " is for car scenes (docs/car.md): load one first, e.g. {\"cmd\": \"load\", \"path\": NAME} (car scenes: " +
+                                      names + ")");
+  }
 }
 
-nlohmann::json Session::execute(const nlohmann::json& cmd) {
-  if (cmd.is_object() && cmd.value("cmd", nlohmann::json()) == "run") pause_ = false;
-  return callSync([&] { return doExecute(cmd); });
+void Session::post(const nlohmann::json& cmd) {
+  const CommandSpec* spec = cmd.is_object() && cmd.contains("cmd") && cmd["cmd"].is_string() ? findCommand(cmd["cmd"]) : nullptr;
+  if (spec && spec->resumes) pause_ = false;
+  enqueue(guarded(
+      [this, cmd] {
+        const CommandSpec& c = commandOf(cmd);
+        checkCommand(c, cmd, st_->domain);
+        c.run(*this, cmd);
+      },
+      [this](const std::string& why) { publish(why == "cancelled" ? SessionStatus::Idle : SessionStatus::Error, why); }));
 }
 
 namespace {
-Pose2 poseArg(const nlohmann::json& c, const std::string& where) {
-  try {
-    return {c.at("x").get<double>(), c.at("y").get<double>(), degToRad(c.value("theta_deg", 0.0))};
-  } catch (const nlohmann::json::exception&) {
-    throw InputError("", where, "expected {x, y, theta_deg}");
-  }
-}
-Obstacle obstacleArg(const nlohmann::json& j) {
-  if (!j.is_object() || !j.contains("id") || !j["id"].is_string())
-    throw InputError("", "/obstacle/id", "an obstacle needs a string id");
-  Obstacle o;
-  o.id = j["id"].get<std::string>();
-  if (j.contains("polygon")) {
-    o.polygon = polygonFromJson(j["polygon"], "", "/obstacle/polygon");
-  } else if (j.contains("wall")) {
-    try {
-      const auto& w = j["wall"];
-      Wall wall{{w.at("from").at(0).get<double>(), w.at("from").at(1).get<double>()},
-                {w.at("to").at(0).get<double>(), w.at("to").at(1).get<double>()},
-                w.value("thickness", 0.0254)};
-      o.wall = wall;
-      o.polygon.outer = wallRectangle(wall.from, wall.to, wall.thickness);
-    } catch (const nlohmann::json::exception&) {
-      throw InputError("", "/obstacle/wall", "expected {from: [x, y], to: [x, y], thickness}");
-    }
-  } else {
-    throw InputError("", "/obstacle", "an obstacle needs a polygon or a wall");
-  }
-  return o;
+BusyError busyError(SessionStatus st) {
+  return BusyError("", "/cmd", std::string("the session is busy (") + statusName(st) + "); pause or cancel it first");
 }
 } // namespace
 
-nlohmann::json Session::doExecute(const nlohmann::json& c) {
-  if (!c.is_object() || !c.contains("cmd") || !c["cmd"].is_string())
-    throw InputError("", "/cmd", "a command is an object with a string \"cmd\"");
-  const std::string cmd = c["cmd"].get<std::string>();
-  auto str = [&](const char* k) {
-    if (!c.contains(k) || !c[k].is_string()) throw InputError("", std::string("/") + k, "expected a string");
-    return c[k].get<std::string>();
-  };
-  if (cmd == "load" || cmd == "load_car") {
-    // a pushing scene or a car scene, told apart by its format (or, for a library name, its folder)
-    const bool posted = c.contains("scene") && c["scene"].is_object();
-    const bool car = cmd == "load_car" ||
-                     (posted ? c["scene"].value("format", std::string()) == "lcnp-car-scene/1" : isCarSceneRef(str("path")));
-    if (car) {
-      doSetCarScene(posted ? parseCarScene(c["scene"], "<posted car scene>")
-                           : ::lcnp::loadCarScene(resolveCarScenePath(str("path"))));
-      return {{"ok", true}, {"domain", "car"}, {"scene", st_->car_scene->name}};
-    }
-    if (posted) doSetScene(parseScene(c["scene"], "<posted scene>"));
-    else doSetScene(::lcnp::loadScene(resolveScenePath(str("path"))));
-    return {{"ok", true}, {"domain", "push"}, {"task", st_->task_id}};
+nlohmann::json Session::execute(const nlohmann::json& cmd) {
+  const CommandSpec& spec = commandOf(cmd);
+  if (std::this_thread::get_id() == thread_.get_id()) {  // a command's function running another
+    checkCommand(spec, cmd, st_->domain);
+    return spec.run(*this, cmd);
   }
-  if (cmd == "car_run") {
-    nlohmann::json r = carRunToJson(doRunCar(), c.value("paths", false));
-    r["ok"] = true;
-    return r;
-  }
-  if (cmd == "select_task") { doSelectTask(c.value("id", std::string())); return {{"ok", true}, {"task", st_->task_id}}; }
-  if (cmd == "set_start") { setStart(poseArg(c, "/start")); return {{"ok", true}}; }
-  if (cmd == "set_goal") { setGoal(poseArg(c, "/goal")); return {{"ok", true}}; }
-  if (cmd == "add_obstacle") {
-    if (!c.contains("obstacle")) throw InputError("", "/obstacle", "missing");
-    addObstacle(obstacleArg(c["obstacle"]));
-    return {{"ok", true}};
-  }
-  if (cmd == "move_obstacle") {
-    moveObstacle(str("id"), {c.value("dx", 0.0), c.value("dy", 0.0)});
-    return {{"ok", true}};
-  }
-  if (cmd == "remove_obstacle") { removeObstacle(str("id")); return {{"ok", true}}; }
-  if (cmd == "set_param") { setParam(str("name"), c.at("value")); return {{"ok", true}}; }
-  if (cmd == "set_params") { setParams(c.at("values")); return {{"ok", true}}; }
-  if (cmd == "set_backend") {
-    setBackend(str("name"), c.value("options", nlohmann::json::object()));
-    return {{"ok", true}, {"backend", st_->backend}};
-  }
-  if (cmd == "estop") { emergencyStop(); return {{"ok", true}}; }
-  if (cmd == "backend_status") return {{"ok", true}, {"status", backendStatus()}};
-  if (cmd == "build_cspace") {
-    doBuildCSpace();
-    publish("idle");
-    return {{"ok", true}, {"cspace_ms", st_->cspace_ms}, {"occupied", st_->grid->occupiedCount()}};
-  }
-  if (cmd == "plan") {
-    PlannedPath p = doPlan();
-    nlohmann::json w = nlohmann::json::array();
-    for (const Pose2& q : p.waypoints) w.push_back({q.x, q.y, radToDeg(q.theta)});
-    return {{"ok", true}, {"found", p.found}, {"reason", p.reason}, {"cells", p.cells.size()},
-            {"segments", p.segments.size()}, {"waypoints", w}, {"plan_ms", p.ms}};
-  }
-  if (cmd == "step") {
-    LogRecord r = doStep();
-    return {{"ok", true}, {"record", toJson(r)}};
-  }
-  if (cmd == "run") return {{"ok", true}, {"metrics", toJson(doRun())}};
-  if (cmd == "improve") {  // {"cmd": "improve", "rounds": 5, "seeds": 8, "holdout": 0, "mode": "avoid"}
-    ImproveOptions o;
-    for (auto [k, v] : {std::pair<const char*, int*>{"rounds", &o.rounds}, {"seeds", &o.seeds}, {"holdout", &o.holdout_seeds}})
-      if (c.contains(k)) {
-        if (!c[k].is_number_integer()) throw InputError("", std::string("/") + k, "expected a whole number");
-        *v = c[k].get<int>();
-      }
-    if (c.contains("mode") && !parseImproveMode(c.value("mode", std::string()), o.mode))
-      throw InputError("", "/mode", "mode must be avoid, wall or both");
-    nlohmann::json r = toJson(doImprove(o, {}));
-    r["ok"] = true;
-    return r;
-  }
-  if (cmd == "reset") { reset(); return {{"ok", true}}; }
-  if (cmd == "clear_controllers") { clearControllers(); return {{"ok", true}}; }
-  if (cmd == "pause") { pause(); return {{"ok", true}}; }
-  if (cmd == "cancel") { cancel(); return {{"ok", true}}; }
-  if (cmd == "params") return {{"ok", true}, {"specs", paramSpecsJson()}, {"values", st_->params.toJson()}};
-  if (cmd == "snapshot") return toJson(*snapshot(), c.value("scene", true));
-  throw InputError("", "/cmd", "unknown command '" + cmd + "'");
+  auto snap = snapshot();
+  checkCommand(spec, cmd, snap->domain);
+  if (spec.lane == CommandLane::Immediate) return spec.run(*this, cmd);
+  if (isWorking(snap->status)) throw busyError(snap->status);
+  if (spec.resumes) pause_ = false;
+  return callSync([&] { return spec.run(*this, cmd); });
+}
+
+nlohmann::json Session::submit(const nlohmann::json& cmd) {
+  const CommandSpec& spec = commandOf(cmd);
+  auto snap = snapshot();
+  checkCommand(spec, cmd, snap->domain);
+  if (spec.lane == CommandLane::Immediate) return spec.run(*this, cmd);
+  if (spec.lane == CommandLane::Long && isWorking(snap->status)) throw busyError(snap->status);
+  post(cmd);
+  return {{"ok", true}, {"queued", true}};
 }
 
 } // namespace lcnp

@@ -8,6 +8,7 @@
 #include "core/exec/engine.h"
 #include "core/exec/improve.h"
 #include "core/session/camera_view.h"
+#include "core/session/command.h"
 #include "core/session/params.h"
 #include "core/session/snapshot.h"
 
@@ -129,18 +130,22 @@ class Session {
   /// (biased by the last pose). Reads the latest snapshot, so it never waits for a running job.
   CameraView camera(bool detect = true) const;
 
-  /// Executes one JSON command, e.g. {"cmd": "set_param", "name": "k", "value": 5}; returns a result
-  /// object. Commands: load, select_task, set_start, set_goal, add_obstacle, move_obstacle,
-  /// remove_obstacle, set_param, set_params, set_backend, build_cspace, plan, step, run, reset,
-  /// clear_controllers, pause, cancel, estop, backend_status, snapshot, params, improve. Bad commands throw InputError.
+  /// Executes one JSON command, e.g. {"cmd": "set_param", "name": "k", "value": 5}, and returns its
+  /// answer. The command is looked up in the command table (core/session/command.h, `describe`
+  /// lists it); its arguments and domain are checked first. An Immediate command runs on the
+  /// calling thread; the others run on the worker, and are refused (BusyError) while long work goes.
+  /// Bad input throws InputError; the other domain's command DomainError; missing data NotReadyError.
   nlohmann::json execute(const nlohmann::json& cmd);
+  /// As execute, but a Queued or Long command is queued on the worker and {"ok", "queued"} returned
+  /// at once (a Long one is refused while long work goes); the checks throw before anything queues.
+  nlohmann::json submit(const nlohmann::json& cmd);
 
   // ---- asynchronous API (returns at once; follow progress in snapshots) ----
   void postBuildCSpace();
   void postPlan();
   void postStep();
   void postRun();
-  /// Posts a JSON command (as execute); errors show in the snapshot's status "error" and message.
+  /// Posts a JSON command (as submit, never throws); errors show in the snapshot's status "error" and message.
   void post(const nlohmann::json& cmd);
   /// Stops a run after its current cycle; run() / postRun() continue it.
   void pause();
@@ -173,9 +178,15 @@ class Session {
   void requirePushDomain(const char* what) const;                                       // session_car.cpp
   void ensureEngine();
   void invalidate(bool cspace, bool controllers);
-  void publish(const std::string& status, const std::string& message = "");
+  void publish(SessionStatus status, const std::string& message = "");
   void dropLiveWorld();
-  nlohmann::json doExecute(const nlohmann::json& cmd);
+  // The command table's guards: the arguments and the domain (DomainError).
+  void checkCommand(const CommandSpec& spec, const nlohmann::json& cmd, SessionDomain domain) const;
+  // The commands' functions reach the job bodies above (registered by area, command_*.cpp).
+  friend void addSceneCommands(std::vector<CommandSpec>& out);
+  friend void addRunCommands(std::vector<CommandSpec>& out);
+  friend void addCarCommands(std::vector<CommandSpec>& out);
+  friend void addQueryCommands(std::vector<CommandSpec>& out);
 
   std::unique_ptr<State> st_;  // touched only on the worker thread
   struct CameraCache;                     // the recognizer built for the scene (session_camera.cpp)

@@ -21,36 +21,36 @@ void Session::doSetCarScene(CarScene sc) {
   s.task = Task{};
   s.object = Object{};
   ++s.scene_rev;
-  s.domain = "car";
+  s.domain = SessionDomain::Car;
   s.car_scene = std::make_shared<const CarScene>(std::move(sc));
   s.car_run.reset();
-  publish("idle");
+  publish(SessionStatus::Idle);
 }
 
 CarRunResult Session::doRunCar() {
   State& s = *st_;
-  if (s.domain != "car" || !s.car_scene)
-    throw InputError("", "/cmd", "the session holds no car scene: load one first (assets/car/, docs/car.md)");
+  if (s.domain != SessionDomain::Car || !s.car_scene)
+    throw DomainError("", "/cmd", "the session holds no car scene: load one first (assets/car/, docs/car.md)");
   CarOptions o = carOptionsOf(s.params);
   o.cancel = &cancel_;
   progress_ = 0;
-  publish("planning");
+  publish(SessionStatus::Planning);
   CarRunResult r;
   try {
     r = runCarScene(*s.car_scene, o);
   } catch (const Cancelled&) {
-    publish("idle", "cancelled");
+    publish(SessionStatus::Idle, "cancelled");
     throw;
   }
   s.car_run = std::make_shared<const CarRunResult>(r);
   progress_ = 1;
-  publish(r.success ? "succeeded" : "failed", r.reason);
+  publish(r.success ? SessionStatus::Succeeded : SessionStatus::Failed, r.reason);
   return r;
 }
 
 void Session::requirePushDomain(const char* what) const {
-  if (st_->domain == "car")
-    throw InputError("", "/cmd", std::string("the session holds a car scene ('") +
+  if (st_->domain == SessionDomain::Car)
+    throw DomainError("", "/cmd", std::string("the session holds a car scene ('") +
                                      (st_->car_scene ? st_->car_scene->name : std::string()) + "'): " + what +
                                      " is for pushing scenes; use car_run, or load a pushing scene");
 }

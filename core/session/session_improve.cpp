@@ -30,16 +30,16 @@ ImproveReport Session::doImprove(const ImproveOptions& opt, const ImproveProgres
   ImproveOptions o = opt;
   o.cancel = &cancel_;
   progress_ = 0;
-  publish("improving");
+  publish(SessionStatus::Improving);
   const int total = std::max(1, o.rounds + 1);
   ImproveReport rep = improvePath(in, o, [&](const ImproveRound& r) {
     progress_ = std::min(1.0, double(r.round + 1) / total);
-    publish("improving", "round " + std::to_string(r.round) + ": " + std::to_string(r.trouble_segments.size()) +
+    publish(SessionStatus::Improving, "round " + std::to_string(r.round) + ": " + std::to_string(r.trouble_segments.size()) +
                              " trouble segments");
     if (progress) progress(r);
   });
   progress_ = 1;
-  publish("idle", rep.stop_reason);
+  publish(SessionStatus::Idle, rep.stop_reason);
   return rep;
 }
 

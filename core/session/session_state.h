@@ -33,10 +33,10 @@ struct Session::State {
   std::shared_ptr<World> world;
   std::unique_ptr<Engine> engine;
   std::vector<Pose2> trail, sensed_trail;
-  std::string status = "empty";
+  SessionStatus status = SessionStatus::Empty;
 
   // the car domain (session_car.cpp)
-  std::string domain = "push";                        // "push" or "car": which scene the session holds
+  SessionDomain domain = SessionDomain::Push;  // which scene the session holds
   std::shared_ptr<const CarScene> car_scene;
   std::shared_ptr<const CarRunResult> car_run;        // the last car run (null until one ran)
 };

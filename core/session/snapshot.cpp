@@ -2,6 +2,8 @@
 
 #include "core/scene/scene_io.h"
 
+#include <ostream>
+
 namespace lcnp {
 
 namespace {
@@ -14,10 +16,35 @@ nlohmann::json poses(const std::vector<Pose2>& v) {
 }
 } // namespace
 
+const char* statusName(SessionStatus s) {
+  switch (s) {
+    case SessionStatus::Empty: return "empty";
+    case SessionStatus::Idle: return "idle";
+    case SessionStatus::Building: return "building";
+    case SessionStatus::Planning: return "planning";
+    case SessionStatus::Improving: return "improving";
+    case SessionStatus::Running: return "running";
+    case SessionStatus::Paused: return "paused";
+    case SessionStatus::Succeeded: return "succeeded";
+    case SessionStatus::Failed: return "failed";
+    case SessionStatus::Error: return "error";
+  }
+  return "?";
+}
+
+const char* domainName(SessionDomain d) { return d == SessionDomain::Car ? "car" : "push"; }
+std::ostream& operator<<(std::ostream& o, SessionStatus s) { return o << statusName(s); }
+std::ostream& operator<<(std::ostream& o, SessionDomain d) { return o << domainName(d); }
+
+bool isWorking(SessionStatus s) {
+  return s == SessionStatus::Running || s == SessionStatus::Building || s == SessionStatus::Planning;
+}
+bool isFinished(SessionStatus s) { return s == SessionStatus::Succeeded || s == SessionStatus::Failed; }
+
 nlohmann::json toJson(const Snapshot& s, bool with_scene) {
   nlohmann::json j;
   j["version"] = s.version;
-  j["status"] = s.status;
+  j["status"] = statusName(s.status);
   j["message"] = s.message;
   j["progress"] = s.progress;
   if (with_scene) j["scene"] = s.scene ? sceneToJson(*s.scene) : nlohmann::json();
@@ -69,7 +96,7 @@ nlohmann::json toJson(const Snapshot& s, bool with_scene) {
   } else {
     j["run"] = nullptr;
   }
-  j["domain"] = s.domain;
+  j["domain"] = domainName(s.domain);
   if (with_scene) j["car_scene"] = s.car_scene ? carSceneToJson(*s.car_scene) : nlohmann::json();
   j["car_run"] = s.car_run ? carRunToJson(*s.car_run, true) : nlohmann::json();
   return j;

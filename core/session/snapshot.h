@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <array>
+#include <iosfwd>
 #include <memory>
 #include <optional>
 #include <string>
@@ -15,9 +16,22 @@
 
 namespace lcnp {
 
+/// What the session is doing; the names ("empty", "idle", …) appear only in JSON.
+enum class SessionStatus { Empty, Idle, Building, Planning, Improving, Running, Paused, Succeeded, Failed, Error };
+/// Which scene the session holds: a pushing scene or a car scene (§4.3).
+enum class SessionDomain { Push, Car };
+const char* statusName(SessionStatus s);
+const char* domainName(SessionDomain d);
+std::ostream& operator<<(std::ostream& o, SessionStatus s);
+std::ostream& operator<<(std::ostream& o, SessionDomain d);
+/// Long work goes on the worker (a run, a C-space build, planning): synchronous commands wait.
+bool isWorking(SessionStatus s);
+/// A run or a car run has ended (succeeded or failed).
+bool isFinished(SessionStatus s);
+
 struct Snapshot {
   uint64_t version = 0;          // increases with every published snapshot
-  std::string status = "empty";  // empty, idle, building, planning, running, paused, succeeded, failed, error
+  SessionStatus status = SessionStatus::Empty;
   std::string message;           // last error or notice
   double progress = 0;           // 0..1 of the current long job
 
@@ -63,8 +77,8 @@ struct Snapshot {
   std::vector<uint8_t> controllers_built;  // contexts with a controller, in build order
   std::vector<size_t> controller_sizes;    // table size of each, same order
 
-  // the car domain: with domain == "car" the pushing fields above are empty
-  std::string domain = "push";                    // "push" or "car"
+  // the car domain: with domain == Car the pushing fields above are empty
+  SessionDomain domain = SessionDomain::Push;
   std::shared_ptr<const CarScene> car_scene;      // the car scene (car domain)
   std::shared_ptr<const CarRunResult> car_run;    // the last car run, null until one ran
 };

@@ -12,6 +12,17 @@ nlohmann::json loopJson(const Loop& l) {
   for (Vec2 p : l) a.push_back(pt(p));
   return a;
 }
+nlohmann::json polygonJson(const Polygon& p) {
+  nlohmann::json holes = nlohmann::json::array();
+  for (const Loop& h : p.holes) holes.push_back(loopJson(h));
+  return {{"outer", loopJson(p.outer)}, {"holes", holes}};
+}
+nlohmann::json pointsJson(const std::vector<Vec2>& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (Vec2 p : v) a.push_back(pt(p));
+  return a;
+}
+nlohmann::json poseJson(const Pose2& p) { return {{"x", p.x}, {"y", p.y}, {"theta_deg", radToDeg(p.theta)}}; }
 nlohmann::json boxJson(const Box2& b) { return nlohmann::json::array({b.xmin, b.ymin, b.xmax, b.ymax}); }
 nlohmann::json markJson(const CellBox& m) {
   return {{"cell", {m.cell.i, m.cell.j, m.cell.k}}, {"rect", boxJson(m.rect)}, {"theta_deg", radToDeg(m.theta)},
@@ -71,6 +82,35 @@ nlohmann::json paletteJson() {
   nlohmann::json j = nlohmann::json::object();
   for (int r = 0; r < int(Role::Count); ++r) j[roleName(Role(r))] = colourHex(roleColour(Role(r)));
   return j;
+}
+
+nlohmann::json toJson(const CarDrawing& d) {
+  nlohmann::json obstacles = nlohmann::json::array();
+  for (size_t i = 0; i < d.obstacles.size(); ++i) {
+    nlohmann::json o = polygonJson(d.obstacles[i]);
+    o["id"] = i < d.obstacle_ids.size() ? d.obstacle_ids[i] : "";
+    obstacles.push_back(o);
+  }
+  nlohmann::json path = nlohmann::json::array(), outlines = nlohmann::json::array(), replanned = nlohmann::json::array();
+  for (const CarStretch& s : d.path) path.push_back({{"points", pointsJson(s.points)}, {"forward", s.forward}});
+  for (const CarOutline& o : d.outlines)
+    outlines.push_back({{"pose", poseJson(o.pose)}, {"body", polygonJson(o.body)}, {"forward", o.forward}});
+  for (const auto& r : d.replanned) replanned.push_back(pointsJson(r));
+  return {{"workspace", boxJson(d.workspace)},
+          {"obstacles", obstacles},
+          {"start", poseJson(d.start)},
+          {"goal", poseJson(d.goal)},
+          {"start_body", polygonJson(d.start_body)},
+          {"goal_body", polygonJson(d.goal_body)},
+          {"tolerance", {{"position", d.tolerance.position}, {"theta_deg", radToDeg(d.tolerance.theta)}}},
+          {"path", path},
+          {"outlines", outlines},
+          {"reversals", pointsJson(d.reversals)},
+          {"knots", pointsJson(d.knots)},
+          {"track", pointsJson(d.track)},
+          {"replanned", replanned},
+          {"holonomic", pointsJson(d.holonomic)},
+          {"plain", pointsJson(d.plain)}};
 }
 
 } // namespace lcnp

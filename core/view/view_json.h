@@ -1,6 +1,7 @@
 #pragma once
 // The view data as JSON for the browser client (lengths in metres, angles in degrees, colours as
 // "#rrggbbaa"), so it draws the same things the studio draws.
+#include "core/view/car_drawing.h"
 #include "core/view/cspace_view.h"
 #include "core/view/scene_view.h"
 
@@ -14,6 +15,10 @@ nlohmann::json toJson(const std::vector<DrawLine>& lines);
 /// The slice with its occupancy as a string of '0'/'1' rows (row j = y index, bottom row first).
 nlohmann::json toJson(const SliceDrawing& s);
 nlohmann::json toJson(const ContextHighlight& h);
+/// The car view: workspace, obstacles (with ids), start and goal with their bodies, and after a run
+/// the path split at its reversals (with "forward"), the outlines, knots, track, re-planned paths,
+/// holonomic and plain-controller paths; points as [x, y], poses as {x, y, theta_deg}.
+nlohmann::json toJson(const CarDrawing& d);
 /// The palette: {"obstacle": "#4d6185ff", ...}.
 nlohmann::json paletteJson();
 

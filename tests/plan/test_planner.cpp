@@ -162,3 +162,28 @@ TEST(Planner, CancelStopsTheSearch) {
   EXPECT_FALSE(p.found);
   EXPECT_EQ(p.reason, "cancelled");
 }
+
+TEST(Planner, PlaceOnPathFindsTheNearestCellAndItsSegment) {
+  GridSpec s = spec(20, 20, 12);
+  OccupancyGrid g(s);
+  PlannedPath p = planPath(g, centre(s, {2, 2, 0}), centre(s, {12, 8, 0}));
+  ASSERT_TRUE(p.found) << p.reason;
+  ASSERT_GE(p.segments.size(), 2u);
+  // every path cell is found exactly, in the segment that covers it (a shared end starts the next)
+  size_t first = 0;
+  for (size_t seg = 0; seg < p.segments.size(); ++seg) {
+    for (int n = 0; n < p.segments[seg].steps; ++n) {
+      const PathPlace at = placeOnPath(p, s, p.cells[first + size_t(n)]);
+      EXPECT_EQ(at.path_cell, first + size_t(n));
+      EXPECT_EQ(at.distance_cells, 0);
+      EXPECT_EQ(at.segment, int(seg));
+    }
+    first += size_t(p.segments[seg].steps);
+  }
+  EXPECT_TRUE(placeOnPath(p, s, p.cells.back()).at_goal);
+  // off the path: θ wraps (slice 11 is one step from slice 0)
+  const PathPlace off = placeOnPath(p, s, {p.cells[0].i, p.cells[0].j, 11});
+  EXPECT_EQ(off.path_cell, 0u);
+  EXPECT_DOUBLE_EQ(off.distance_cells, 1.0);
+  EXPECT_EQ(thetaSteps(s, 1, 11), 2);
+}

@@ -172,7 +172,7 @@ TEST(RigEndToEnd, SessionEmergencyStopStopsTheArm) {
   ASSERT_TRUE(eventually([&] { return !s.busy(); }, 5000));
   EXPECT_TRUE(rig->joints().isApprox(q)) << "and does not move again";
   auto snap = s.snapshot();
-  EXPECT_EQ(snap->status, "failed");
+  EXPECT_EQ(snap->status, SessionStatus::Failed);
   EXPECT_TRUE(contains(snap->metrics.failure, "e-stop")) << snap->metrics.failure;
   nlohmann::json st = s.backendStatus();
   EXPECT_EQ(st["backend"], "rig");

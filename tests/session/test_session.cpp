@@ -50,7 +50,7 @@ TEST(Params, DeclaredOnceWithRangesAndJson) {
 
 TEST(Session, LoadsSceneSelectsFirstTaskAndPlans) {
   Session s;
-  EXPECT_EQ(s.snapshot()->status, "empty");
+  EXPECT_EQ(s.snapshot()->status, SessionStatus::Empty);
   s.loadScene("peg-in-hole");
   auto snap = s.snapshot();
   ASSERT_TRUE(snap->scene);
@@ -136,7 +136,7 @@ TEST(Session, RunOffThreadCanBeWatchedAndCancelled) {
   s.waitIdle();
   EXPECT_FALSE(s.busy());
   auto snap = s.snapshot();
-  EXPECT_TRUE(snap->status == "paused" || snap->status == "succeeded" || snap->status == "failed") << snap->status;
+  EXPECT_TRUE(snap->status == SessionStatus::Paused || snap->status == SessionStatus::Succeeded || snap->status == SessionStatus::Failed) << snap->status;
   // The engine state is kept: a step continues the same run.
   int cycles = snap->metrics.cycles;
   if (!snap->metrics.finished) {
@@ -155,7 +155,7 @@ TEST(Session, PauseStopsAfterTheCurrentCycle) {
   s.pause();
   s.waitIdle();
   auto snap = s.snapshot();
-  EXPECT_TRUE(snap->status == "paused" || snap->metrics.finished) << snap->status;
+  EXPECT_TRUE(snap->status == SessionStatus::Paused || snap->metrics.finished) << snap->status;
 }
 
 TEST(Session, JsonCommands) {
@@ -177,7 +177,7 @@ TEST(Session, JsonCommands) {
   // A posted bad command reports in the snapshot instead of throwing.
   s.post({{"cmd", "select_task"}, {"id", "nope"}});
   s.waitIdle();
-  EXPECT_EQ(s.snapshot()->status, "error");
+  EXPECT_EQ(s.snapshot()->status, SessionStatus::Error);
   EXPECT_NE(s.snapshot()->message.find("nope"), std::string::npos);
   EXPECT_EQ(Session::backends(), (std::vector<std::string>{"rig", "sim"}));
   EXPECT_THROW(s.setBackend("puma"), InputError);

@@ -9,10 +9,10 @@ using namespace lcnp;
 TEST(SessionCar, LoadingACarSceneByNameTurnsTheSessionToTheCarDomain) {
   Session s;
   s.loadScene("open-table");
-  EXPECT_EQ(s.snapshot()->domain, "push");
+  EXPECT_EQ(s.snapshot()->domain, SessionDomain::Push);
   s.loadScene("parallel-park");  // not an environment: found in assets/car/
   auto snap = s.snapshot();
-  EXPECT_EQ(snap->domain, "car");
+  EXPECT_EQ(snap->domain, SessionDomain::Car);
   ASSERT_TRUE(snap->car_scene);
   EXPECT_EQ(snap->car_scene->name, "parallel-park");
   EXPECT_FALSE(snap->scene);
@@ -26,7 +26,7 @@ TEST(SessionCar, LoadingACarSceneByNameTurnsTheSessionToTheCarDomain) {
   }
   // and a pushing scene turns it back
   s.loadScene("open-table");
-  EXPECT_EQ(s.snapshot()->domain, "push");
+  EXPECT_EQ(s.snapshot()->domain, SessionDomain::Push);
   EXPECT_FALSE(s.snapshot()->car_scene);
 }
 
@@ -40,13 +40,13 @@ TEST(SessionCar, RunCarPlansAndTracksWithTheSessionParameters) {
   EXPECT_LE(r.reversals, 3);
   auto snap = s.snapshot();
   ASSERT_TRUE(snap->car_run);
-  EXPECT_EQ(snap->status, "succeeded");
+  EXPECT_EQ(snap->status, SessionStatus::Succeeded);
   EXPECT_DOUBLE_EQ(snap->car_run->path_length, r.path_length);
   // R_max = 0 cannot park: the session reports the planner's reason
   s.setParam("car_rmax", 0);
   CarRunResult r0 = s.runCar();
   EXPECT_FALSE(r0.plan.found);
-  EXPECT_EQ(s.snapshot()->status, "failed");
+  EXPECT_EQ(s.snapshot()->status, SessionStatus::Failed);
   EXPECT_NE(s.snapshot()->message.find("R_max = 0"), std::string::npos) << s.snapshot()->message;
 }
 

@@ -1,13 +1,13 @@
 #pragma once
-// What the studio's car view draws (§4.3, docs/car.md), as plain data built from a car scene and its
-// last run: no ImGui here, so it could move to core/view beside scene_view.h for the web client.
+// What the car view draws (§4.3, docs/car.md), as plain data built from a car scene and its last
+// run: the studio draws it with ImGui, the browser from its JSON (view_json.h, the drawing command).
 #include "core/car/car_run.h"
 #include "core/car/car_scene.h"
 
 #include <string>
 #include <vector>
 
-namespace lcnp::ui {
+namespace lcnp {
 
 /// One stretch of the backchained path driven in one direction (a reversal starts the next).
 struct CarStretch {
@@ -51,4 +51,4 @@ Polygon carBodyAt(const Polygon& car_frame_body, const Pose2& q);
 /// path (0 = two thirds of the car's length).
 CarDrawing drawCarScene(const CarScene& scene, const CarRunResult* run, double spacing = 0);
 
-} // namespace lcnp::ui
+} // namespace lcnp

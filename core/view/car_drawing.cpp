@@ -1,8 +1,8 @@
-#include "ui/car_drawing.h"
+#include "core/view/car_drawing.h"
 
 #include <cmath>
 
-namespace lcnp::ui {
+namespace lcnp {
 
 std::vector<int> stepDirections(const std::vector<Pose2>& poses) {
   std::vector<int> dir;
@@ -80,4 +80,4 @@ CarDrawing drawCarScene(const CarScene& scene, const CarRunResult* run, double s
   return d;
 }
 
-} // namespace lcnp::ui
+} // namespace lcnp

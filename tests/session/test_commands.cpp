@@ -1,0 +1,123 @@
+// The Session's command table (core/session/command.h): each command declared once, looked up by
+// execute / submit, with the argument, domain and busy guards run from the declaration.
+#include "core/session/session.h"
+#include "core/util/error.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <set>
+#include <thread>
+
+using namespace lcnp;
+using nlohmann::json;
+
+namespace {
+const json kQuick = {{"grid_nx", 64}, {"grid_ny", 64}, {"grid_nt", 36}, {"push_levels", 1}, {"k", 2}, {"l", 3}};
+
+bool waitFor(const std::function<bool()>& f, int ms) {
+  for (int i = 0; i < ms / 5; ++i) {
+    if (f()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return f();
+}
+} // namespace
+
+TEST(Commands, DescribeListsEveryCommandOnceWithItsDeclaration) {
+  Session s;
+  const json d = s.execute({{"cmd", "describe"}});
+  ASSERT_TRUE(d["commands"].is_array());
+  std::set<std::string> names;
+  for (const json& c : d["commands"]) {
+    EXPECT_TRUE(names.insert(c["name"].get<std::string>()).second) << "twice: " << c["name"];
+    EXPECT_FALSE(c["help"].get<std::string>().empty()) << c["name"];
+    EXPECT_TRUE(c["domain"] == "push" || c["domain"] == "car" || c["domain"] == "any") << c.dump();
+    EXPECT_TRUE(c["lane"] == "immediate" || c["lane"] == "queued" || c["lane"] == "long") << c.dump();
+  }
+  EXPECT_EQ(names.size(), commandSpecs().size());
+  for (const char* n : {"load", "plan", "step", "run", "car_run", "next_segment", "slice", "facets", "describe"})
+    EXPECT_TRUE(names.count(n)) << n;
+  const CommandSpec* step = findCommand("step");
+  ASSERT_NE(step, nullptr);
+  EXPECT_EQ(step->domain, CommandDomain::Push);
+  EXPECT_EQ(step->lane, CommandLane::Long);
+  EXPECT_EQ(findCommand("no_such"), nullptr);
+}
+
+TEST(Commands, ArgumentsAreCheckedAgainstTheSchema) {
+  Session s;
+  s.execute({{"cmd", "load"}, {"path", "gap"}});
+  auto pathOf = [&](const json& c) {
+    try {
+      s.execute(c);
+    } catch (const InputError& e) {
+      return e.json_path;
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(pathOf({{"cmd", "set_start"}, {"x", "a"}, {"y", 0}}), "/x");
+  EXPECT_EQ(pathOf({{"cmd", "set_start"}, {"x", 0.1}}), "/y");  // required
+  EXPECT_EQ(pathOf({{"cmd", "step"}, {"n", 0}}), "/n");         // below its range
+  EXPECT_EQ(pathOf({{"cmd", "plan"}, {"colour", "red"}}), "/colour");  // unknown key
+  EXPECT_EQ(pathOf({{"cmd", "set_params"}, {"values", {{"k", -3}}}}), "/k");  // checked as parameters
+  EXPECT_EQ(pathOf({{"cmd", 7}}), "/cmd");
+  EXPECT_EQ(pathOf({{"cmd", "fly"}}), "/cmd");
+  EXPECT_EQ(pathOf({{"cmd", "pause"}, {"async", true}}), "accepted");
+}
+
+TEST(Commands, TheDomainGuardThrowsDomainError) {
+  Session s;
+  s.execute({{"cmd", "load"}, {"path", "corner"}});  // a car scene
+  EXPECT_EQ(s.snapshot()->domain, SessionDomain::Car);
+  for (const char* c : {"plan", "step", "build_cspace", "set_goal", "slice", "next_segment", "facets"}) {
+    json cmd = {{"cmd", c}};
+    if (std::string(c) == "set_goal" || std::string(c) == "next_segment") cmd.update({{"x", 1}, {"y", 1}});
+    EXPECT_THROW(s.execute(cmd), DomainError) << c;
+  }
+  EXPECT_THROW(s.submit({{"cmd", "run"}}), DomainError);
+  Session p;
+  p.execute({{"cmd", "load"}, {"path", "gap"}});
+  EXPECT_THROW(p.execute({{"cmd", "car_run"}}), DomainError);
+}
+
+TEST(Commands, LongWorkRefusesQueuedCommandsButNotImmediateOnes) {
+  Session s;
+  s.execute({{"cmd", "load"}, {"path", "clutter"}});
+  s.setParams({{"grid_nx", 256}, {"grid_ny", 256}, {"grid_nt", 120}});  // a build that takes a while
+  EXPECT_EQ(s.submit({{"cmd", "build_cspace"}}), (json{{"ok", true}, {"queued", true}}));
+  ASSERT_TRUE(waitFor([&] { return isWorking(s.snapshot()->status); }, 5000)) << s.snapshot()->status;
+  if (s.snapshot()->status == SessionStatus::Building) {
+    EXPECT_THROW(s.execute({{"cmd", "plan"}}), BusyError);
+    EXPECT_THROW(s.execute({{"cmd", "set_param"}, {"name", "k"}, {"value", 3}}), BusyError);
+    EXPECT_THROW(s.submit({{"cmd", "run"}}), BusyError);
+    EXPECT_EQ(s.execute({{"cmd", "params"}})["ok"], true);  // immediate: reads the latest snapshot
+  }
+  EXPECT_EQ(s.execute({{"cmd", "cancel"}})["ok"], true);
+  s.waitIdle();
+  EXPECT_FALSE(isWorking(s.snapshot()->status));
+}
+
+TEST(Commands, QueriesAnswerPlainDataOrNotReady) {
+  Session s;
+  s.execute({{"cmd", "load"}, {"path", "gap"}});
+  s.setParams(kQuick);
+  EXPECT_THROW(s.execute({{"cmd", "next_segment"}, {"x", 0.1}, {"y", 0.1}}), NotReadyError);
+  EXPECT_THROW(s.execute({{"cmd", "slice"}}), NotReadyError);
+  const json p = s.execute({{"cmd", "plan"}});
+  ASSERT_TRUE(p["found"].get<bool>()) << p.dump();
+  const json png = s.execute({{"cmd", "slice"}, {"theta_deg", 30}});
+  ASSERT_TRUE(png["png"].is_binary());
+  EXPECT_GT(png["png"].get_binary().size(), 1000u);
+  EXPECT_EQ(s.execute({{"cmd", "slice"}, {"format", "json"}})["nx"], 64);
+  // next_segment from the start pose: on the path, its first segment
+  const Pose2 start = s.snapshot()->task.start;
+  const json n = s.execute({{"cmd", "next_segment"}, {"x", start.x}, {"y", start.y}, {"theta_deg", radToDeg(start.theta)}});
+  EXPECT_EQ(n["path_cell"], 0);
+  EXPECT_EQ(n["on_path"], true);
+  EXPECT_EQ(n["segment"], 0);
+  const json f = s.execute({{"cmd", "facets"}});
+  EXPECT_GT(f["triangle_count"].get<size_t>(), 0u);
+  EXPECT_EQ(f["triangles"].size(), f["triangle_count"].get<size_t>());
+  EXPECT_EQ(s.execute({{"cmd", "drawing"}})["domain"], "push");
+}
