@@ -252,7 +252,9 @@ const std::vector<Route>& Api::routes() {
       {"POST", "/api/sessions/{id}/cancel", "cancel", Answer::Json, ""},
       {"POST", "/api/sessions/{id}/reset", "reset", Answer::Json, ""},
       {"POST", "/api/sessions/{id}/car_run", "car_run", Answer::Queued, ""},
-      {"GET", "/api/sessions/{id}/state", "snapshot", Answer::Json, "", nullptr, R"({"scene": false})"},
+      {"GET", "/api/sessions/{id}/state", "", Answer::Server,
+       "the latest snapshot with the backend status (the snapshot command; ?scene=1 adds the scene documents)",
+       &Api::state},
       {"GET", "/api/sessions/{id}/scene", "drawing", Answer::Json, ""},
       {"GET", "/api/sessions/{id}/slice", "slice", Answer::Image, ""},
       {"GET", "/api/sessions/{id}/next_segment", "next_segment", Answer::Json, ""},
@@ -372,9 +374,6 @@ Response Api::api(const Request& r) {
 Response Api::runCommand(const Route& rt, const Request& r, Session& s, const std::string& id) {
   const CommandSpec& spec = commandOf({{"cmd", rt.command}});
   json args = r.method == "GET" ? queryArgs(r.query, spec) : parseBody(r);
-  const json fixed = json::parse(rt.fixed);
-  for (auto it = fixed.begin(); it != fixed.end(); ++it)
-    if (!args.contains(it.key())) args[it.key()] = *it;
   args["cmd"] = rt.command;
   if (rt.answer == Answer::Queued) return jsonResponse(202, s.submit(args));
   const json result = s.execute(args);
@@ -432,6 +431,18 @@ Response Api::command(const Request& r, const std::string& id) {
   const json c = remoteCommand(parseBody(r));
   Session& s = *e->session;
   return jsonResponse(200, c.value("async", false) ? s.submit(c) : s.execute(c));
+}
+
+// The snapshot command's answer; without the scene it is serialised once per version (web/sessions.h),
+// so many clients polling one run cost one serialisation per snapshot.
+Response Api::state(const Request& r, const std::string& id) {
+  auto e = reg_.get(id);
+  if (!e) fail(404, "unknown session '" + id + "'");
+  const json args = queryArgs(r.query, *findCommand("snapshot"));
+  if (args.value("scene", false)) return jsonResponse(200, e->session->execute({{"cmd", "snapshot"}, {"scene", true}}));
+  Response resp;
+  resp.body = e->stateBody();
+  return resp;
 }
 
 Response Api::webSocketOnly(const Request&, const std::string&) {

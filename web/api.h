@@ -18,7 +18,12 @@ struct ServerOptions {
   size_t max_sessions = 16;
   double idle_timeout_s = 30 * 60;
   size_t max_body = 1 << 20;          // bytes
-  int threads = 8;                    // civetweb worker threads
+  // The request gate (web/gate.h, docs/web-api.md "Security") and the worker budget.
+  std::vector<std::string> allow_hosts;    // Host names accepted besides the bound address and localhost
+  std::vector<std::string> allow_origins;  // cross-origin pages allowed to call the API
+  int threads = 256;                  // civetweb worker threads (each connection holds one while open)
+  int max_ws_clients = 32;            // open WebSockets at most (each holds a worker); more get 503
+  int request_timeout_ms = 10000;     // a request's headers and body must arrive within this
 };
 
 class Api;
@@ -37,7 +42,6 @@ struct Route {
   Answer answer;
   const char* help;     // "" for a command route: the command's help is shown
   Response (Api::*serve)(const Request& r, const std::string& id) = nullptr;  // Answer::Server only
-  const char* fixed = "{}";  // arguments the route sets itself (JSON object) under the request's
 };
 
 /// True for addresses that only this machine reaches (127.x, ::1, localhost).
@@ -67,6 +71,7 @@ class Api {
   Response sessionInfo(const Request& r, const std::string& id);
   Response deleteSession(const Request& r, const std::string& id);
   Response command(const Request& r, const std::string& id);
+  Response state(const Request& r, const std::string& id);
   Response webSocketOnly(const Request& r, const std::string& id);
   Response staticFile(const Request& r);
 

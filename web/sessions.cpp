@@ -1,8 +1,24 @@
 #include "web/sessions.h"
 
-#include <random>
+#include "web/csprng.h"
 
 namespace lcnp::web {
+
+std::string SessionEntry::stateBody() {
+  using nlohmann::json;
+  std::shared_ptr<const Snapshot> snap = session->snapshot();
+  json status = session->backendStatus();
+  std::string status_text = status.dump(-1, ' ', false, json::error_handler_t::replace);
+  std::lock_guard<std::mutex> l(state_mu_);
+  if (snap != state_snap_ || status_text != state_backend_) {
+    json j = toJson(*snap, false);
+    j["backend_status"] = std::move(status);
+    state_body_ = j.dump(-1, ' ', false, json::error_handler_t::replace);
+    state_snap_ = std::move(snap);
+    state_backend_ = std::move(status_text);
+  }
+  return state_body_;
+}
 
 SessionRegistry::SessionRegistry(size_t max_sessions, double idle_timeout_s)
     : max_(max_sessions), idle_s_(idle_timeout_s) {}
@@ -17,14 +33,9 @@ SessionRegistry::~SessionRegistry() {
     if (e->session) e->session->cancel();
 }
 
-// Unguessable ids: a session id is a capability when several clients share a server.
-std::string SessionRegistry::newId() {
-  static thread_local std::mt19937_64 rng{std::random_device{}()};
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%016llx%04llx", static_cast<unsigned long long>(rng()),
-                static_cast<unsigned long long>(++counter_ & 0xffff));
-  return buf;
-}
+// Unguessable ids: a session id is a capability when several clients share a server, so it is 128
+// bits from the kernel's CSPRNG (no counter, no seeded PRNG whose state a few ids would reveal).
+std::string SessionRegistry::newId() { return randomHex(16); }
 
 std::string SessionRegistry::add(std::unique_ptr<Session> s) {
   expire();
