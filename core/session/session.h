@@ -179,6 +179,9 @@ class Session {
   void ensureEngine();
   void invalidate(bool cspace, bool controllers);
   void publish(SessionStatus status, const std::string& message = "");
+  /// After a command failed on the worker: a status left at building/planning/running (which
+  /// refuses other commands) becomes "error" with the reason, so cancel, reset and a backend switch work.
+  void settleAfterFailure(const std::string& why);
   void dropLiveWorld();
   // The command table's guards: the arguments and the domain (DomainError).
   void checkCommand(const CommandSpec& spec, const nlohmann::json& cmd, SessionDomain domain) const;
