@@ -18,9 +18,9 @@ void quick(Session& s) {
   s.setParams({{"grid_nx", 64}, {"grid_ny", 64}, {"grid_nt", 36}, {"push_levels", 1}, {"k", 2}, {"l", 3}});
 }
 
-bool working(const std::string& st) { return st == "building" || st == "planning" || st == "running"; }
+bool working(SessionStatus st) { return isWorking(st); }
 
-std::string waitSettled(Session& s, double timeout_s = 30) {
+SessionStatus waitSettled(Session& s, double timeout_s = 30) {
   const auto t0 = std::chrono::steady_clock::now();
   while (std::chrono::steady_clock::now() - t0 < std::chrono::duration<double>(timeout_s)) {
     if (!s.busy() && !working(s.snapshot()->status)) break;
@@ -34,13 +34,13 @@ void expectUsable(Session& s) {
   EXPECT_FALSE(working(s.snapshot()->status)) << s.snapshot()->status;
   EXPECT_NO_THROW(s.cancel());
   EXPECT_NO_THROW(s.reset());
-  EXPECT_EQ(s.snapshot()->status, "idle");
+  EXPECT_EQ(s.snapshot()->status, SessionStatus::Idle);
   EXPECT_NO_THROW(s.setBackend("sim"));
   EXPECT_EQ(s.snapshot()->backend, "sim");
   LogRecord r;
   ASSERT_NO_THROW(r = s.step());
   EXPECT_NE(r.outcome, "fail") << r.note;
-  EXPECT_NE(s.snapshot()->status, "error");
+  EXPECT_NE(s.snapshot()->status, SessionStatus::Error);
 }
 
 } // namespace
@@ -84,13 +84,13 @@ TEST(SessionFailures, AWorldThatCannotBeMadeLeavesNoWorkingStatus) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("HOST:PORT"), std::string::npos) << e.what();
   }
-  EXPECT_EQ(s.snapshot()->status, "error");
+  EXPECT_EQ(s.snapshot()->status, SessionStatus::Error);
   EXPECT_NE(s.snapshot()->message.find("HOST:PORT"), std::string::npos) << s.snapshot()->message;
   // the same through the asynchronous path (the browser's Step)
   s.postStep();
-  EXPECT_EQ(waitSettled(s), "error");
+  EXPECT_EQ(waitSettled(s), SessionStatus::Error);
   s.postRun();
-  EXPECT_EQ(waitSettled(s), "error");
+  EXPECT_EQ(waitSettled(s), SessionStatus::Error);
   expectUsable(s);
 }
 
@@ -105,7 +105,7 @@ TEST(SessionFailures, AnUnreachableRigFailsTheRunWithTheReason) {
   EXPECT_NE(m.failure.find("world fault: rig link down"), std::string::npos) << m.failure;
   EXPECT_NE(m.failure.find("cannot connect to 127.0.0.1:1"), std::string::npos) << m.failure;
   EXPECT_NE(m.failure.find("no push is sent"), std::string::npos) << m.failure;
-  EXPECT_EQ(s.snapshot()->status, "failed");
+  EXPECT_EQ(s.snapshot()->status, SessionStatus::Failed);
   expectUsable(s);
 }
 
@@ -118,7 +118,7 @@ TEST(SessionFailures, ARejectedParameterChangesNothing) {
   EXPECT_THROW(s.setParams({{"l", 3}, {"k", "four"}}), InputError);
   EXPECT_THROW(s.setParam("no_such_param", 1), InputError);
   EXPECT_EQ(s.snapshot()->params, before);
-  EXPECT_EQ(s.snapshot()->status, "idle");
+  EXPECT_EQ(s.snapshot()->status, SessionStatus::Idle);
   expectUsable(s);
 }
 
@@ -134,7 +134,7 @@ TEST(SessionFailures, APlanWithNoPathLeavesTheSessionUsable) {
   PlannedPath p = s.plan();
   EXPECT_FALSE(p.found);
   EXPECT_FALSE(p.reason.empty());
-  EXPECT_EQ(s.snapshot()->status, "idle");
+  EXPECT_EQ(s.snapshot()->status, SessionStatus::Idle);
   RunMetrics m = s.run();
   EXPECT_FALSE(m.success);
   EXPECT_FALSE(m.failure.empty());
