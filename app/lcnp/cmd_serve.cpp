@@ -25,6 +25,10 @@ std::atomic<bool> g_stop{false};
 void onServeSignal(int) { g_stop = true; }
 
 int run(const cli::Args& a) {
+  if (a.has("--routes-md")) {  // the route table of docs/web-api.md, generated from web/api.cpp's
+    std::fputs(web::routesMarkdown().c_str(), stdout);
+    return 0;
+  }
   web::ServerOptions o;
   o.bind = a.str("--bind", "127.0.0.1");
   const long port = a.integer("--port", 8080);
@@ -115,10 +119,11 @@ cli::Register reg({"serve", "serve the REST/WebSocket API and the browser client
                    "  --idle-timeout S   seconds after which an idle session is dropped (default 1800)\n"
                    "  --threads N        worker threads (default 256; each open connection holds one)\n"
                    "  --max-ws-clients N open WebSockets at most (default 32; more get 503)\n"
+                   "  --routes-md        print the API's route table (Markdown, as in docs/web-api.md) and exit\n"
                    "Stops cleanly on Ctrl-C or SIGTERM.",
                    {{"--port", 1}, {"--bind", 1}, {"--token", 1}, {"--static", 1}, {"--scene", 1},
                     {"--max-sessions", 1}, {"--idle-timeout", 1}, {"--no-token", 0}, {"--allow-host", 1},
-                    {"--allow-origin", 1}, {"--threads", 1}, {"--max-ws-clients", 1}},
+                    {"--allow-origin", 1}, {"--threads", 1}, {"--max-ws-clients", 1}, {"--routes-md", 0}},
                    run});
 
 } // namespace
