@@ -17,7 +17,8 @@ const char* engineStateName(EngineState s) {
 
 Engine::Engine(std::shared_ptr<const OccupancyGrid> grid, std::shared_ptr<ControllerLibrary> library,
                std::shared_ptr<World> world, const Task& task, const EngineParams& params)
-    : grid_(std::move(grid)), lib_(std::move(library)), world_(std::move(world)), task_(task), p_(params) {
+    : grid_(std::move(grid)), lib_(std::move(library)), world_(std::move(world)), task_(task), p_(params),
+      choice_rng_(params.choice_seed ^ 0x9e3779b97f4a7c15ULL) {
   marks_.assign(grid_->spec.cellCount(), kMarkNone);
   if (p_.marks && p_.marks->size() == marks_.size()) marks_ = *p_.marks;
 }
@@ -224,6 +225,7 @@ bool Engine::setup() {
   ++m_.senses;
   z = averagedSense(z, p_.goal_samples);
   m_.final_sensed = z;
+  if (p_.estimator == Estimator::KnowledgeSet) knowledge_.reset(z, p_.sensing);
   bool given = p_.nominal_path && p_.nominal_path->found && p_.nominal_path->waypoints.size() >= 2;
   if (given) {
     path_ = *p_.nominal_path;
@@ -276,6 +278,14 @@ const LogRecord& Engine::stepCycle() {
   rec.true_pose = world_->truePose();
   Pose2 z = world_->sense();
   ++m_.senses;
+  if (p_.estimator == Estimator::KnowledgeSet) {  // eq. 6.7: K ∩ SensorInterpretation(z)
+    if (!knowledge_.update(z, p_.sensing)) ++m_.knowledge_resets;
+    z = knowledge_.estimate();
+  }
+  if (rec.true_pose) {
+    m_.sum_estimate_error += std::hypot(z.x - rec.true_pose->x, z.y - rec.true_pose->y);
+    ++m_.estimate_samples;
+  }
   const size_t last = path_.waypoints.size() - 1;
 
   // Statistics of the previous push: did it bring the estimate nearer the waypoint it aimed at?
@@ -322,6 +332,24 @@ const LogRecord& Engine::stepCycle() {
   rec.cell = *cell;
   const size_t cidx = grid_->spec.index(*cell);
   uint8_t ctx = p_.free_space_only ? 0 : grid_->context(*cell);
+  Cell ctx_cell = *cell;
+  if (!p_.free_space_only) {
+    // §1.2.4: the contexts the true state could be in, given the sensing error (or the knowledge set).
+    const StateRegion region = p_.estimator == Estimator::KnowledgeSet && knowledge_.valid()
+                                   ? knowledge_.region()
+                                   : StateRegion{z, p_.sensing.position, p_.sensing.position, p_.sensing.theta, true};
+    const PossibleContexts pc = possibleContexts(*grid_, region);
+    rec.possible_contexts = int(pc.contexts.size());
+    if (pc.ambiguous()) {
+      ++m_.ambiguous_cycles;
+      if (p_.contexts == ContextChoice::Random) {
+        const size_t n = pickUniform(pc.contexts.size(), choice_rng_);
+        if (pc.contexts[n] != ctx) ++m_.random_context_changes;
+        ctx = pc.contexts[n];
+        ctx_cell = pc.cells[n];
+      }
+    }
+  }
   rec.context = ctx;
   noteContext(ctx);
 
@@ -346,7 +374,7 @@ const LogRecord& Engine::stepCycle() {
     }
   }
 
-  LocalController& ctrl = controllerFor(ctx, *cell, z);
+  LocalController& ctrl = controllerFor(ctx, ctx_cell, z);
   rec.controller = ctrl.id;
   if (ctrl.table.size() == 0) {
     replan("context " + std::to_string(ctx) + " cannot be built (no sampled push moves the object)", rec);
@@ -375,6 +403,10 @@ const LogRecord& Engine::stepCycle() {
   PushAction push = toTableFrame(prim, z, lib_->params().actions.standoff);
   rec.push = push;
   PushResult res = world_->act(push);
+  if (p_.estimator == Estimator::KnowledgeSet) {  // eq. 6.7: ForwardProject(u, f, K) with the table's prediction
+    const Pose2 moved = compose(z, ctrl.table.entries()[sel.entry].delta);
+    knowledge_.project({moved.x - z.x, moved.y - z.y, wrapPi(moved.theta - z.theta)}, p_.sensing, p_.knowledge_slack);
+  }
   ++m_.steps;
   ++segm_.steps;
   ++tries_;

@@ -4,12 +4,14 @@
 // from the current state when a segment fails, the controller is stuck, a limit cycle shows or a
 // context cannot be built. It runs one sense–context–act cycle per step() so a GUI can single-step it.
 #include "core/control/library.h"
+#include "core/exec/context_choice.h"
 #include "core/exec/metrics.h"
 #include "core/exec/runlog.h"
 #include "core/exec/world.h"
 #include "core/plan/planner.h"
 
 #include <chrono>
+#include <random>
 #include <memory>
 #include <optional>
 #include <set>
@@ -38,6 +40,14 @@ struct EngineParams {
   // `marks` (spec.cellCount() entries of CellMark: gray, passable) before failures add their own.
   std::shared_ptr<const PlannedPath> nominal_path;
   std::shared_ptr<const std::vector<uint8_t>> marks;
+  // Ambiguous contexts (§1.2.4) and the knowledge set (eq. 6.7), core/exec/context_choice.h. The
+  // region the true state may lie in is the sensing error ball about the estimate (or the knowledge
+  // set); when its free cells have several contexts the cycle is ambiguous (always counted).
+  ContextChoice contexts = ContextChoice::Nearest;  // Random: one of the possible contexts, uniformly
+  Estimator estimator = Estimator::Plain;           // KnowledgeSet: act on the knowledge set's centre
+  ErrorModel sensing;              // the world's error models as the engine assumes them
+  double knowledge_slack = 0.5;    // forward projection grows the set by this fraction of the predicted motion
+  uint64_t choice_seed = 1;        // the random context choice's generator
 };
 
 enum class EngineState { Idle, Running, Succeeded, Failed };
@@ -65,6 +75,8 @@ class Engine {
   const RunMetrics& metrics() const { return m_; }
   const std::vector<LogRecord>& log() const { return log_; }
   const std::vector<uint8_t>& marks() const { return marks_; }
+  /// The knowledge set (valid only with Estimator::KnowledgeSet).
+  const KnowledgeSet& knowledge() const { return knowledge_; }
   const Task& task() const { return task_; }
   const EngineParams& params() const { return p_; }
   const OccupancyGrid& grid() const { return *grid_; }
@@ -113,6 +125,8 @@ class Engine {
   int since_progress_ = 0;
   std::vector<size_t> recent_cells_;
   std::string plan_failure_;
+  std::mt19937_64 choice_rng_;
+  KnowledgeSet knowledge_;
 };
 
 } // namespace lcnp

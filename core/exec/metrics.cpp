@@ -43,6 +43,10 @@ nlohmann::json toJson(const RunMetrics& m) {
           {"final_sensed", pose(m.final_sensed)},
           {"final_error", {{"position", m.final_position_error}, {"theta_deg", radToDeg(m.final_theta_error)}}},
           {"sensed_error", {{"position", m.sensed_position_error}, {"theta_deg", radToDeg(m.sensed_theta_error)}}},
+          {"ambiguous_cycles", m.ambiguous_cycles},
+          {"random_context_changes", m.random_context_changes},
+          {"knowledge_resets", m.knowledge_resets},
+          {"mean_estimate_error", m.meanEstimateError()},
           {"segments", segs}};
 }
 

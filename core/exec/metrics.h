@@ -46,7 +46,15 @@ struct RunMetrics {
   double final_theta_error = 0;     // radians, absolute
   double sensed_position_error = 0, sensed_theta_error = 0;
   std::vector<SegmentMetrics> segments;
+  // §1.2.4 / eq. 6.7 (core/exec/context_choice.h)
+  int ambiguous_cycles = 0;        // cycles whose region about the estimate met cells of several contexts
+  int random_context_changes = 0;  // of those, cycles where the random choice differed from the nearest cell's
+  int knowledge_resets = 0;        // knowledge set emptied by a reading (the models were wrong), reset to it
+  double sum_estimate_error = 0;   // Σ ‖x̂ − x‖ (position, metres) over the cycles with a true pose
+  int estimate_samples = 0;
   double meanDeviation() const { return steps ? sum_deviation / steps : 0.0; }
+  double meanEstimateError() const { return estimate_samples ? sum_estimate_error / estimate_samples : 0.0; }
+  double ambiguousFraction() const { return cycles ? double(ambiguous_cycles) / cycles : 0.0; }
 };
 
 nlohmann::json toJson(const SegmentMetrics& m);

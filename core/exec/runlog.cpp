@@ -26,6 +26,7 @@ nlohmann::json toJson(const LogRecord& r) {
                       {"outcome", r.outcome}};
   j["true"] = r.true_pose ? pose(*r.true_pose) : nlohmann::json();
   j["push"] = r.push ? nlohmann::json{r.push->start.x, r.push->start.y, r.push->delta.x, r.push->delta.y} : nlohmann::json();
+  if (r.possible_contexts > 0) j["possible_contexts"] = r.possible_contexts;
   if (!r.note.empty()) j["note"] = r.note;
   return j;
 }
@@ -53,6 +54,7 @@ LogRecord logRecordFromJson(const nlohmann::json& j, const std::string& file, in
     r.context = integer(j.at("context"), "context");
     r.controller = integer(j.at("controller"), "controller");
     r.entry = optionalInt("entry", -1);
+    r.possible_contexts = optionalInt("possible_contexts", 0);
     r.action = integer(j.at("action"), "action");
     r.outcome = j.at("outcome").get<std::string>();
     if (j.contains("true") && !j["true"].is_null()) r.true_pose = poseOf(j["true"]);

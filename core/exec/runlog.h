@@ -24,6 +24,7 @@ struct LogRecord {
   Pose2 sensed;                      // the estimate used
   Cell cell;                         // the (nearest free) cell of the estimate
   int context = -1;
+  int possible_contexts = 0;         // contexts the region about the estimate meets (> 1: ambiguous, §1.2.4)
   int controller = -1;               // controller id, -1 when none was used
   int entry = -1;                    // table entry chosen, -1 = null action
   int action = -1;                   // action-set index

@@ -93,6 +93,10 @@ std::vector<ParamSpec> declaredSpecs() {
         "Cells of a failed segment turn gray for the replan (§4.2.7)."),
       B("free_space_only", "Free-space controller only", eng.free_space_only, "engine",
         "Baseline: the context-0 controller everywhere."),
+      C("contexts", "Ambiguous contexts", contextChoiceName(eng.contexts), {"nearest", "random"}, "engine",
+        "When the sensing error ball meets cells of several contexts: the nearest cell's, or one at random (§1.2.4)."),
+      C("estimator", "State estimate", estimatorName(eng.estimator), {"plain", "knowledge"}, "engine",
+        "Act on the reading, or on the centre of a bounded knowledge set (eq. 6.7)."),
       I("seed", "Seed", int(world.seed), 0, 2147483647, "engine", "Seed of the error models and of random supports."),
       D("mu_c", "Pusher friction μ_c", push.mu_contact, 0, 2, "", "simulator", "Pusher–object friction coefficient."),
       D("mu_support", "Support friction μ", push.mu_support, 0.01, 2, "", "simulator", "Object–table friction."),
@@ -267,6 +271,10 @@ EngineParams engineParamsOf(const Params& p) {
   e.prebuild_contexts = p.flag("prebuild_contexts");
   e.gray_on_failure = p.flag("gray_on_failure");
   e.free_space_only = p.flag("free_space_only");
+  parseContextChoice(p.choice("contexts"), e.contexts);
+  parseEstimator(p.choice("estimator"), e.estimator);
+  e.sensing = errorModelOf(p);
+  e.choice_seed = uint64_t(p.integer("seed"));
   e.filter.min_uses = p.integer("stats_min_uses");
   e.filter.min_success = p.num("stats_min_success");
   return e;
