@@ -23,6 +23,8 @@ lcnp_module(plan    DEPS lcnp_cspace)
 lcnp_module(control DEPS lcnp_push lcnp_cspace nanoflann::nanoflann)
 lcnp_module(exec    DEPS lcnp_plan lcnp_control lcnp_push)
 lcnp_module(car     DEPS lcnp_plan lcnp_control)
+# The point robot of chapter 1 (§1.2): self-contained, drawn and run by the experiments and `lcnp point`.
+lcnp_module(point   DEPS lcnp_util nlohmann_json::nlohmann_json)
 # The car planner's Reeds–Shepp shots use OMPL's words when OMPL is installed (core/car/reeds_shepp.h).
 if(ompl_FOUND)
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/car/reeds_shepp.cpp PROPERTIES
@@ -35,7 +37,7 @@ lcnp_module(robot   DEPS lcnp_arm lcnp_vision lcnp_exec)
 lcnp_module(render  DEPS lcnp_cspace lcnp_scene ${OpenCV_LIBS})
 lcnp_module(view    DEPS lcnp_cspace lcnp_scene)
 lcnp_module(session DEPS lcnp_exec lcnp_car lcnp_robot lcnp_render)
-lcnp_module(experiment DEPS lcnp_session lcnp_render)
+lcnp_module(experiment DEPS lcnp_session lcnp_render lcnp_point)
 
 # Everything in core, for executables and tests that want it all.
 add_library(lcnp_core INTERFACE)

@@ -38,6 +38,7 @@ lcnp_test_suite(vision  LIBS lcnp_vision)
 lcnp_test_suite(arm     LIBS lcnp_arm)
 lcnp_test_suite(robot   LIBS lcnp_robot lcnp_session)
 lcnp_test_suite(car     LIBS lcnp_car)
+lcnp_test_suite(point   LIBS lcnp_point)
 # The car's Dubins words against OMPL 1.5 (an independent implementation), when OMPL is installed.
 if(ompl_FOUND)
   lcnp_test_suite(car_oracle LIBS lcnp_car)
