@@ -32,5 +32,7 @@ ExperimentResult lcnpVsFreeSpace(const ExperimentOptions& o);      // 3. §4.2.5
 ExperimentResult newContexts(const ExperimentOptions& o);          // 4. §4.2.6, Fig. 4-32
 ExperimentResult pathImprovement(const ExperimentOptions& o);      // 5. §4.2.7, Figs. 4-35, 4-36
 ExperimentResult pegInHole(const ExperimentOptions& o);            // 6. §5.4, Figs. 5-10, 5-11
+// The mechanisms of issue #16 (one file each: exp_point.cpp, exp_ambiguity.cpp, exp_car_kdelta.cpp, …)
+ExperimentResult pointRobot(const ExperimentOptions& o);           // §1.2, Fig. 1-17
 
 } // namespace lcnp::exp

@@ -28,6 +28,10 @@ const std::vector<Experiment>& experiments() {
        exp::pathImprovement},
       {"peg-in-hole", "Planar peg-in-hole by pushing", "§5.4, Figs. 5-10, 5-11",
        "the peg is pushed into the hole; the segments near the entry are the hardest", exp::pegInHole},
+      {"point-robot", "Chapter 1 point robot: local controllers vs the plain map", "§1.2, Fig. 1-17",
+       "with a position sensing error eight times the hole's width and a random context error, the local "
+       "controllers around a two-segment nominal path bring the point robot into the hole",
+       exp::pointRobot},
   };
   return list;
 }

@@ -42,9 +42,9 @@ ExperimentResult runQuick(const std::string& name) {
 }
 } // namespace
 
-TEST(ExperimentRegistry, SixExperimentsRegisteredOnce) {
+TEST(ExperimentRegistry, EveryExperimentRegisteredOnce) {
   const auto& list = experiments();
-  ASSERT_EQ(list.size(), 6u);
+  ASSERT_GE(list.size(), 6u);  // the six of issue #5 and the mechanisms of #16
   std::set<std::string> names;
   for (const Experiment& e : list) {
     EXPECT_TRUE(names.insert(e.name).second) << e.name;

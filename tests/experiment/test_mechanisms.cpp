@@ -1,0 +1,56 @@
+// The experiments of issue #16's mechanisms in their quick mode: each runs, writes its plots and
+// result.json with its thesis rows, and its figures show what the experiment claims.
+#include "core/experiment/experiment.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+using namespace lcnp;
+using nlohmann::json;
+
+namespace {
+ExperimentResult runQuickMechanism(const std::string& name) {
+  const Experiment* e = findExperiment(name);
+  EXPECT_NE(e, nullptr) << name;
+  if (!e) return {};
+  ExperimentOptions o;
+  o.quick = true;
+  auto dir = std::filesystem::temp_directory_path() / ("lcnp-mech-" + name + "-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  o.out_dir = dir.string();
+  ExperimentResult r = runExperiment(*e, o);
+  std::printf("[%s] %s\n", name.c_str(), r.headline.c_str());
+  bool png = false, svg = false;
+  for (const std::string& f : r.files) {
+    EXPECT_TRUE(std::filesystem::exists(f)) << f;
+    png |= f.size() > 4 && f.substr(f.size() - 4) == ".png";
+    svg |= f.size() > 4 && f.substr(f.size() - 4) == ".svg";
+  }
+  EXPECT_TRUE(png && svg) << "a plot in both formats";
+  json saved = json::parse(std::ifstream(o.out_dir + "/result.json"));
+  EXPECT_EQ(saved["figures"], r.figures);
+  EXPECT_FALSE(r.rows.empty()) << "a thesis-results row";
+  EXPECT_EQ(saved["rows"].size(), r.rows.size());
+  for (const ThesisRow& row : r.rows) {
+    EXPECT_FALSE(row.figure.empty());
+    EXPECT_FALSE(row.thesis.empty());
+    EXPECT_FALSE(row.ours.empty());
+  }
+  std::filesystem::remove_all(dir);
+  return r;
+}
+} // namespace
+
+TEST(MechanismExperiment, PointRobotLocalControllersBeatThePlainMap) {
+  ExperimentResult r = runQuickMechanism("point-robot");
+  const double lcnp = r.figures["lcnp"]["success_rate"], plain = r.figures["plain_map"]["success_rate"];
+  EXPECT_GE(lcnp, 0.7);
+  EXPECT_GT(lcnp, plain + 0.2);
+  // With a budget large enough both get in (the plain map by the noise's dithering); with no sensing
+  // error both do.
+  const json& last = r.figures["by_budget"].back();
+  EXPECT_GE(last["lcnp"]["success_rate"].get<double>(), 0.95);
+  EXPECT_GE(r.figures["by_sensing_error"][0]["lcnp"]["success_rate"].get<double>(), 0.95);
+}
