@@ -34,5 +34,6 @@ ExperimentResult pathImprovement(const ExperimentOptions& o);      // 5. §4.2.7
 ExperimentResult pegInHole(const ExperimentOptions& o);            // 6. §5.4, Figs. 5-10, 5-11
 // The mechanisms of issue #16 (one file each: exp_point.cpp, exp_ambiguity.cpp, exp_car_kdelta.cpp, …)
 ExperimentResult pointRobot(const ExperimentOptions& o);           // §1.2, Fig. 1-17
+ExperimentResult ambiguousContexts(const ExperimentOptions& o);    // §1.2.4, eq. 6.7
 
 } // namespace lcnp::exp

@@ -32,6 +32,10 @@ const std::vector<Experiment>& experiments() {
        "with a position sensing error eight times the hole's width and a random context error, the local "
        "controllers around a two-segment nominal path bring the point robot into the hole",
        exp::pointRobot},
+      {"ambiguity", "Ambiguous contexts and knowledge-set estimation", "§1.2.4, §6.3 eq. 6.7",
+       "when the context is ambiguous one of the possible controllers is chosen at random; a knowledge set "
+       "(forward projection intersected with the sensor interpretation) bounds where the state can be",
+       exp::ambiguousContexts},
   };
   return list;
 }

@@ -54,3 +54,12 @@ TEST(MechanismExperiment, PointRobotLocalControllersBeatThePlainMap) {
   EXPECT_GE(last["lcnp"]["success_rate"].get<double>(), 0.95);
   EXPECT_GE(r.figures["by_sensing_error"][0]["lcnp"]["success_rate"].get<double>(), 0.95);
 }
+
+TEST(MechanismExperiment, AmbiguityIsCountedAndTheKnowledgeSetEstimatesBetter) {
+  ExperimentResult r = runQuickMechanism("ambiguity");
+  const json& s = r.figures["settings"];
+  EXPECT_GT(s["nearest/plain"]["ambiguous_fraction"].get<double>(), 0.0);
+  EXPECT_EQ(s["nearest/plain"]["random_changes_fraction"].get<double>(), 0.0);
+  EXPECT_GT(s["random/plain"]["random_changes_fraction"].get<double>(), 0.0);
+  EXPECT_LT(s["nearest/knowledge"]["mean_estimate_error_mm"].get<double>(), s["nearest/plain"]["mean_estimate_error_mm"].get<double>());
+}
