@@ -36,6 +36,9 @@ const std::vector<Experiment>& experiments() {
        "when the context is ambiguous one of the possible controllers is chosen at random; a knowledge set "
        "(forward projection intersected with the sensor interpretation) bounds where the state can be",
        exp::ambiguousContexts},
+      {"car-kdelta", "Car: sequence length k and reversals R_max", "§3.3.2 Fig. 3-11, §4.3.1 Fig. 4-39",
+       "backchaining with longer action sequences gives smoother paths; R_max decides which paths set k and delta",
+       exp::carKDelta},
   };
   return list;
 }

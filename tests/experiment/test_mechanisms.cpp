@@ -63,3 +63,22 @@ TEST(MechanismExperiment, AmbiguityIsCountedAndTheKnowledgeSetEstimatesBetter) {
   EXPECT_GT(s["random/plain"]["random_changes_fraction"].get<double>(), 0.0);
   EXPECT_LT(s["nearest/knowledge"]["mean_estimate_error_mm"].get<double>(), s["nearest/plain"]["mean_estimate_error_mm"].get<double>());
 }
+
+TEST(MechanismExperiment, CarKDeltaTablesGrowWithKAndRMax) {
+  ExperimentResult r = runQuickMechanism("car-kdelta");
+  const json& by_k = r.figures["fig_3_11"]["parallel-park"]["by_k"];
+  ASSERT_EQ(by_k.size(), 3u);
+  for (size_t i = 0; i < by_k.size(); ++i) {
+    EXPECT_TRUE(by_k[i]["found"].get<bool>()) << "k = " << i + 1;
+    if (i) EXPECT_GT(by_k[i]["table_size"].get<int>(), by_k[i - 1]["table_size"].get<int>());
+  }
+  // Fig. 4-39: more reversals allowed never shrinks the cells one sequence reaches, nor the k chosen.
+  const json& by_r = r.figures["fig_4_39"]["parallel-park"];
+  ASSERT_EQ(by_r.size(), 5u);
+  for (size_t i = 1; i < by_r.size(); ++i) {
+    EXPECT_GE(by_r[i]["coverage"].get<int>(), by_r[i - 1]["coverage"].get<int>());
+    EXPECT_GE(by_r[i]["k"].get<int>(), by_r[i - 1]["k"].get<int>());
+    if (by_r[i]["found"].get<bool>()) EXPECT_LE(by_r[i]["reversals"].get<int>(), by_r[i]["rmax"].get<int>());
+  }
+  EXPECT_LT(by_r[0]["coverage"].get<int>(), by_r[4]["coverage"].get<int>());
+}
