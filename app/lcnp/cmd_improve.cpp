@@ -30,6 +30,7 @@ int improve(const cli::Args& a) {
   o.rounds = int(rounds);
   o.seeds = int(seeds);
   o.holdout_seeds = int(holdout);
+  o.accessibility = a.has("--accessibility");
   if (auto m = a.opt("--mode"); m && !parseImproveMode(*m, o.mode))
     throw InputError("", "", "--mode expects avoid, wall or both (got '" + *m + "')");
   Session s;
@@ -78,7 +79,7 @@ int improve(const cli::Args& a) {
 }
 
 cli::Register reg({"improve", "improve a task's nominal path around trouble spots by verification in simulation",
-                   "usage: lcnp improve SCENE [--task ID] [--rounds N] [--seeds N] [--mode avoid|wall|both]\n"
+                   "usage: lcnp improve SCENE [--task ID] [--rounds N] [--seeds N] [--mode avoid|wall|both] [--accessibility]\n"
                    "                    [--holdout N] [--seed S] [--grid NXxNYxNT] [--params JSON] [--json]\n\n"
                    "Round 0 plans the task and verifies the path: the local controllers run along it in the\n"
                    "simulator under the error models for N seeds (default 8, seeds S … S+N−1), keeping per\n"
@@ -94,7 +95,8 @@ cli::Register reg({"improve", "improve a task's nominal path around trouble spot
                    "segments, then the final path: the best verified round, where a later round must beat the\n"
                    "best so far on the same seeds (more successes, or fewer pushes by more than one standard\n"
                    "error of the paired differences). --holdout N verifies the first and the final path again on\n"
-                   "N fresh seeds (an unbiased before/after). Progress goes to stderr.\n"
+                   "N fresh seeds (an unbiased before/after). --accessibility marks only the trouble cells from\n"
+                   "which the path's next cell is not reached within 10 pushes (Fig. 4-33). Progress goes to stderr.\n"
                    "A report, not a run: exit 0 once the rounds ran (a path that stays troubled is a figure),\n"
                    "2 on bad input.\n",
                    {{"--task", 1},
@@ -102,6 +104,7 @@ cli::Register reg({"improve", "improve a task's nominal path around trouble spot
                     {"--seeds", 1},
                     {"--holdout", 1},
                     {"--mode", 1},
+                    {"--accessibility", 0},
                     {"--seed", 1},
                     {"--grid", 1},
                     {"--params", 1},

@@ -29,6 +29,16 @@ double pathLength(const PlannedPath& path, double d_max) {
 
 int markTrouble(const OccupancyGrid& grid, const PlannedPath& path, const std::vector<int>& trouble,
                 const ImproveOptions& opt, std::vector<uint8_t>& marks) {
+  std::vector<Cell> cells;
+  for (int t : trouble) {
+    if (t < 0 || size_t(t) + 1 >= path.waypoints.size()) continue;
+    for (Cell c : segmentCells(path, size_t(t))) cells.push_back(c);
+  }
+  return markCells(grid, path, cells, opt, marks);
+}
+
+int markCells(const OccupancyGrid& grid, const PlannedPath& path, const std::vector<Cell>& cells,
+              const ImproveOptions& opt, std::vector<uint8_t>& marks) {
   const GridSpec& sp = grid.spec;
   if (marks.size() != sp.cellCount()) marks.assign(sp.cellCount(), kMarkNone);
   const bool avoid = opt.mode != ImproveMode::AllowWallContact;
@@ -43,9 +53,8 @@ int markTrouble(const OccupancyGrid& grid, const PlannedPath& path, const std::v
     marks[idx] = m;
     ++added;
   };
-  for (int t : trouble) {
-    if (t < 0 || size_t(t) + 1 >= path.waypoints.size()) continue;
-    for (Cell c : segmentCells(path, size_t(t))) {
+  {
+    for (Cell c : cells) {
       // Way 1: the free cells the segment crosses (and a margin about them) turn gray.
       if (avoid) {
         const int ks = opt.gray_slices < 0 ? sp.nt : std::min(2 * opt.gray_slices + 1, sp.nt);
@@ -171,7 +180,19 @@ ImproveReport improvePath(const ImproveInputs& in, const ImproveOptions& opt, co
     if (progress) progress(cur);
     if (cur.trouble_segments.empty()) { rep.converged = true; rep.stop_reason = "no trouble segments"; break; }
     if (round >= opt.rounds) { rep.stop_reason = "round limit"; break; }
-    if (markTrouble(grid, path, cur.trouble_segments, opt, marks) == 0) {
+    int added;
+    if (opt.accessibility) {  // Fig. 4-33: only where the planner's assumed access fails
+      std::shared_ptr<ControllerLibrary> lib = in.library ? in.library : in.make_library();
+      const AccessReport a = troubleAccess(grid, *lib, in.world, path, cur.trouble_segments, in.params, opt.access);
+      ImproveRound& last = rep.rounds.back();
+      last.access_checked = true;
+      last.access_pairs = int(a.pairs.size());
+      last.access_accessible = a.accessible;
+      added = markCells(grid, path, a.inaccessibleCells(), opt, marks);
+    } else {
+      added = markTrouble(grid, path, cur.trouble_segments, opt, marks);
+    }
+    if (added == 0) {
       rep.converged = true;  // every trouble cell is marked already: nothing new to tell the planner
       rep.stop_reason = "marks unchanged";
       break;
@@ -224,6 +245,7 @@ nlohmann::json toJson(const ImproveRound& r, bool with_path) {
                       {"passable_cells", r.passable_cells},
                       {"used_gray", r.used_gray},
                       {"segments", segs}};
+  if (r.access_checked) j["access"] = {{"pairs", r.access_pairs}, {"accessible", r.access_accessible}};
   if (with_path) j["path"] = pathJson(r.path);
   return j;
 }

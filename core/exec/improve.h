@@ -13,6 +13,7 @@
 // best so far only on a paired comparison: more successes, or as many and fewer pushes by more than
 // `significance` standard errors of the per-seed differences (a lucky round on few seeds is not
 // taken for a better path).
+#include "core/exec/accessibility.h"
 #include "core/exec/verify.h"
 
 #include <functional>
@@ -47,6 +48,11 @@ struct ImproveOptions {
   /// rounds' own seeds. 0 skips it.
   int holdout_seeds = 0;
   TightRule rule;
+  /// Fig. 4-33: mark only the cells of a trouble segment from which the path's next cell is not
+  /// accessible within access.max_pushes pushes (core/exec/accessibility.h); where every one is, the
+  /// segment's trouble is not the planner's accessibility assumption and nothing is marked for it.
+  bool accessibility = false;
+  AccessOptions access;
   CancelToken cancel;
 };
 
@@ -71,6 +77,8 @@ struct ImproveRound {
   double success_rate = 0;
   int gray_cells = 0, passable_cells = 0;  // marks the round's plan was made with
   bool used_gray = false;             // the plan had to go through gray cells
+  bool access_checked = false;        // ImproveOptions::accessibility: the trouble cells were tried
+  int access_pairs = 0, access_accessible = 0;  // cell → next-cell pairs tried, and how many were accessible
   PlannedPath path;
   std::vector<uint8_t> marks;         // the marks the round's path was planned and verified with
   std::vector<SegmentVerdict> segments;
@@ -105,6 +113,10 @@ ImproveReport improvePath(const ImproveInputs& in, const ImproveOptions& opt, co
 /// number of cells newly marked. Exposed for tests and the studio's overlay.
 int markTrouble(const OccupancyGrid& grid, const PlannedPath& path, const std::vector<int>& trouble,
                 const ImproveOptions& opt, std::vector<uint8_t>& marks);
+
+/// The marks of markTrouble for a chosen set of a path's cells (the accessibility-filtered marking).
+int markCells(const OccupancyGrid& grid, const PlannedPath& path, const std::vector<Cell>& cells,
+              const ImproveOptions& opt, std::vector<uint8_t>& marks);
 
 /// Normalized length (x, y, d_max·θ) along the waypoints of a path.
 double pathLength(const PlannedPath& path, double d_max);

@@ -90,6 +90,7 @@ ExperimentResult carKDelta(const ExperimentOptions& o) {
   nlohmann::json fig311 = nlohmann::json::object(), fig439 = nlohmann::json::object();
   double smooth_k1 = 0, smooth_kmax = 0;
   int rev_k1 = 0, rev_kmax = 0, both_found = 0;
+  double len_k1 = 0, len_kmax = 0;
   std::vector<int> k_by_rmax;  // over the first scene
   for (const std::string& name : scenes) {
     const CarScene sc = loadCarScene(resolveCarScenePath(name));
@@ -134,6 +135,8 @@ ExperimentResult carKDelta(const ExperimentOptions& o) {
       smooth_kmax += last.steering_changes / last.length;
       rev_k1 += first.reversals;
       rev_kmax += last.reversals;
+      len_k1 += first.length;
+      len_kmax += last.length;
     }
     fig311[name] = {{"delta_t", delta}, {"holonomic_cells", hol.holonomic.found ? int(hol.holonomic.cells.size()) : 0}, {"by_k", by_k}};
     // Fig. 4-39: R_max against the k chosen.
@@ -197,17 +200,21 @@ ExperimentResult carKDelta(const ExperimentOptions& o) {
   for (size_t i = 0; i < k_by_rmax.size(); ++i) ks_text += (i ? ", " : "") + std::to_string(k_by_rmax[i]);
   r.figures = {{"fig_3_11", fig311}, {"fig_4_39", fig439}, {"scenes", scenes}, {"kmax", kmax},
                {"steering_changes_per_m_k1", smooth_k1}, {"steering_changes_per_m_k3", smooth_kmax},
-               {"reversals_k1", rev_k1}, {"reversals_k3", rev_kmax}, {"k_by_rmax", k_by_rmax}};
+               {"reversals_k1", rev_k1}, {"reversals_k3", rev_kmax}, {"length_m_k1", len_k1}, {"length_m_k3", len_kmax},
+               {"k_by_rmax", k_by_rmax}};
   char h[300];
   std::snprintf(h, sizeof h,
                 "steering changes per metre k=1 %.2f -> k=3 %.2f (reversals %d -> %d, %d scenes); k chosen for R_max 0..4 on %s: %s",
                 smooth_k1, smooth_kmax, rev_k1, rev_kmax, both_found, scenes.front().c_str(), ks_text.c_str());
   r.headline = h;
   char ours[200];
-  std::snprintf(ours, sizeof ours, "%.2f (k=1) -> %.2f (k=3) steering changes/m; reversals %d -> %d", smooth_k1, smooth_kmax, rev_k1, rev_kmax);
-  r.rows.push_back({"§3.3.2, Fig. 3-11", "path smoothness as the sequence length k grows (no shots)",
+  std::snprintf(ours, sizeof ours, "k=1 -> k=3: reversals %d -> %d, length %.1f -> %.1f m, steering changes/m %.2f -> %.2f",
+                rev_k1, rev_kmax, len_k1, len_kmax, smooth_k1, smooth_kmax);
+  r.rows.push_back({"§3.3.2, Fig. 3-11", "backchained paths as the sequence length k grows (shots off, " +
+                        std::to_string(both_found) + " car scenes)",
                     "longer sequences give smoother paths (pictures, no number)", ours, 0,
-                    std::to_string(both_found) + " car scenes"});
+                    "fewer reversals and shorter paths; steering changes per metre do not fall (the k = 1 table's "
+                    "merged outcomes already avoid the thrashing of Fig. 4-38)"});
   r.rows.push_back({"§4.3.1, Fig. 4-39", "k chosen for R_max = 0..4 (" + scenes.front() + ")",
                     "low R_max: short paths (2) set k and delta; high R_max: paths like 1 (no number)", ks_text, 0,
                     "k = the smallest reaching as many neighbouring cells as any k <= " + std::to_string(kmax)});
