@@ -36,5 +36,6 @@ ExperimentResult pegInHole(const ExperimentOptions& o);            // 6. §5.4, 
 ExperimentResult pointRobot(const ExperimentOptions& o);           // §1.2, Fig. 1-17
 ExperimentResult ambiguousContexts(const ExperimentOptions& o);    // §1.2.4, eq. 6.7
 ExperimentResult carKDelta(const ExperimentOptions& o);            // §3.3.2 Fig. 3-11, §4.3.1 Fig. 4-39
+ExperimentResult accessibilityStudy(const ExperimentOptions& o);   // §4.2.7, Fig. 4-33
 
 } // namespace lcnp::exp

@@ -39,6 +39,10 @@ const std::vector<Experiment>& experiments() {
       {"car-kdelta", "Car: sequence length k and reversals R_max", "§3.3.2 Fig. 3-11, §4.3.1 Fig. 4-39",
        "backchaining with longer action sequences gives smoother paths; R_max decides which paths set k and delta",
        exp::carKDelta},
+      {"accessibility", "Accessibility of adjacent cells in path improvement", "§4.2.7, Fig. 4-33",
+       "in the pushing domain adjacent cells were always accessible with T <= 10 pushes (small-time local "
+       "controllability, Lynch and Mason), so local controllers with state do not add power",
+       exp::accessibilityStudy},
   };
   return list;
 }

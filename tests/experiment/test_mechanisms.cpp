@@ -82,3 +82,12 @@ TEST(MechanismExperiment, CarKDeltaTablesGrowWithKAndRMax) {
   }
   EXPECT_LT(by_r[0]["coverage"].get<int>(), by_r[4]["coverage"].get<int>());
 }
+
+TEST(MechanismExperiment, AccessibilityIsMeasuredOnTheTroubleCells) {
+  ExperimentResult r = runQuickMechanism("accessibility");
+  const json& f = r.figures;
+  ASSERT_GT(f["trouble_round0"].get<int>(), 0);  // the triangle through the gap has trouble
+  EXPECT_GT(f["pairs"].get<int>(), 0);
+  EXPECT_LE(f["accessible"].get<int>(), f["pairs"].get<int>());
+  EXPECT_LE(f["marked_accessibility"].get<int>(), f["marked_plain"].get<int>());
+}
