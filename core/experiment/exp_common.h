@@ -37,5 +37,6 @@ ExperimentResult pointRobot(const ExperimentOptions& o);           // §1.2, Fig
 ExperimentResult ambiguousContexts(const ExperimentOptions& o);    // §1.2.4, eq. 6.7
 ExperimentResult carKDelta(const ExperimentOptions& o);            // §3.3.2 Fig. 3-11, §4.3.1 Fig. 4-39
 ExperimentResult accessibilityStudy(const ExperimentOptions& o);   // §4.2.7, Fig. 4-33
+ExperimentResult contextsBound(const ExperimentOptions& o);        // §4.2.6, the O(2^{n/2}) contexts
 
 } // namespace lcnp::exp

@@ -43,6 +43,8 @@ const std::vector<Experiment>& experiments() {
        "in the pushing domain adjacent cells were always accessible with T <= 10 pushes (small-time local "
        "controllability, Lynch and Mason), so local controllers with state do not add power",
        exp::accessibilityStudy},
+      {"contexts-bound", "Contexts met against the O(2^{n/2}) bound", "§4.2.6",
+       "the number of local contexts met rarely exceeded O(2^{n/2}) of the 2^{2n} possible", exp::contextsBound},
   };
   return list;
 }

@@ -91,3 +91,15 @@ TEST(MechanismExperiment, AccessibilityIsMeasuredOnTheTroubleCells) {
   EXPECT_LE(f["accessible"].get<int>(), f["pairs"].get<int>());
   EXPECT_LE(f["marked_accessibility"].get<int>(), f["marked_plain"].get<int>());
 }
+
+TEST(MechanismExperiment, ContextsPerRunAreCountedAgainstTheBound) {
+  ExperimentResult r = runQuickMechanism("contexts-bound");
+  const json& f = r.figures;
+  EXPECT_GT(f["runs"].get<int>(), 0);
+  const double median = f["contexts_per_run"]["median"], max = f["contexts_per_run"]["max"];
+  EXPECT_GE(median, 1.0);  // free space at least
+  EXPECT_LE(median, max);
+  EXPECT_LE(max, 64.0);
+  // A run meets a subset of what lies next to its path, which is a subset of the whole C-space's.
+  for (const json& t : f["tasks"]) EXPECT_LE(t["path_tube_contexts"].get<int>(), t["cspace_contexts"].get<int>());
+}
