@@ -38,5 +38,6 @@ ExperimentResult ambiguousContexts(const ExperimentOptions& o);    // §1.2.4, e
 ExperimentResult carKDelta(const ExperimentOptions& o);            // §3.3.2 Fig. 3-11, §4.3.1 Fig. 4-39
 ExperimentResult accessibilityStudy(const ExperimentOptions& o);   // §4.2.7, Fig. 4-33
 ExperimentResult contextsBound(const ExperimentOptions& o);        // §4.2.6, the O(2^{n/2}) contexts
+ExperimentResult forwardChaining(const ExperimentOptions& o);      // §3.3.1 with the simulator
 
 } // namespace lcnp::exp

@@ -45,6 +45,10 @@ const std::vector<Experiment>& experiments() {
        exp::accessibilityStudy},
       {"contexts-bound", "Contexts met against the O(2^{n/2}) bound", "§4.2.6",
        "the number of local contexts met rarely exceeded O(2^{n/2}) of the 2^{2n} possible", exp::contextsBound},
+      {"forward-chaining", "Forward chaining with a simulator-based ExpandAndCheck", "§3.3.1, §4.2.7",
+       "in the pushing domain, using the local controllers in the planner to generate successive states buys no "
+       "additional power",
+       exp::forwardChaining},
   };
   return list;
 }

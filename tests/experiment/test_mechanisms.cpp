@@ -103,3 +103,12 @@ TEST(MechanismExperiment, ContextsPerRunAreCountedAgainstTheBound) {
   // A run meets a subset of what lies next to its path, which is a subset of the whole C-space's.
   for (const json& t : f["tasks"]) EXPECT_LE(t["path_tube_contexts"].get<int>(), t["cspace_contexts"].get<int>());
 }
+
+TEST(MechanismExperiment, ForwardChainingIsVerifiedAgainstThePlannersPath) {
+  ExperimentResult r = runQuickMechanism("forward-chaining");
+  const json& t = r.figures["tasks"][0];
+  ASSERT_TRUE(t["forward_chain"]["found"].get<bool>());
+  EXPECT_GT(t["forward_chain"]["checks"].get<int>(), 0);
+  EXPECT_TRUE(t.contains("planner") && t.contains("forward"));
+  EXPECT_GE(r.figures["no_gain_tasks"].get<int>(), 1);  // the thesis's claim on the quick task
+}
