@@ -86,8 +86,8 @@ ExperimentResult accessibilityStudy(const ExperimentOptions& o) {
   char ours[200];
   std::snprintf(ours, sizeof ours, "%.0f%% (%d of %d pairs, %d trials each)", 100 * frac, accessible, pairs, access.access.trials);
   r.rows.push_back({"§4.2.7, Fig. 4-33", "adjacent cells accessible within T <= 10 pushes (trouble-segment cells)",
-                    "always, in the examples tried", ours, plain.seeds,
-                    "sensing error (1 cm) is larger than a cell (3.6 mm): the aim at a neighbour is noise-bound"});
+                    "100% (always, in the examples tried)", ours, access.access.trials,
+                    "a neighbour 3.6 mm away is aimed at through the 1 cm sensing ball (a likely cause, not separated out)"});
   std::snprintf(ours, sizeof ours, "%d -> %d (all marked) / %d (inaccessible marked)", before, after_plain, after_access);
   r.rows.push_back({"§4.2.7", "trouble segments before -> after improvement, " + std::to_string(tasks.size()) + " library tasks",
                     "replanning moves the trouble spots; does not always converge", ours, plain.seeds, ""});
