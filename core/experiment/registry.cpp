@@ -28,6 +28,27 @@ const std::vector<Experiment>& experiments() {
        exp::pathImprovement},
       {"peg-in-hole", "Planar peg-in-hole by pushing", "§5.4, Figs. 5-10, 5-11",
        "the peg is pushed into the hole; the segments near the entry are the hardest", exp::pegInHole},
+      {"point-robot", "Chapter 1 point robot: local controllers vs the plain map", "§1.2, Fig. 1-17",
+       "with a position sensing error eight times the hole's width and a random context error, the local "
+       "controllers around a two-segment nominal path bring the point robot into the hole",
+       exp::pointRobot},
+      {"ambiguity", "Ambiguous contexts and knowledge-set estimation", "§1.2.4, §6.3 eq. 6.7",
+       "when the context is ambiguous one of the possible controllers is chosen at random; a knowledge set "
+       "(forward projection intersected with the sensor interpretation) bounds where the state can be",
+       exp::ambiguousContexts},
+      {"car-kdelta", "Car: sequence length k and reversals R_max", "§3.3.2 Fig. 3-11, §4.3.1 Fig. 4-39",
+       "backchaining with longer action sequences gives smoother paths; R_max decides which paths set k and delta",
+       exp::carKDelta},
+      {"accessibility", "Accessibility of adjacent cells in path improvement", "§4.2.7, Fig. 4-33",
+       "in the pushing domain adjacent cells were always accessible with T <= 10 pushes (small-time local "
+       "controllability, Lynch and Mason), so local controllers with state do not add power",
+       exp::accessibilityStudy},
+      {"contexts-bound", "Contexts met against the O(2^{n/2}) bound", "§4.2.6",
+       "the number of local contexts met rarely exceeded O(2^{n/2}) of the 2^{2n} possible", exp::contextsBound},
+      {"forward-chaining", "Forward chaining with a simulator-based ExpandAndCheck", "§3.3.1, §4.2.7",
+       "in the pushing domain, using the local controllers in the planner to generate successive states buys no "
+       "additional power",
+       exp::forwardChaining},
   };
   return list;
 }

@@ -1,0 +1,114 @@
+// The experiments of issue #16's mechanisms in their quick mode: each runs, writes its plots and
+// result.json with its thesis rows, and its figures show what the experiment claims.
+#include "core/experiment/experiment.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+using namespace lcnp;
+using nlohmann::json;
+
+namespace {
+ExperimentResult runQuickMechanism(const std::string& name) {
+  const Experiment* e = findExperiment(name);
+  EXPECT_NE(e, nullptr) << name;
+  if (!e) return {};
+  ExperimentOptions o;
+  o.quick = true;
+  auto dir = std::filesystem::temp_directory_path() / ("lcnp-mech-" + name + "-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  o.out_dir = dir.string();
+  ExperimentResult r = runExperiment(*e, o);
+  std::printf("[%s] %s\n", name.c_str(), r.headline.c_str());
+  bool png = false, svg = false;
+  for (const std::string& f : r.files) {
+    EXPECT_TRUE(std::filesystem::exists(f)) << f;
+    png |= f.size() > 4 && f.substr(f.size() - 4) == ".png";
+    svg |= f.size() > 4 && f.substr(f.size() - 4) == ".svg";
+  }
+  EXPECT_TRUE(png && svg) << "a plot in both formats";
+  json saved = json::parse(std::ifstream(o.out_dir + "/result.json"));
+  EXPECT_EQ(saved["figures"], r.figures);
+  EXPECT_FALSE(r.rows.empty()) << "a thesis-results row";
+  EXPECT_EQ(saved["rows"].size(), r.rows.size());
+  for (const ThesisRow& row : r.rows) {
+    EXPECT_FALSE(row.figure.empty());
+    EXPECT_FALSE(row.thesis.empty());
+    EXPECT_FALSE(row.ours.empty());
+  }
+  std::filesystem::remove_all(dir);
+  return r;
+}
+} // namespace
+
+TEST(MechanismExperiment, PointRobotLocalControllersBeatThePlainMap) {
+  ExperimentResult r = runQuickMechanism("point-robot");
+  const double lcnp = r.figures["lcnp"]["success_rate"], plain = r.figures["plain_map"]["success_rate"];
+  EXPECT_GE(lcnp, 0.7);
+  EXPECT_GT(lcnp, plain + 0.2);
+  // With a budget large enough both get in (the plain map by the noise's dithering); with no sensing
+  // error both do.
+  const json& last = r.figures["by_budget"].back();
+  EXPECT_GE(last["lcnp"]["success_rate"].get<double>(), 0.95);
+  EXPECT_GE(r.figures["by_sensing_error"][0]["lcnp"]["success_rate"].get<double>(), 0.95);
+}
+
+TEST(MechanismExperiment, AmbiguityIsCountedAndTheKnowledgeSetEstimatesBetter) {
+  ExperimentResult r = runQuickMechanism("ambiguity");
+  const json& s = r.figures["settings"];
+  EXPECT_GT(s["nearest/plain"]["ambiguous_fraction"].get<double>(), 0.0);
+  EXPECT_EQ(s["nearest/plain"]["random_changes_fraction"].get<double>(), 0.0);
+  EXPECT_GT(s["random/plain"]["random_changes_fraction"].get<double>(), 0.0);
+  EXPECT_LT(s["nearest/knowledge"]["mean_estimate_error_mm"].get<double>(), s["nearest/plain"]["mean_estimate_error_mm"].get<double>());
+}
+
+TEST(MechanismExperiment, CarKDeltaTablesGrowWithKAndRMax) {
+  ExperimentResult r = runQuickMechanism("car-kdelta");
+  const json& by_k = r.figures["fig_3_11"]["parallel-park"]["by_k"];
+  ASSERT_EQ(by_k.size(), 3u);
+  for (size_t i = 0; i < by_k.size(); ++i) {
+    EXPECT_TRUE(by_k[i]["found"].get<bool>()) << "k = " << i + 1;
+    if (i) EXPECT_GT(by_k[i]["table_size"].get<int>(), by_k[i - 1]["table_size"].get<int>());
+  }
+  // Fig. 4-39: more reversals allowed never shrinks the cells one sequence reaches, nor the k chosen.
+  const json& by_r = r.figures["fig_4_39"]["parallel-park"];
+  ASSERT_EQ(by_r.size(), 5u);
+  for (size_t i = 1; i < by_r.size(); ++i) {
+    EXPECT_GE(by_r[i]["coverage"].get<int>(), by_r[i - 1]["coverage"].get<int>());
+    EXPECT_GE(by_r[i]["k"].get<int>(), by_r[i - 1]["k"].get<int>());
+    if (by_r[i]["found"].get<bool>()) EXPECT_LE(by_r[i]["reversals"].get<int>(), by_r[i]["rmax"].get<int>());
+  }
+  EXPECT_LT(by_r[0]["coverage"].get<int>(), by_r[4]["coverage"].get<int>());
+}
+
+TEST(MechanismExperiment, AccessibilityIsMeasuredOnTheTroubleCells) {
+  ExperimentResult r = runQuickMechanism("accessibility");
+  const json& f = r.figures;
+  ASSERT_GT(f["trouble_round0"].get<int>(), 0);  // the triangle through the gap has trouble
+  EXPECT_GT(f["pairs"].get<int>(), 0);
+  EXPECT_LE(f["accessible"].get<int>(), f["pairs"].get<int>());
+  EXPECT_LE(f["marked_accessibility"].get<int>(), f["marked_plain"].get<int>());
+}
+
+TEST(MechanismExperiment, ContextsPerRunAreCountedAgainstTheBound) {
+  ExperimentResult r = runQuickMechanism("contexts-bound");
+  const json& f = r.figures;
+  EXPECT_GT(f["runs"].get<int>(), 0);
+  const double median = f["contexts_per_run"]["median"], max = f["contexts_per_run"]["max"];
+  EXPECT_GE(median, 1.0);  // free space at least
+  EXPECT_LE(median, max);
+  EXPECT_LE(max, 64.0);
+  // A run meets a subset of what lies next to its path, which is a subset of the whole C-space's.
+  for (const json& t : f["tasks"]) EXPECT_LE(t["path_tube_contexts"].get<int>(), t["cspace_contexts"].get<int>());
+}
+
+TEST(MechanismExperiment, ForwardChainingIsVerifiedAgainstThePlannersPath) {
+  ExperimentResult r = runQuickMechanism("forward-chaining");
+  const json& t = r.figures["tasks"][0];
+  ASSERT_TRUE(t["forward_chain"]["found"].get<bool>());
+  EXPECT_GT(t["forward_chain"]["checks"].get<int>(), 0);
+  EXPECT_TRUE(t.contains("planner") && t.contains("forward"));
+  EXPECT_GE(r.figures["no_gain_tasks"].get<int>(), 1);  // the thesis's claim on the quick task
+}
