@@ -22,7 +22,7 @@ ExperimentResult forwardChaining(const ExperimentOptions& o) {
   }
   const int seeds = seedsOr(o, 8, 4);
   nlohmann::json per_task = nlohmann::json::array();
-  int worse_or_equal = 0;
+  int worse_or_equal = 0, pruned_found = 0, pruned_lost = 0;
   double sa = 0, sb = 0, pa = 0, pb = 0;
   Plot bars;
   bars.title = "Planner's path vs forward chaining with the simulator (sec. 3.3.1)";
@@ -51,9 +51,18 @@ ExperimentResult forwardChaining(const ExperimentOptions& o) {
     ep.prebuild_contexts = false;
     const PlannedPath nominal = planPath(*grid, task.start, task.goal);
     auto lib = make_library();
-    const ForwardChainResult f = forwardChainPlan(*grid, *lib, world, nominal, task.start, task.goal, ep, {});
-    nlohmann::json row = {{"task", scene_name + "/" + task_id}, {"forward_chain", toJson(f)},
+    // The thesis's second way first (unreached neighbours left out); where that cuts the tube, its
+    // first way (every neighbour added, ordered by difficulty; unreached ones cost 4·T).
+    ForwardChainResult f = forwardChainPlan(*grid, *lib, world, nominal, task.start, task.goal, ep, {});
+    nlohmann::json row = {{"task", scene_name + "/" + task_id}, {"forward_chain_pruned", toJson(f)},
                           {"nominal_cells", nominal.cells.size() - 1}};
+    ++(f.path.found ? pruned_found : pruned_lost);
+    if (!f.path.found) {
+      ForwardChainOptions ordered;
+      ordered.prune_inaccessible = false;
+      f = forwardChainPlan(*grid, *lib, world, nominal, task.start, task.goal, ep, ordered);
+    }
+    row["forward_chain"] = toJson(f);
     if (f.path.found) {
       VerifyOptions vo;
       vo.seeds = seeds;
@@ -73,7 +82,8 @@ ExperimentResult forwardChaining(const ExperimentOptions& o) {
   bars.series = {ba, bb};
   savePlot(o, bars, "forward_chaining", r.files);
   const double n = std::max<size_t>(1, bars.categories.size());
-  r.figures = {{"tasks", per_task}, {"seeds", seeds}, {"no_gain_tasks", worse_or_equal},
+  r.figures = {{"tasks", per_task}, {"seeds", seeds}, {"no_gain_tasks", worse_or_equal}, {"pruned_found", pruned_found},
+               {"pruned_lost", pruned_lost},
                {"planner_success", sa / n}, {"forward_success", sb / n}, {"planner_pushes", pa / n}, {"forward_pushes", pb / n}};
   char h[300];
   std::snprintf(h, sizeof h,
@@ -85,7 +95,10 @@ ExperimentResult forwardChaining(const ExperimentOptions& o) {
   std::snprintf(ours, sizeof ours, "no gain on %d of %zu tasks (success %.2f vs %.2f, pushes %.1f vs %.1f)", worse_or_equal,
                 bars.categories.size(), sb / n, sa / n, pb / n, pa / n);
   r.rows.push_back({"§3.3.1, §4.2.7", "forward chaining with the simulator vs the planner's path (pushing)",
-                    "no additional power in the pushing domain", ours, seeds, ""});
+                    "no additional power in the pushing domain", ours, seeds,
+                    pruned_lost ? "pruning unreached neighbours cut the tube on " + std::to_string(pruned_lost) +
+                                      " task(s); those searched again with every neighbour ordered by difficulty"
+                                : ""});
   return r;
 }
 
