@@ -148,13 +148,13 @@ ExperimentResult ambiguousContexts(const ExperimentOptions& o) {
                     "random choice among the possible controllers (no rate given)", ours, runs, ""});
   std::snprintf(ours, sizeof ours, "%.1f mm vs %.1f mm plain; success %.2f vs %.2f", nk["mean_estimate_error_mm"].get<double>(),
                 np["mean_estimate_error_mm"].get<double>(), nk["success_rate"].get<double>(), np["success_rate"].get<double>());
+  r.rows.push_back({"§6.3, eq. 6.7", "knowledge-set estimate: mean position error and success vs the plain reading",
+                    "future work (not implemented in the thesis)", ours, runs, ""});
   std::snprintf(ours, sizeof ours, "%.0f%% with the knowledge set vs %.0f%% with the sensing ball",
                 100 * nk["ambiguous_fraction"].get<double>(), 100 * np["ambiguous_fraction"].get<double>());
   r.rows.push_back({"§3.4, Fig. 3-14c", "ambiguous cycles when the forward projection (knowledge set) narrows the region",
                     "forward projection can tell A from B (illustrated, no number)", ours, runs,
                     std::to_string(nk["knowledge_resets"].get<int>()) + " resets: readings outside the projected set"});
-  r.rows.push_back({"§6.3, eq. 6.7", "knowledge-set estimate: mean position error and success vs the plain reading",
-                    "future work (not implemented in the thesis)", ours, runs, ""});
   return r;
 }
 

@@ -33,6 +33,8 @@ ExperimentResult runQuickMechanism(const std::string& name) {
   EXPECT_EQ(saved["figures"], r.figures);
   EXPECT_FALSE(r.rows.empty()) << "a thesis-results row";
   EXPECT_EQ(saved["rows"].size(), r.rows.size());
+  for (size_t i = 0; i < r.rows.size(); ++i)  // each row says its own number
+    for (size_t j = i + 1; j < r.rows.size(); ++j) EXPECT_NE(r.rows[i].ours, r.rows[j].ours) << r.rows[i].quantity;
   for (const ThesisRow& row : r.rows) {
     EXPECT_FALSE(row.figure.empty());
     EXPECT_FALSE(row.thesis.empty());
