@@ -39,5 +39,6 @@ ExperimentResult carKDelta(const ExperimentOptions& o);            // §3.3.2 Fi
 ExperimentResult accessibilityStudy(const ExperimentOptions& o);   // §4.2.7, Fig. 4-33
 ExperimentResult contextsBound(const ExperimentOptions& o);        // §4.2.6, the O(2^{n/2}) contexts
 ExperimentResult forwardChaining(const ExperimentOptions& o);      // §3.3.1 with the simulator
+ExperimentResult sensorResolution(const ExperimentOptions& o);     // §3.4, Fig. 3-13
 
 } // namespace lcnp::exp

@@ -49,6 +49,10 @@ const std::vector<Experiment>& experiments() {
        "in the pushing domain, using the local controllers in the planner to generate successive states buys no "
        "additional power",
        exp::forwardChaining},
+      {"sensor-resolution", "Path features below the sensor resolution", "§3.4, Fig. 3-13",
+       "turns and intermediate points of the nominal path, and geometry, below the sensor resolution make the "
+       "trajectory controller believe it passed waypoints it has not; they can be checked geometrically",
+       exp::sensorResolution},
   };
   return list;
 }

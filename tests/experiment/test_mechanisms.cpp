@@ -114,3 +114,14 @@ TEST(MechanismExperiment, ForwardChainingIsVerifiedAgainstThePlannersPath) {
   EXPECT_TRUE(t.contains("planner") && t.contains("forward"));
   EXPECT_GE(r.figures["no_gain_tasks"].get<int>(), 1);  // the thesis's claim on the quick task
 }
+
+TEST(MechanismExperiment, SensorResolutionCheckCountsThePathsFeatures) {
+  ExperimentResult r = runQuickMechanism("sensor-resolution");
+  const json& f = r.figures;
+  ASSERT_GT(f["checked"].get<int>(), 0);
+  EXPECT_LE(f["flagged"].get<int>(), f["checked"].get<int>());
+  EXPECT_LE(f["close_gaps"].get<int>(), f["waypoint_gaps"].get<int>());
+  EXPECT_LE(f["cells_below"].get<int>(), f["cells"].get<int>());
+  // The gap scene's tasks pass through a gap narrower than the sensing ball: some cells are below it.
+  EXPECT_GT(f["cells_below"].get<int>(), 0);
+}
