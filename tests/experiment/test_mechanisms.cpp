@@ -33,6 +33,8 @@ ExperimentResult runQuickMechanism(const std::string& name) {
   EXPECT_EQ(saved["figures"], r.figures);
   EXPECT_FALSE(r.rows.empty()) << "a thesis-results row";
   EXPECT_EQ(saved["rows"].size(), r.rows.size());
+  for (size_t i = 0; i < r.rows.size(); ++i)  // each row says its own number
+    for (size_t j = i + 1; j < r.rows.size(); ++j) EXPECT_NE(r.rows[i].ours, r.rows[j].ours) << r.rows[i].quantity;
   for (const ThesisRow& row : r.rows) {
     EXPECT_FALSE(row.figure.empty());
     EXPECT_FALSE(row.thesis.empty());
@@ -111,4 +113,15 @@ TEST(MechanismExperiment, ForwardChainingIsVerifiedAgainstThePlannersPath) {
   EXPECT_GT(t["forward_chain"]["checks"].get<int>(), 0);
   EXPECT_TRUE(t.contains("planner") && t.contains("forward"));
   EXPECT_GE(r.figures["no_gain_tasks"].get<int>(), 1);  // the thesis's claim on the quick task
+}
+
+TEST(MechanismExperiment, SensorResolutionCheckCountsThePathsFeatures) {
+  ExperimentResult r = runQuickMechanism("sensor-resolution");
+  const json& f = r.figures;
+  ASSERT_GT(f["checked"].get<int>(), 0);
+  EXPECT_LE(f["flagged"].get<int>(), f["checked"].get<int>());
+  EXPECT_LE(f["close_gaps"].get<int>(), f["waypoint_gaps"].get<int>());
+  EXPECT_LE(f["cells_below"].get<int>(), f["cells"].get<int>());
+  // The gap scene's tasks pass through a gap narrower than the sensing ball: some cells are below it.
+  EXPECT_GT(f["cells_below"].get<int>(), 0);
 }
