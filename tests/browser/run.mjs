@@ -401,7 +401,7 @@ async function pushSection(browser, url) {
     dt.items.add(new File(['{"not": "a record"}\n'], 'bad.jsonl'));
     document.getElementById('table').dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
   });
-  await until(async () => (await page.textContent('#status')).includes('bad.jsonl: line 1'), 'the bad file error');
+  await until(async () => (await page.textContent('#errors')).includes('bad.jsonl: line 1'), 'the bad file error (in the error log)');
   check(true, 'a malformed .jsonl is reported with its line');
   await page.click('#live');
 
@@ -631,6 +631,174 @@ async function pushSection(browser, url) {
   }
 }
 
+// ---- layout, sessions and errors (issue 17): a page at 1280×800 and on a 390×844 phone -------------
+// Elements whose text is cut at their own edge (scrollWidth past clientWidth) among the visible ones.
+async function clipped(page) {
+  return page.evaluate(() => [...document.querySelectorAll('button, label, .badge, summary, select, th, td, #status, #errors li span, .legend li')]
+    .filter((e) => e.offsetParent !== null && e.clientWidth > 0 && e.scrollWidth > e.clientWidth + 1)
+    .map((e) => `${e.tagName.toLowerCase()}#${e.id || ''}: "${e.textContent.slice(0, 40)}" ${e.scrollWidth}>${e.clientWidth}`));
+}
+const noSideScroll = (page) => page.evaluate(() => ({ scroll: document.documentElement.scrollWidth, width: window.innerWidth }));
+async function inViewport(page, sel) {
+  const b = await page.locator(sel).boundingBox();
+  const vp = page.viewportSize();
+  return !!b && b.x >= 0 && b.y >= 0 && b.x + b.width <= vp.width + 0.5 && b.y + b.height <= vp.height + 0.5;
+}
+
+async function layoutSection(browser) {
+  console.log('layout, sessions, errors');
+  const before = (await api('GET', '/api/sessions')).sessions.length;
+  const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(e.message));
+  // a page without ?session= makes its own session (it never attaches to another one)
+  await page.goto(pageUrl());
+  await until(() => page.evaluate(() => window.lcnp && window.lcnp.sessionId && window.lcnp.scene && window.lcnp.state), 'the page\'s own session');
+  const own = await page.evaluate(() => window.lcnp.sessionId);
+  const after = (await api('GET', '/api/sessions')).sessions;
+  check(after.length === before + 1 && after.some((x) => x.id === own), 'a page without ?session= makes its own session', `${before} → ${after.length}`);
+  check(page.url().includes('session=' + own), 'and names it in its address');
+  check(await page.inputValue('#scene') === 'peg-in-hole', 'the scene picker shows the session\'s scene');
+  await api('POST', `/api/sessions/${own}/command`, { cmd: 'set_params', values: QUICK });
+
+  // numbers without the sentinels: no "−0°", no "360°", "1 reversal", no 1e9 ms heartbeat
+  const f = await page.evaluate(async () => {
+    const m = await import('/format.js');
+    const arm = await import('/arm.js');
+    return { a: m.deg(-0.01), b: m.deg(359.97), c: m.deg(-90), d: m.count(1, 'reversal'), e: m.count(3, 'reversal'), g: m.degDelta(-0.04),
+             hb: arm.describeStatus({ kind: 'rig', address: 'h:1', link: 'connecting', heartbeat_age_ms: 1e9, arm: { joints: [0, 0, 0, 0, 0, 0], frames: [[0, 0, 0], [0, 0, 0.5]] } }) };
+  });
+  check(f.a === '0.0°' && f.b === '0.0°' && f.c === '270.0°' && f.g === '0.0°', 'angles have no "−0°" or "360°"', JSON.stringify(f));
+  check(f.d === '1 reversal' && f.e === '3 reversals', 'counts have the right plural', JSON.stringify(f));
+  check(!/1000000000|e\+9/.test(f.hb) && f.hb.includes('heartbeat none yet'), 'a heartbeat never seen reads "none yet"', f.hb);
+
+  // the status bar in the viewport, no sideways scrolling, no clipped text
+  check(await page.locator('meta[name=viewport]').count() === 1, 'the page has a viewport meta');
+  check(await inViewport(page, '#statusbar'), 'the status bar is in the viewport at 1280×800');
+  let w = await noSideScroll(page);
+  check(w.scroll <= w.width, 'no horizontal scroll at 1280×800', JSON.stringify(w));
+  check((await clipped(page)).length === 0, 'no clipped text at 1280×800', (await clipped(page)).join(' | '));
+
+  // the legend has an entry per thing drawn, in the palette's colours
+  const legend = await page.evaluate(() => [...document.querySelectorAll('#table-legend li')].map((l) => [l.dataset.role, l.textContent]));
+  const want = await page.evaluate(async () => (await import('/legend.js')).TABLE_LEGEND.map((e) => e[0]));
+  check(want.every((r) => legend.some((l) => l[0] === r)) && legend.length === want.length, 'the table legend lists every entry', JSON.stringify(legend));
+  for (const [role, text] of [['object', 'pushed object'], ['start-ghost', 'start'], ['goal-ghost', 'goal']])
+    check(legend.some((l) => l[0] === role && l[1] === text), `the legend names the ${text}`);
+  const sliceLegend = await page.evaluate(() => document.querySelectorAll('#slice-legend li').length);
+  check(sliceLegend >= 5, 'the slice legend lists its entries', String(sliceLegend));
+  const labels = await page.evaluate(() => window.lcnp.labels);
+  check(['pushed object: peg', 'start', 'goal'].every((t) => labels.some((b) => b.text.includes(t))), 'the table labels the pushed object, the start and the goal', JSON.stringify(labels.map((b) => b.text)));
+  const overlap = labels.some((a, i) => labels.some((b, j) => j > i && a.x < b.x + b.w && b.x < a.x + a.w && a.y - a.h < b.y && b.y - b.h < a.y));
+  check(!overlap, 'the table labels do not overlap', JSON.stringify(labels));
+
+  // before the C-space: the slice says how to build it; "Build C-space" builds it and the slice is drawn
+  const sliceShot0 = await shot(page.locator('#slice'), '20-slice-empty');
+  await page.click('#build');
+  await until(() => page.evaluate(() => window.lcnp.slice && window.lcnp.state.cspace), 'the C-space slice', 20000);
+  await sleep(200);
+  const pal = await page.evaluate(() => window.lcnp.scene.palette);
+  const sa = await analyse(page, await shot(page.locator('#slice'), '21-slice-built'), { occupied: hexRgb(pal['occupied-cell']), boundary: hexRgb(pal['c-obstacle-boundary']) });
+  check(sa.colours.occupied.n > 500 && sa.colours.boundary.n > 50, 'the slice is drawn from its JSON in the palette (occupied cells, boundary)', JSON.stringify(sa.colours));
+  check(await differing(page, sliceShot0, await page.locator('#slice').screenshot()) > 1000, 'building the C-space changes the slice');
+
+  // an error stays in the log through the state updates until dismissed
+  await page.selectOption('#backend-name', 'rig');
+  await page.fill('#backend-address', 'nonsense');
+  await page.click('#backend-apply');
+  await until(() => page.evaluate(() => document.querySelectorAll('#errors li').length > 0), 'the error in the log');
+  await page.click('#plan');
+  await until(() => page.evaluate(() => window.lcnp.state.path && window.lcnp.state.path.found), 'a path', 20000);
+  await page.click('#step');
+  await sleep(800);  // many state updates
+  const log = await page.evaluate(() => [...document.querySelectorAll('#errors li')].map((l) => l.textContent));
+  check(log.some((t) => t.includes('HOST:PORT') && t.includes('nonsense')), 'a bad rig address is refused with the reason, and the error stays', JSON.stringify(log));
+  check(await inViewport(page, '#errors'), 'the error log is in the viewport');
+  await shot(page, '22-error-log');
+  await page.click('#errors li button');
+  await until(() => page.evaluate(() => document.querySelectorAll('#errors li').length === 0), 'the error dismissed');
+  check(true, 'dismissing the error removes it');
+  await page.selectOption('#backend-name', 'sim');
+  await page.fill('#backend-address', '');
+
+  // the run's figures: a plot with axes, tick labels, titles and a legend (pixels in known regions)
+  for (let k = 0; k < 4; ++k) { await page.click('#step'); await sleep(150); }
+  await until(() => page.evaluate(() => window.lcnp.state.run && window.lcnp.state.run.trail.length >= 4 && window.lcnp.plot && !window.lcnp.plot.empty), 'the plot');
+  await sleep(150);
+  const plot = await page.evaluate(() => window.lcnp.plot);
+  const pw = await page.evaluate(() => document.getElementById('metrics').width);
+  const ps = await page.locator('#metrics').screenshot();
+  writeFileSync(path.join(outDir, 'web-browser-23-plot.png'), ps);
+  const region = (x0, y0, x1, y1) => page.evaluate(async ({ b64, r, pw }) => {
+    const img = new Image(); img.src = 'data:image/png;base64,' + b64; await img.decode();
+    const k = img.width / pw;  // screenshot px per canvas px
+    const c = new OffscreenCanvas(img.width, img.height); const g = c.getContext('2d'); g.drawImage(img, 0, 0);
+    const d = g.getImageData(Math.round(r[0] * k), Math.round(r[1] * k), Math.max(1, Math.round((r[2] - r[0]) * k)), Math.max(1, Math.round((r[3] - r[1]) * k))).data;
+    let dark = 0; for (let i = 0; i < d.length; i += 4) if (d[i] + d[i + 1] + d[i + 2] < 300) dark++;
+    return dark;
+  }, { b64: ps.toString('base64'), r: [x0, y0, x1, y1], pw });
+  const [L, T, R, B] = plot.plot;
+  check(await region(0, T, 16, B) > 30, 'the plot has a y-axis title', String(await region(0, T, 16, B)));
+  check(await region(18, T, L - 6, B) > 30, 'and y tick labels', String(await region(18, T, L - 6, B)));
+  check(await region(L, B + 6, R, B + 20) > 30, 'and x tick labels', String(await region(L, B + 6, R, B + 20)));
+  check(await region(L, B + 22, R, B + 40) > 20, 'and an x-axis title');
+  check(await region(L, 2, R, T - 4) > 30 && plot.series.length >= 1, 'and a legend', JSON.stringify(plot.series));
+  const pa = await analyse(page, ps, { truth: hexRgb(pal['true-pose']) });
+  check(pa.colours.truth.n > 30, 'the run is plotted in its colour', JSON.stringify(pa.colours.truth));
+  const st = await page.textContent('#status');
+  check(/paused after \d+ push/.test(st) && !/−0\.0°|θ=360/.test(st), 'the status reads what is happening', st);
+  await shot(page, '24-desktop');
+
+  // a stale ?session= is an error on the page, with the list to choose from; nothing is attached
+  const page2 = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+  page2.on('pageerror', (e) => errors.push(e.message));
+  const count0 = (await api('GET', '/api/sessions')).sessions.length;
+  await page2.goto(pageUrl('session=0123456789abcdef0123456789abcdef'));
+  await until(() => page2.evaluate(() => window.lcnp && window.lcnp.errors.length > 0), 'the stale-session error');
+  await sleep(300);
+  check(await page2.evaluate(() => window.lcnp.sessionId) === null, 'a stale ?session= id attaches to no session');
+  check((await page2.evaluate(() => window.lcnp.errors)).some((t) => t.includes('unknown or has expired')), 'and says so on the page');
+  check((await api('GET', '/api/sessions')).sessions.length === count0, 'and makes no session by itself');
+  check(await page2.isVisible('#sessions-panel') && await page2.locator(`#sessions-list tr[data-id="${own}"]`).count() === 1, 'the live sessions are listed to join');
+  const rowText = await page2.textContent(`#sessions-list tr[data-id="${own}"]`);
+  check(rowText.includes('peg-in-hole') && /paused|idle|running/.test(rowText) && /\d+ (s|min)/.test(rowText), 'with scene, status and age', rowText);
+  await shot(page2, '25-stale-session');
+  await page2.click(`#sessions-list tr[data-id="${own}"] button`);
+  await until(() => page2.evaluate((own) => window.lcnp.sessionId === own && window.lcnp.state, own), 'joined');
+  check(true, 'joining a listed session is one click');
+  await page2.close();
+
+  // the phone: 390×844, watch a run, step, pause, E-STOP
+  const phone = await browser.newPage({ viewport: { width: 390, height: 844 }, deviceScaleFactor: 2, isMobile: true, hasTouch: true });
+  phone.on('pageerror', (e) => errors.push(e.message));
+  await phone.goto(pageUrl('session=' + own));
+  await until(() => phone.evaluate(() => window.lcnp && window.lcnp.scene && window.lcnp.state), 'the phone page');
+  await sleep(300);
+  w = await noSideScroll(phone);
+  check(w.scroll <= w.width, 'no horizontal scroll at 390×844', JSON.stringify(w));
+  const tb = await phone.locator('#table').boundingBox();
+  check(tb.width >= 340 && tb.x >= 0 && tb.x + tb.width <= 390, 'the table fills the phone\'s width', JSON.stringify(tb));
+  const font = await phone.evaluate(() => parseFloat(getComputedStyle(document.getElementById('step')).fontSize));
+  check(font >= 13, 'readable text on the phone', String(font));
+  check(await inViewport(phone, '#estop') && await inViewport(phone, '#status'), 'E-STOP and the status stay in the phone\'s viewport');
+  await shot(phone, '26-phone');
+  await phone.tap('#step');
+  await until(() => phone.evaluate(() => window.lcnp.state.run && window.lcnp.state.run.trail.length >= 6), 'a step on the phone');
+  await phone.tap('#run');
+  await until(() => phone.evaluate(() => ['running', 'succeeded', 'failed'].includes(window.lcnp.state.status)), 'the run on the phone');
+  await phone.tap('#pause');
+  await until(() => phone.evaluate(() => window.lcnp.state.status !== 'running'), 'paused on the phone');
+  await phone.tap('#estop');
+  check(true, 'step, run, pause and E-STOP work by touch on the phone');
+  check((await clipped(phone)).length === 0, 'no clipped text on the phone', (await clipped(phone)).join(' | '));
+  await phone.evaluate(() => window.scrollTo(0, 10000));
+  check(await inViewport(phone, '#statusbar'), 'the status bar stays in view when scrolled');
+  await shot(phone, '27-phone-run');
+  check(errors.length === 0, 'no errors in the page console (layout)', errors.join(' | '));
+  await page.close();
+  await phone.close();
+}
+
 // ---- the request gate from a real browser (docs/web-api.md "Security") -------------------------
 // The page loaded as http://localhost:PORT is another origin than http://127.0.0.1:PORT: what it
 // sends there is a cross-site request, which Chromium marks with its Origin and the server refuses.
@@ -681,8 +849,10 @@ async function main() {
   const browser = await chromium.launch({ executablePath: CHROMIUM, headless: true, args: ['--no-sandbox'] });
   try {
     await securitySection(browser);
-    await carSection(browser, url);
-    if (process.env.LCNP_BROWSER_ONLY !== 'car') await pushSection(browser, url);
+    const only = process.env.LCNP_BROWSER_ONLY;  // car | layout: only that part (after the security one)
+    if (!only || only === 'layout') await layoutSection(browser);
+    if (only !== 'layout') await carSection(browser, url);
+    if (!only) await pushSection(browser, url);
   } finally {
     await browser.close();
     proc.kill('SIGTERM');

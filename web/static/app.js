@@ -1,14 +1,22 @@
-// The browser client: one session at a time (?session=ID, else the server's first, else a new one
-// from the chosen scene), its state streamed over the WebSocket (polled when that fails). Panels:
-// the table (editing by dragging, replay with a scrubber), the C-space slice, the camera, the arm.
+// The browser client: one session at a time, its state streamed over the WebSocket (polled when that
+// fails). A page owns the session it made (?session=ID names it; a page without one makes a new
+// one); following another live session is an explicit choice from the Join list, and an unknown or
+// expired id is an error on the page, never a silent switch to someone else's session. Panels: the
+// table (editing by dragging, replay with a scrubber, a legend), the run's figures, the parameters,
+// the C-space slice (drawn from its JSON), the camera, the arm. The status bar and the error log
+// (errors stay until dismissed) stay in the viewport.
 // A car scene (state.domain "car", docs/car.md) shows instead the car panels of car.js: Plan & track,
 // the figures, the car parameters and a scrubber along the tracked run; the pushing panels hide.
 import { call, fetchBlob, fetchOk, openStream } from './api.js';
-import { drawArm, describeStatus, hasArm, ms } from './arm.js';
+import { drawArm, describeStatus, hasArm } from './arm.js';
 import { cameraPanel } from './camera.js';
-import { carCanvasHeight, carFigures, carSummary, carView, drawCarScene } from './car.js';
+import { CAR_COLOURS, carCanvasHeight, carFigures, carSummary, carView, drawCarScene } from './car.js';
 import { drawTable, makeView, pickEditable } from './draw.js';
+import { age, count, deg, degDelta, metres, ms } from './format.js';
+import { SLICE_LEGEND, TABLE_LEGEND, cssColour, fillLegend } from './legend.js';
+import { drawPlot, runSeries } from './plot.js';
 import { describeRecord, parseRunLog, recordedContext, replayState } from './replay.js';
+import { drawSlice } from './slice.js';
 
 const $ = (id) => document.getElementById(id);
 const canvas = $('table');
@@ -19,13 +27,44 @@ let drag = null;    // {kind: 'obstacle'|'start'|'goal', id, pose, from: [x, y],
 let replay = null;  // {records, index, source, context} while a recorded run is shown
 let playTimer = null, cameraKey = '', lastCameraAt = 0;
 const cellGeometry = new Map();  // "i,j,k" → GET …/context?cell= (for replayed cells)
+let labels = [];  // the table's label boxes (canvas px)
+let shownBackend = null, plotLayout = null, paramSpecs = null, profiles = null;  // the backend the arm panel was last folded for
 let carAt = null, carRunKey = '', carPlayTimer = null, carSpecs = null;  // the car domain's view
 const PUSH_CANVAS_HEIGHT = canvas.height;
 const isCar = () => !!(state && state.domain === 'car');
 
+// ---- the error log: each error stays until dismissed (a repeat counts up instead of a new line) ----
+const errorLog = [];  // {text, count, at}
 function showError(e) {
-  $('status').textContent = 'error: ' + e.message;
-  $('status').classList.add('error');
+  const text = e && e.message ? e.message : String(e);
+  const last = errorLog[errorLog.length - 1];
+  if (last && last.text === text) { last.count++; last.at = new Date(); }
+  else errorLog.push({ text, count: 1, at: new Date() });
+  while (errorLog.length > 20) errorLog.shift();
+  showErrors();
+}
+
+function showErrors() {
+  const list = $('errors');
+  list.textContent = '';
+  errorLog.forEach((e, i) => {
+    const li = document.createElement('li');
+    const t = document.createElement('span');
+    t.textContent = `${e.at.toLocaleTimeString()}  error: ${e.text}${e.count > 1 ? ` (×${e.count})` : ''}`;
+    const b = document.createElement('button');
+    b.textContent = '✕';
+    b.title = 'dismiss';
+    b.setAttribute('aria-label', 'dismiss this error');
+    b.onclick = () => { errorLog.splice(i, 1); showErrors(); };
+    li.append(t, b);
+    list.append(li);
+  });
+  fitBar();
+}
+
+// the page's bottom padding follows the bar's height, so nothing hides behind it
+function fitBar() {
+  document.body.style.setProperty('--bar-h', $('statusbar').offsetHeight + 8 + 'px');
 }
 
 function redraw() {
@@ -37,11 +76,12 @@ function redraw() {
   }
   if (replay) {
     const view = replayState(state, replay.records, replay.index);
-    drawTable(canvas, scene, view, replay.context, null,
+    labels = drawTable(canvas, scene, view, replay.context, null,
               { index: replay.index, count: replay.records.length, source: replay.source });
   } else {
-    drawTable(canvas, scene, state, context, drag, null);
+    labels = drawTable(canvas, scene, state, context, drag, null);
   }
+  fillLegend($('table-legend'), TABLE_LEGEND, scene.palette);
 }
 
 async function refreshScene() {
@@ -51,19 +91,42 @@ async function refreshScene() {
   redraw();
 }
 
+// What is happening, in a sentence or two (the status bar); the State panel has the whole JSON.
 function summary(s) {
-  const lines = [`status: ${s.status}${s.message ? ' — ' + s.message : ''}`, `task: ${s.task_id}  backend: ${s.backend}`];
-  if (s.cspace) lines.push(`C-space: ${s.cspace.grid.join('×')} cells, ${s.cspace.occupied} occupied`);
-  if (s.path) lines.push(`path: ${s.path.found ? s.path.cells + ' cells, ' + s.path.segments.length + ' segments' : 'none: ' + s.path.reason}`);
   const r = s.run;
+  const pushes = r ? r.metrics.steps ?? 0 : 0;
+  const segs = s.path && s.path.found ? s.path.segments.length : 0;
+  const what = {
+    empty: 'no scene',
+    idle: s.path && s.path.found ? 'ready: path planned — press Run or Step'
+      : s.cspace ? 'ready: C-space built — press Plan' : 'ready — press Build C-space or Plan',
+    building: `building the C-space${s.progress ? ` (${Math.round(s.progress * 100)} %)` : ''}…`,
+    planning: 'planning the path…',
+    running: `running: ${count(pushes, 'push', 'pushes')}`,
+    paused: r ? `paused after ${count(pushes, 'push', 'pushes')} — press Run to go on, Step for one more` : 'paused',
+    succeeded: `succeeded: the object reached the goal in ${count(pushes, 'push', 'pushes')}`,
+    failed: 'failed',
+    error: 'error',
+  }[s.status] || s.status;
+  const parts = [what + (s.message ? ' — ' + s.message : '')];
   if (r) {
-    const bits = Object.entries(r.context_bits).map(([k, b]) => (b ? k : '')).filter(Boolean).join(' ') || 'free';
-    lines.push(`segment ${r.segment}  cell [${r.cell.join(', ')}]  context ${r.context} (${bits})  controller ${r.controller}`);
-    const p = r.true || r.sensed;
-    lines.push(`pose x=${p.x.toFixed(4)} y=${p.y.toFixed(4)} θ=${p.theta_deg.toFixed(1)}°  outcome: ${r.outcome}`);
-    lines.push(`pushes: ${r.metrics.steps ?? ''}  replans: ${r.metrics.replans ?? ''}`);
+    const bits = Object.entries(r.context_bits).filter(([, b]) => b).map(([k]) => k.replace('theta', 'θ').replace('-', '−')).join(' ') || 'free';
+    if (segs) parts.push(`segment ${r.segment + 1}/${segs}`);
+    parts.push(`cell [${r.cell.join(', ')}]`, `context ${r.context} (${bits})`);
+    const p = livePoseOf(r);
+    if (p) parts.push(`pose x=${metres(p.x)} y=${metres(p.y)} θ=${deg(p.theta_deg)}`);
+    if (r.metrics.replans) parts.push(count(r.metrics.replans, 'replan'));
+  } else if (s.cspace) {
+    parts.push(`C-space ${s.cspace.grid.join('×')}, ${s.cspace.occupied} occupied`);
   }
-  return lines.join('\n');
+  if (s.path && !s.path.found && s.path.reason) parts.push('no path: ' + s.path.reason);
+  return parts.join(' · ');
+}
+
+function livePoseOf(r) {
+  const t = r.trail || [];
+  if (r.context < 0 && t.length) { const [x, y, theta_deg] = t[t.length - 1]; return { x, y, theta_deg }; }
+  return r.true || r.sensed;
 }
 
 // ---- backend and arm -------------------------------------------------------------------------
@@ -80,19 +143,36 @@ function showBackend(s) {
   if (document.activeElement !== $('backend-name') && $('backend-name').value !== s.backend &&
       [...$('backend-name').options].some((o) => o.value === s.backend))
     $('backend-name').value = s.backend;
-  // the arm panel
+  // the arm panel: folded while the backend is the simulation (no arm), unfolded when it changes to one
+  if (s.backend !== shownBackend) {
+    shownBackend = s.backend;
+    $('arm-panel').open = s.backend !== 'sim' || hasArm(bs);
+  }
   drawArm($('arm'), bs);
   $('arm-info').textContent = describeStatus(bs);
   const link = $('arm-link');
-  link.textContent = hasArm(bs) ? `link: ${bs.link}  ♥ ${ms(bs.heartbeat_age_ms)}` : 'link: —';
+  link.textContent = hasArm(bs) ? `link: ${bs.link}  ♥ ${bs.heartbeat_age_ms >= 1e8 ? 'none yet' : ms(bs.heartbeat_age_ms)}` : 'link: —';
   link.className = 'badge' + (bs.link ? ' ' + bs.link : '');
   $('arm-progress').value = hasArm(bs) ? Number(bs.arm.trajectory_progress || 0) : 0;
+}
+
+/** The problem with a rig address (as core/robot parseHostPort), or '' when it is HOST:PORT. */
+export function addressProblem(a) {
+  const c = a.lastIndexOf(':');
+  if (c <= 0 || c + 1 === a.length) return `the rig address must be HOST:PORT, got '${a}'`;
+  const host = a.slice(0, c), port = a.slice(c + 1);
+  if (/\s/.test(host)) return `the rig address' host has spaces: '${host}'`;
+  if (!/^[0-9]+$/.test(port) || Number(port) < 1 || Number(port) > 65535) return `the rig address' port must be 1–65535, got '${port}'`;
+  return '';
 }
 
 async function chooseBackend() {
   if (!sessionId) return;
   const name = $('backend-name').value;
   const address = $('backend-address').value.trim();
+  const bad = name === 'rig' && address ? addressProblem(address) : '';
+  $('backend-address').setCustomValidity(bad);
+  if (bad) { showError(new Error(bad)); return; }
   const body = { name, options: address ? { address } : {} };
   try {
     await call('POST', `/api/sessions/${sessionId}/backend`, body);
@@ -140,7 +220,7 @@ function showCarStep() {
   const r = state && state.car_run, n = r && r.tracked ? r.tracked.length : 0;
   const i = carAt == null ? n - 1 : carAt;
   const p = n ? r.tracked[i] : null;
-  $('car-step').textContent = p ? `pose ${i + 1}/${n}: x=${p[0].toFixed(2)} y=${p[1].toFixed(2)} θ=${p[2].toFixed(1)}°` : '';
+  $('car-step').textContent = p ? `pose ${i + 1}/${n}: x=${metres(p[0], 2)} y=${metres(p[1], 2)} θ=${degDelta(p[2])}` : '';
 }
 
 function stopCarPlay() {
@@ -254,6 +334,8 @@ async function onCarState(s) {
     showCarStep();
   }
   showCarFigures(s);
+  showScenePicked();
+  showPlot();
 }
 
 async function onState(s) {
@@ -265,7 +347,8 @@ async function onState(s) {
     return;
   }
   $('status').textContent = summary(s);
-  $('status').classList.toggle('error', s.status === 'error');
+  $('status').classList.toggle('error', s.status === 'error' || s.status === 'failed');
+  fitBar();
   $('state').textContent = JSON.stringify({ ...s, run: s.run ? { ...s.run, trail: `(${s.run.trail.length} poses)`, sensed_trail: undefined } : null, params: undefined }, null, 1);
   showBackend(s);
   try {
@@ -275,27 +358,69 @@ async function onState(s) {
     if (ck !== contextKey) {
       contextKey = ck;
       context = s.run && s.cspace ? await call('GET', `/api/sessions/${sessionId}/context`) : null;
+      // the slice follows the run's θ (its current cell's slice) unless the box is unticked
+      if (context && $('theta-follow').checked && document.activeElement !== $('theta'))
+        $('theta').value = String(Math.round(context.current.theta_deg) % 360);
     }
-    const lk = s.cspace ? s.cspace.ms + ':' + $('theta').value : '';
+    const lk = [s.cspace ? s.cspace.ms : '', $('theta').value, ck, s.path ? s.path.ms : ''].join(':');
     if (lk !== sliceKey) { sliceKey = lk; updateSlice(); }
+    await buildParams();
   } catch (e) { /* transient (busy, deleted): the next state retries */ }
+  if (state !== s) return;
+  showScenePicked();
+  fillParams(s);
   followCamera(s);
+  showPlot();
   redraw();
 }
 
+// The scene picker shows the session's scene (it is also what "New session" starts from).
+function showScenePicked() {
+  if (!scene || document.activeElement === $('scene')) return;
+  const name = scene.domain === 'car' ? scene.car_scene && scene.car_scene.name : scene.scene && scene.scene.name;
+  if (name && $('scene').value !== name && [...$('scene').options].some((o) => o.value === name)) $('scene').value = name;
+}
+
+function showPlot() {
+  const pal = paletteOf();
+  let series = [], xlabel = 'push', ylabel = 'distance to goal (cm)';
+  if (isCar()) {
+    series = carSeries();
+    xlabel = 'tracking step';
+    ylabel = 'distance to goal (m)';
+  } else if (pal) {
+    series = runSeries(replay ? replayState(state, replay.records, replay.index) : state, pal, cssColour);
+  }
+  plotLayout = drawPlot($('metrics'), { series, xlabel, ylabel, empty: isCar() ? 'press Plan & track' : 'no run yet: press Step or Run' });
+  plotLayout.series = series.map((x) => x.label);
+}
+
+// The car run's figure: the tracked run's distance to the goal per step.
+function carSeries() {
+  const r = state && state.car_run, cs = scene && scene.car_scene;
+  if (!r || !r.tracked || !cs || !cs.goal) return [];
+  const g = Array.isArray(cs.goal) ? cs.goal : [cs.goal.x, cs.goal.y];
+  const c = CAR_COLOURS;
+  return [{ label: 'tracked run', colour: c.tracked, points: r.tracked.map((p, i) => [i, Math.hypot(p[0] - g[0], p[1] - g[1])]) }];
+}
+
+function paletteOf() { return scene && scene.palette ? scene.palette : null; }
+
+// The slice from its JSON (the cells, the boundary, the run's cell), drawn in the shared palette.
+let slice = null;
 function updateSlice() {
   const theta = $('theta').value;
-  $('theta-val').textContent = theta + '°';
-  if (!state || !state.cspace) { ++sliceAsked; $('slice').removeAttribute('src'); return; }
-  // fetched with the token header (an <img src> could only carry it in the URL), shown as a blob URL
+  $('theta-val').textContent = deg(Number(theta), 0);
+  const pal = paletteOf();
+  if (!pal) return;
+  fillLegend($('slice-legend'), SLICE_LEGEND, pal);
+  const draw = () => drawSlice($('slice'), pal, slice, {
+    path: scene && scene.path, goal: state && state.task && state.task.goal, context,
+    message: state && state.status === 'building' ? 'building the C-space…' : '' });
+  if (!state || !state.cspace) { ++sliceAsked; slice = null; draw(); return; }
   const want = ++sliceAsked;
-  fetchBlob(`/api/sessions/${sessionId}/slice?theta_deg=${theta}&format=png&v=${encodeURIComponent(state.cspace.ms)}`)
-    .then((b) => {
-      if (want !== sliceAsked) return;  // a newer slice was asked for meanwhile
-      const img = $('slice');
-      if (img.src.startsWith('blob:')) URL.revokeObjectURL(img.src);
-      img.src = URL.createObjectURL(b);
-    })
+  call('GET', `/api/sessions/${sessionId}/slice?theta_deg=${theta}&format=json`)
+    .then((j) => { if (want === sliceAsked) { slice = j; draw(); } })
     .catch(() => { /* transient (busy, deleted): the next state retries */ });
 }
 
@@ -304,11 +429,16 @@ async function poll() {
 }
 
 function follow(id) {
+  $('sessions-panel').hidden = true;
+  carSpecs = paramSpecs = profiles = null;
+  $('params').textContent = '';
+  shownBackend = null;
   sessionId = id;
   sceneKey = contextKey = sliceKey = cameraKey = carRunKey = '';
   scene = null;
   cellGeometry.clear();
-  $('session').textContent = 'session ' + id;
+  $('session').textContent = 'session ' + id.slice(0, 8) + '…';
+  $('session').title = 'session ' + id;
   const u = new URL(location.href);
   u.searchParams.set('session', id);
   history.replaceState(null, '', u);
@@ -324,6 +454,28 @@ async function newSession() {
   follow(r.id);
 }
 
+// The Join list: every live session with its scene, status and idle time; joining is a click.
+async function showSessions(why) {
+  const live = (await call('GET', '/api/sessions')).sessions;
+  $('sessions-why').textContent = why || (live.length ? 'joining a session shares its runs and edits with whoever made it' : '');
+  const t = $('sessions-list');
+  t.textContent = '';
+  const head = t.insertRow();
+  for (const h of ['scene', 'domain', 'status', 'idle', 'session', '']) { const th = document.createElement('th'); th.textContent = h; head.append(th); }
+  if (!live.length) t.insertRow().insertCell().textContent = 'no live sessions';
+  for (const x of live) {
+    const row = t.insertRow();
+    row.dataset.id = x.id;
+    for (const v of [x.scene, x.domain, x.status, age(x.idle_s), x.id.slice(0, 8) + '…']) row.insertCell().textContent = v;
+    const b = document.createElement('button');
+    b.textContent = x.id === sessionId ? 'this page' : 'Join';
+    b.disabled = x.id === sessionId;
+    b.onclick = () => follow(x.id);
+    row.insertCell().append(b);
+  }
+  $('sessions-panel').hidden = false;
+}
+
 function action(path, bodyFn) {
   return async () => {
     if (!sessionId) return;
@@ -332,6 +484,81 @@ function action(path, bodyFn) {
       if (!ws || ws.readyState !== WebSocket.OPEN) poll();
     } catch (e) { showError(e); }
   };
+}
+
+// ---- the parameters (all declared ones, by group) and the profiles --------------------------------
+
+async function buildParams() {
+  if (paramSpecs || !sessionId) return;
+  const r = await call('POST', `/api/sessions/${sessionId}/command`, { cmd: 'params' });
+  paramSpecs = r.specs;
+  profiles = Array.isArray(r.profiles) && r.profiles.length ? r.profiles : null;
+  const sel = $('profile');
+  sel.textContent = '';
+  if (profiles) {
+    sel.add(new Option('(custom)', ''));
+    for (const p of profiles) { const o = new Option(p.name, p.name); o.title = p.help || ''; sel.add(o); }
+  }
+  $('profile-box').hidden = !profiles;
+  const box = $('params');
+  box.textContent = '';
+  let group = null;
+  for (const p of paramSpecs) {
+    if (p.group === 'car') continue;  // the car form has them
+    if (p.group !== group) { group = p.group; const h = document.createElement('h3'); h.textContent = group; box.append(h); }
+    const label = document.createElement('label');
+    label.textContent = p.label || p.name;
+    label.title = [p.help, p.unit ? 'unit: ' + p.unit : '', p.min !== undefined ? `range ${p.min} … ${p.max}` : ''].filter(Boolean).join('\n');
+    let input;
+    if (p.kind === 'choice' && Array.isArray(p.choices)) {
+      input = document.createElement('select');
+      for (const c of p.choices) input.add(new Option(c, c));
+    } else {
+      input = document.createElement('input');
+      if (p.kind === 'bool') input.type = 'checkbox';
+      else {
+        input.type = 'number';
+        if (p.min !== undefined) input.min = p.min;
+        if (p.max !== undefined) input.max = p.max;
+        input.step = p.kind === 'int' ? '1' : 'any';
+      }
+    }
+    input.id = 'pp-' + p.name;
+    input.dataset.name = p.name;
+    input.dataset.kind = p.kind;
+    input.title = label.title;
+    label.htmlFor = input.id;
+    box.append(label, input);
+  }
+}
+
+function fillParams(s) {
+  const values = s.params || {};
+  for (const input of $('params').querySelectorAll('[data-name]')) {
+    if (document.activeElement === input || !(input.dataset.name in values)) continue;
+    const v = values[input.dataset.name];
+    if (input.type === 'checkbox') input.checked = !!v; else input.value = v;
+  }
+  const prof = s.profile || '';
+  if (profiles && document.activeElement !== $('profile')) $('profile').value = prof;
+  $('profile-badge').hidden = !prof;
+  $('profile-badge').textContent = 'profile: ' + prof;
+}
+
+async function setParam(input) {
+  if (!input.dataset || !input.dataset.name || !sessionId) return;
+  const k = input.dataset.kind;
+  const value = input.type === 'checkbox' ? input.checked : k === 'int' ? parseInt(input.value, 10) : k === 'double' ? Number(input.value) : input.value;
+  try {
+    await call('POST', `/api/sessions/${sessionId}/command`, { cmd: 'set_param', name: input.dataset.name, value });
+    input.setCustomValidity('');
+    poll();
+  } catch (e) { input.setCustomValidity(e.message); showError(e); }
+}
+
+async function applyProfile(name) {
+  if (!name || !sessionId) return;
+  try { await call('POST', `/api/sessions/${sessionId}/command`, { cmd: 'profile', name }); poll(); } catch (e) { showError(e); }
 }
 
 // ---- scene editing by dragging ----------------------------------------------------------------
@@ -507,6 +734,14 @@ async function start() {
   $('estop').onclick = emergencyStop;
   $('backend-apply').onclick = chooseBackend;
   $('new').onclick = () => newSession().catch(showError);
+  $('sessions-new').onclick = () => newSession().catch(showError);
+  $('join').onclick = () => showSessions().catch(showError);
+  $('sessions-close').onclick = () => { $('sessions-panel').hidden = true; };
+  $('build').onclick = action('build_cspace');
+  $('theta-follow').onchange = () => { contextKey = ''; if (state) onState(state); };
+  $('params').addEventListener('change', (ev) => setParam(ev.target));
+  $('profile').onchange = () => applyProfile($('profile').value);
+  new ResizeObserver(fitBar).observe($('statusbar'));
   $('theta').oninput = updateSlice;
   $('car-run').onclick = carRun;
   $('car-cancel').onclick = action('cancel');
@@ -534,11 +769,18 @@ async function start() {
     };
     group('Pushing scenes', lists.scenes, 'peg-in-hole');
     group('Car scenes', lists.car_scenes, null);
+    // ?session=ID follows that session; an unknown one is an error (with the list to choose from),
+    // never a silent switch; without one the page makes its own
     const wanted = new URLSearchParams(location.search).get('session');
     const live = (await call('GET', '/api/sessions')).sessions;
     if (wanted && live.some((s) => s.id === wanted)) follow(wanted);
-    else if (live.length) follow(live[0].id);
-    else await newSession();
+    else if (wanted) {
+      const why = `session ${wanted} is unknown or has expired: make a new one or join a live one`;
+      $('session').textContent = 'no session';
+      $('status').textContent = why;
+      showError(new Error(why));
+      await showSessions(why);
+    } else await newSession();
   } catch (e) { showError(e); }
 }
 
@@ -553,6 +795,10 @@ window.lcnp = {
   get carAt() { return carAt; },
   get replay() { return replay && { index: replay.index, count: replay.records.length, source: replay.source, record: replay.records[replay.index] }; },
   get camera() { return camera && camera.view; },
+  get labels() { return labels; },
+  get errors() { return errorLog.map((e) => e.text); },
+  get plot() { return plotLayout; },
+  get slice() { return slice && { k: slice.k, nx: slice.nx, ny: slice.ny }; },
   /** What a drag at table point (x, y) would pick up. */
   pick(x, y) { return scene ? pickEditable(scene, state, [x, y]) : null; },
   /** Canvas pixel (CSS px from the canvas' top-left) of table point (x, y). */

@@ -7,6 +7,8 @@
 // [[x, y, z] × 7], "tool": [x, y, z], "waypoints": [[x, y, z] × 4], "trajectory_progress": 0..1,
 // "queue", "moving"}, "camera": {"frames", "last_stamp_s", "age_ms", "stale"}, "pushes"}.
 // With the simulation it is {"backend": "sim", "live": …}: there is no arm.
+import { ms } from './format.js';
+export { ms };  // "never" for the rig client's "no heartbeat yet" sentinel (1e9 ms)
 
 export const ARM_COLOURS = { link: '#37474f', joint: '#ffffff', tool: '#e53935', waypoint: '#1e88e5', base: '#795548' };
 
@@ -116,11 +118,6 @@ export function drawArm(canvas, status) {
   drawView(ctx, [half + 2, 0, half - 2, canvas.height], status, 0, 1, 'top (x–y)');
 }
 
-// A duration in ms for people: rounded; "never" for the client's "no heartbeat yet" (1e9).
-export function ms(v) {
-  if (typeof v !== 'number') return '? ms';
-  return v >= 1e8 ? 'never' : `${Math.round(v)} ms`;
-}
 
 /** Text lines about the link, heartbeat, faults, camera and trajectory. */
 export function describeStatus(status) {
@@ -131,7 +128,7 @@ export function describeStatus(status) {
   const a = status.arm;
   const deg = (r) => ((r * 180) / Math.PI).toFixed(1);
   const lines = [
-    `${status.kind} @ ${status.address || '?'}  link ${status.link}  heartbeat ${ms(status.heartbeat_age_ms)}` +
+    `${status.kind} @ ${status.address || '?'}  link ${status.link}  heartbeat ${status.heartbeat_age_ms >= 1e8 ? 'none yet' : ms(status.heartbeat_age_ms) + ' ago'}` +
       (status.estop ? '  E-STOP ACTIVE' : ''),
     `joints [${(a.joints || []).map(deg).join(', ')}]°  ${a.moving ? 'moving' : 'still'}  queue ${a.queue ?? 0}` +
       `  pushes ${status.pushes ?? 0}`,

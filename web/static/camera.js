@@ -2,6 +2,7 @@
 // found (GET …/camera): each detection's outline, reference point, θ and score (ambiguous ones
 // dashed and marked "?"), the calibration points, and, on a click, the table point under it
 // (through calibration.image_to_table).
+import { deg } from './format.js';
 import { call, fetchBlob } from './api.js';
 
 export const CAMERA_COLOURS = {
@@ -71,7 +72,7 @@ export function drawCamera(canvas, view, image, click) {
     ctx.moveTo(d.x_px, d.y_px);
     ctx.lineTo(d.x_px + 18 * scale * Math.cos(t), d.y_px + 18 * scale * Math.sin(t));
     ctx.stroke();
-    const label = `${d.model} θ=${d.theta_deg.toFixed(1)}° s=${d.score.toFixed(2)}${d.ambiguous ? ' ?' : ''}`;
+    const label = `${d.model} θ=${deg(d.theta_deg)} s=${d.score.toFixed(2)}${d.ambiguous ? ' ?' : ''}`;
     ctx.fillStyle = '#000';
     ctx.fillText(label, d.x_px + 9 * scale + 1, d.y_px - 9 * scale + 1);
     ctx.fillStyle = colour;
@@ -90,7 +91,7 @@ export function cameraPanel(el, getSession) {
     const lines = [`source: ${view.source}  ${view.width}×${view.height}  detect ${view.detect_ms.toFixed(1)} ms` +
                    (view.calibration && view.calibration.mirrored ? '  (mirrored)' : '')];
     for (const d of view.detections) {
-      lines.push(`${d.model}: (${d.x_px.toFixed(1)}, ${d.y_px.toFixed(1)}) px  θ ${d.theta_deg.toFixed(1)}°  score ${d.score.toFixed(2)}` +
+      lines.push(`${d.model}: (${d.x_px.toFixed(1)}, ${d.y_px.toFixed(1)}) px  θ ${deg(d.theta_deg)}  score ${d.score.toFixed(2)}` +
                  (d.ambiguous ? `  AMBIGUOUS (symmetry ${d.symmetry_order})` : '') +
                  (d.x_m !== undefined ? `  → table (${d.x_m.toFixed(4)}, ${d.y_m.toFixed(4)}) m` : ''));
     }

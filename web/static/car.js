@@ -4,6 +4,7 @@
 // the tracked run under noise, and on request the holonomic path with the plain controller's run
 // (Fig. 4-38). Data: GET /scene in the car domain ({domain, car_scene, drawing}) and the state's
 // "car_run" (carRunToJson with paths). Poses are [x, y, theta_deg] arrays; metres throughout.
+import { count, degDelta } from './format.js';
 
 export const CAR_COLOURS = {
   table: '#fbfbf7', border: '#555555', grid: '#e4e4dc', obstacle: '#5b6b7c', obstacleEdge: '#2f3b48',
@@ -266,8 +267,8 @@ export function carFigures(r, params) {
     ['table_size', 'table size', `${r.table_size} sequences (of ${r.raw_sequences}), reaching ${r.coverage}/26 cells`],
     ['expanded', 'expansions', String(r.expanded)],
     ['start_gap', 'start gap', fmt(r.start_gap, 3) + ' m'],
-    ['track', 'tracked run', `${t.steps} steps, ${t.reversals} reversals, ${t.replans || 0} re-plans, ${fmt(t.length)} m, final error ${fmt(t.final_position_error, 3)} m / ${fmt(t.final_theta_error_deg, 1)}°${t.collided ? ', collided' : ''}`],
-    ['plain', 'plain controller (holonomic path)', h.found ? `${h.plain_steps} steps, ${h.plain_reversals} reversals, ${h.plain_success ? 'reached the goal' : 'did not reach the goal'}` : 'no holonomic path'],
+    ['track', 'tracked run', `${count(t.steps, 'step')}, ${count(t.reversals, 'reversal')}, ${count(t.replans || 0, 're-plan')}, ${fmt(t.length)} m, final error ${fmt(t.final_position_error, 3)} m / ${degDelta(t.final_theta_error_deg, 1)}${t.collided ? ', collided' : ''}`],
+    ['plain', 'plain controller (holonomic path)', h.found ? `${count(h.plain_steps, 'step')}, ${count(h.plain_reversals, 'reversal')}, ${h.plain_success ? 'reached the goal' : 'did not reach the goal'}` : 'no holonomic path'],
   ];
 }
 
@@ -276,7 +277,7 @@ export function carSummary(s) {
   const cs = s.car_scene_name ? `car scene: ${s.car_scene_name}` : 'car scene';
   const lines = [`status: ${s.status}${s.message ? ' — ' + s.message : ''}`, cs];
   const r = s.car_run;
-  if (r) lines.push(r.found ? `path: ${fmt(r.path_length)} m, ${r.reversals} reversals; tracked ${r.success ? 'into the goal set' : 'without reaching the goal'}`
+  if (r) lines.push(r.found ? `path: ${fmt(r.path_length)} m, ${count(r.reversals, 'reversal')}; tracked ${r.success ? 'into the goal set' : 'without reaching the goal'}`
                             : 'no path: ' + (r.reason || ''));
   return lines.join('\n');
 }

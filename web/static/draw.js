@@ -8,6 +8,7 @@ export function makeView(canvas, ws) {
   const s = Math.min((canvas.width - 2 * m) / (x1 - x0), (canvas.height - 2 * m) / (y1 - y0));
   return {
     s,
+    width: canvas.width,
     px: (x, y) => [m + (x - x0) * s, canvas.height - m - (y - y0) * s],
     toTable: (px, py) => [x0 + (px - m) / s, y0 + (canvas.height - m - py) / s],
   };
@@ -108,13 +109,6 @@ function line(ctx, v, a, b, colour, width) {
   ctx.stroke();
 }
 
-function rect(ctx, v, r, colour, width) {
-  const [ax, ay] = v.px(r[0], r[3]), [bx, by] = v.px(r[2], r[1]);
-  ctx.strokeStyle = colour;
-  ctx.lineWidth = width;
-  ctx.strokeRect(ax, ay, bx - ax, by - ay);
-}
-
 /**
  * Draws everything: scene = GET /scene, state = GET /state (or a WebSocket state), context = GET
  * /context (or null).
@@ -150,7 +144,64 @@ export function drawTable(canvas, scene, state, context, drag, replay) {
       ctx.fillRect(px - 3, py - 3, 6, 6);
     }
   if (run) drawRun(ctx, v, pal, state, run, live, context);
+  const labels = drawLabels(ctx, v, d, state, live);
   if (replay) drawReplayMark(ctx, canvas, replay);
+  return labels;
+}
+
+function bbox(loop) {
+  const xs = loop.map((p) => p[0]), ys = loop.map((p) => p[1]);
+  return [Math.min(...xs), Math.min(...ys), Math.max(...xs), Math.max(...ys)];
+}
+
+/**
+ * The labels of the task's pushed object, its start and its goal, each above its shape (white halo,
+ * moved down past a label already placed so that none overlap). Returns the placed boxes.
+ */
+export function labelBoxes(ctx, v, drawing, state, live) {
+  const object = state && state.task ? state.task.object : null;
+  if (!object) return [];
+  const want = [];
+  const add = (loop, text) => {
+    const [x0, , x1, y1] = bbox(loop);
+    const [px, py] = v.px((x0 + x1) / 2, y1);
+    want.push({ text, x: px, y: py - 6 });
+  };
+  for (const sh of drawing.shapes) {
+    if (sh.id !== object) continue;
+    if (sh.role === 'goal-ghost') add(sh.outer, 'goal');
+    else if (sh.role === 'start-ghost') add(sh.outer, 'start');
+    else if (sh.role === 'object' && !live) add(sh.outer, `pushed object: ${object}`);
+  }
+  // before a run the object stands at its start (no start ghost): one label says both
+  const ghost = drawing.shapes.some((sh) => sh.id === object && sh.role === 'start-ghost');
+  if (!ghost) for (const w of want) if (w.text.startsWith('pushed object')) w.text += ' (at its start)';
+  if (live && state.object) add(placed(state.object.outer, live), `pushed object: ${object}`);
+  ctx.font = 'bold 13px system-ui, sans-serif';
+  const boxes = [];
+  for (const w of want) {
+    const tw = ctx.measureText(w.text).width;
+    let b = { text: w.text, x: Math.max(2, Math.min(v.width - tw - 2, w.x - tw / 2)), y: Math.max(14, w.y), w: tw, h: 15 };
+    for (let guard = 0; guard < 8; ++guard) {
+      const hit = boxes.find((o) => b.x < o.x + o.w + 4 && o.x < b.x + b.w + 4 && b.y - b.h < o.y && o.y - o.h < b.y);
+      if (!hit) break;
+      b = { ...b, y: hit.y + b.h + 2 };
+    }
+    boxes.push(b);
+  }
+  return boxes;
+}
+
+function drawLabels(ctx, v, drawing, state, live) {
+  const boxes = labelBoxes(ctx, v, drawing, state, live);
+  for (const b of boxes) {
+    ctx.lineWidth = 3;
+    ctx.strokeStyle = 'rgba(255,255,255,0.9)';
+    ctx.strokeText(b.text, b.x, b.y - 3);
+    ctx.fillStyle = '#111';
+    ctx.fillText(b.text, b.x, b.y - 3);
+  }
+  return boxes;
 }
 
 // The REPLAY mark: a frame round the canvas and a banner naming the record shown.
@@ -191,10 +242,31 @@ function drawRun(ctx, v, pal, state, run, live, context) {
     const [sx, sy, dx, dy] = run.push;
     line(ctx, v, [sx, sy], [sx + dx, sy + dy], pal.push, 2.5);
   }
-  // The context highlight on top: the current cell and its x/y neighbours (free green, occupied red).
-  if (context && context.current) {
-    for (const n of context.neighbours.slice(0, 4))
-      rect(ctx, v, n.rect, n.occupied ? pal['neighbour-occupied'] : pal['neighbour-free'], 2);
-    rect(ctx, v, context.current.rect, pal['current-cell'], 3);
-  }
+  if (context && context.current) drawContext(ctx, v, pal, context);
+}
+
+export const MIN_CELL_PX = 16;  // a grid cell is often 3–5 px: the highlight is drawn at least this big
+
+/**
+ * The context highlight on top: the current cell (a thick box, at least MIN_CELL_PX wide, with a
+ * ring round it) and its ±x/±y neighbours beside it at the same size (free green, occupied red).
+ */
+function drawContext(ctx, v, pal, context) {
+  const r = context.current.rect;
+  const [cx, cy] = v.px((r[0] + r[2]) / 2, (r[1] + r[3]) / 2);
+  const w = Math.max(MIN_CELL_PX, (r[2] - r[0]) * v.s), h = Math.max(MIN_CELL_PX, (r[3] - r[1]) * v.s);
+  const offsets = [[1, 0], [-1, 0], [0, -1], [0, 1]];  // +x −x +y −y (canvas y grows down)
+  context.neighbours.slice(0, 4).forEach((n, i) => {
+    const [ox, oy] = offsets[i];
+    ctx.strokeStyle = n.occupied ? pal['neighbour-occupied'] : pal['neighbour-free'];
+    ctx.lineWidth = 3;
+    ctx.strokeRect(cx + ox * w - w / 2 + 2, cy + oy * h - h / 2 + 2, w - 4, h - 4);
+  });
+  ctx.strokeStyle = pal['current-cell'];
+  ctx.lineWidth = 4;
+  ctx.strokeRect(cx - w / 2, cy - h / 2, w, h);
+  ctx.lineWidth = 2;
+  ctx.beginPath();
+  ctx.arc(cx, cy, 1.9 * Math.max(w, h), 0, 2 * Math.PI);
+  ctx.stroke();
 }

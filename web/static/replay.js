@@ -1,5 +1,6 @@
 // Replay of a recorded run (JSON Lines of LogRecords, docs/web-api.md GET …/log): parse, and turn
 // the record at the scrubber into what the table view draws (pose, trail, target, push, cell).
+import { deg } from './format.js';
 
 /** Parses a .jsonl run log; throws an Error naming the first bad line. */
 export function parseRunLog(text) {
@@ -62,7 +63,7 @@ export function describeRecord(records, i) {
   const bits = Object.entries(contextBits(r.context)).filter(([, b]) => b).map(([k]) => k).join(' ') || 'free';
   const push = r.push ? `push [${r.push.map((v) => v.toFixed(3)).join(', ')}]` : 'no push';
   return `record ${i + 1}/${records.length}  cycle ${r.cycle}  t=${(r.t ?? 0).toFixed(2)} s  segment ${r.segment}\n` +
-    `pose x=${p.x.toFixed(4)} y=${p.y.toFixed(4)} θ=${p.theta_deg.toFixed(1)}°  cell [${r.cell.join(', ')}]\n` +
+    `pose x=${p.x.toFixed(4)} y=${p.y.toFixed(4)} θ=${deg(p.theta_deg)}  cell [${r.cell.join(', ')}]\n` +
     `context ${r.context} (${bits})  controller ${r.controller}  ${push}  outcome: ${r.outcome}` +
     (r.note ? `  (${r.note})` : '');
 }
