@@ -1,19 +1,7 @@
 #pragma once
-// The car view's colours (straight alpha), apart from the shared roles of core/view/palette.h
-// (obstacles, start and goal ghosts): the GUI tests look for them in screenshots.
-#include "core/view/palette.h"
+// The car view's colours live in core/view/car_palette.h (shared with the browser).
+#include "core/view/car_palette.h"
 
-namespace lcnp::ui::carpal {
-
-inline constexpr Rgba kGround{0.23f, 0.24f, 0.27f, 1};      // the workspace (asphalt)
-inline constexpr Rgba kForward{0.25f, 0.62f, 1.00f, 1};     // path driven forwards
-inline constexpr Rgba kBackward{1.00f, 0.55f, 0.12f, 1};    // path driven backwards
-inline constexpr Rgba kReversal{0.95f, 0.25f, 0.85f, 1};    // where v changes sign
-inline constexpr Rgba kTrack{1.00f, 0.90f, 0.20f, 1};       // the tracked run under noise
-inline constexpr Rgba kTrackedCar{1.00f, 0.90f, 0.20f, 0.50f};
-inline constexpr Rgba kReplanned{0.20f, 0.95f, 0.55f, 0.90f};  // paths planned anew where tracking stalled
-inline constexpr Rgba kHolonomic{0.85f, 0.85f, 0.90f, 0.75f};
-inline constexpr Rgba kPlain{0.95f, 0.30f, 0.30f, 0.55f};   // the plain controller's thrashing
-inline constexpr Rgba kTolerance{0.95f, 0.95f, 0.95f, 0.8f}; // the goal set
-
-} // namespace lcnp::ui::carpal
+namespace lcnp::ui {
+namespace carpal = lcnp::carpal;
+}

@@ -407,10 +407,10 @@ void Studio::carView() {
   // a 1 m grid, faint, for reading distances
   if (px_per_m >= 8)
     for (double x = std::ceil(d.workspace.xmin); x <= d.workspace.xmax; x += 1)
-      dl->AddLine(v.toScreen({x, d.workspace.ymin}), v.toScreen({x, d.workspace.ymax}), IM_COL32(255, 255, 255, 14));
+      dl->AddLine(v.toScreen({x, d.workspace.ymin}), v.toScreen({x, d.workspace.ymax}), pack(carpal::kGrid));
   if (px_per_m >= 8)
     for (double y = std::ceil(d.workspace.ymin); y <= d.workspace.ymax; y += 1)
-      dl->AddLine(v.toScreen({d.workspace.xmin, y}), v.toScreen({d.workspace.xmax, y}), IM_COL32(255, 255, 255, 14));
+      dl->AddLine(v.toScreen({d.workspace.xmin, y}), v.toScreen({d.workspace.xmax, y}), pack(carpal::kGrid));
   dl->AddRect(w0, w1, role(Role::Workspace), 0, 0, 2.0f);
 
   for (size_t i = 0; i < d.obstacles.size(); ++i) {

@@ -1,5 +1,7 @@
 #include "core/view/view_json.h"
 
+#include "core/view/car_palette.h"
+
 #include <algorithm>
 #include <cstdio>
 
@@ -71,6 +73,20 @@ nlohmann::json paletteJson() {
   nlohmann::json j = nlohmann::json::object();
   for (int r = 0; r < int(Role::Count); ++r) j[roleName(Role(r))] = colourHex(roleColour(Role(r)));
   return j;
+}
+
+nlohmann::json carPaletteJson() {
+  using namespace carpal;
+  return {{"ground", colourHex(kGround)},       {"grid", colourHex(kGrid)},
+          {"forward", colourHex(kForward)},     {"backward", colourHex(kBackward)},
+          {"reversal", colourHex(kReversal)},   {"track", colourHex(kTrack)},
+          {"tracked-car", colourHex(kTrackedCar)}, {"replanned", colourHex(kReplanned)},
+          {"holonomic", colourHex(kHolonomic)}, {"plain", colourHex(kPlain)},
+          {"tolerance", colourHex(kTolerance)}};
+}
+
+nlohmann::json webPaletteJson() {
+  return {{"format", "lcnp-palette/1"}, {"roles", paletteJson()}, {"car", carPaletteJson()}};
 }
 
 } // namespace lcnp

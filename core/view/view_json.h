@@ -16,5 +16,10 @@ nlohmann::json toJson(const SliceDrawing& s);
 nlohmann::json toJson(const ContextHighlight& h);
 /// The palette: {"obstacle": "#4d6185ff", ...}.
 nlohmann::json paletteJson();
+/// The car view's colours (core/view/car_palette.h): {"ground", "grid", "forward", "backward", ...}.
+nlohmann::json carPaletteJson();
+/// Both, as web/static/palette.json holds them (the browser's one source of colours):
+/// {"format": "lcnp-palette/1", "roles": paletteJson(), "car": carPaletteJson()}.
+nlohmann::json webPaletteJson();
 
 } // namespace lcnp

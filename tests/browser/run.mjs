@@ -206,7 +206,11 @@ async function carSection(browser, url) {
   check((await page.textContent('#domain')) === 'car', 'the domain badge says car');
   const C = await page.evaluate(async () => (await import('/car.js')).CAR_COLOURS);
   const colours = { obstacle: hexRgb(C.obstacle), start: hexRgb(C.start), goal: hexRgb(C.goal), forward: hexRgb(C.forward),
-                    backward: hexRgb(C.backward), reversal: hexRgb(C.reversal), tracked: hexRgb(C.tracked), plain: hexRgb(C.plain) };
+                    backward: hexRgb(C.backward), reversal: hexRgb(C.reversal), tracked: hexRgb(C.tracked), plain: hexRgb(C.plain),
+                    ground: hexRgb(C.table) };
+  const shared = await api('GET', '/palette.json');
+  check(C.forward === shared.car.forward.slice(0, 7) && C.backward === shared.car.backward.slice(0, 7) && C.start === shared.roles['start-ghost'].slice(0, 7),
+        'the car colours are the shared palette\'s (palette.json, from core/view)', JSON.stringify([C.forward, C.backward, C.start]));
   const table = page.locator('#table');
   const c0 = await analyse(page, await shot(table, '10-car-loaded'), colours, 20);
   check(c0.colours.obstacle.n > 2000, 'car scene: the obstacles are drawn', JSON.stringify(c0.colours.obstacle));
@@ -243,6 +247,11 @@ async function carSection(browser, url) {
 
   await page.check('#car-holonomic');
   await sleep(100);
+  const carLegend = await page.evaluate(() => window.lcnp.carLegend);
+  const cw0 = await page.evaluate(() => document.getElementById('table').width);
+  const wantCar = ['obstacle', 'start', 'goal', 'goal set', 'forwards', 'backwards', 'tracked run', 'holonomic path', 'plain controller'];
+  check(wantCar.every((l) => carLegend.some((e) => e.label === l)) && carLegend.every((e) => e.x + e.w <= cw0),
+        'the car legend shows every entry drawn, inside the canvas', JSON.stringify(carLegend.map((e) => e.label)));
   const c2 = await analyse(page, await shot(table, '12-car-holonomic'), colours, 20);
   check(!run.holonomic.found || c2.colours.plain.n > 30, 'the toggle shows the plain controller\'s run on the holonomic path', JSON.stringify(c2.colours.plain));
   await page.uncheck('#car-holonomic');
@@ -274,7 +283,8 @@ async function carSection(browser, url) {
   const h = await page.evaluate(() => document.getElementById('table').height);
   check(h === 640, 'the canvas is square again', String(h));
   const p0 = await analyse(page, await shot(table, '14-car-then-push'), colours, 20);
-  check(p0.colours.backward.n + p0.colours.tracked.n + p0.colours.reversal.n < 20, 'no car drawing left on the pushing scene', JSON.stringify(p0.colours));
+  // (the backwards orange is the pushed object's too: the other car colours tell)
+  check(p0.colours.forward.n + p0.colours.tracked.n + p0.colours.reversal.n < 20, 'no car drawing left on the pushing scene', JSON.stringify(p0.colours));
   // and a car scene back into it
   await api('POST', `/api/sessions/${carId}/command`, { cmd: 'load', path: 'corner' });
   await until(() => page.evaluate(() => window.lcnp.domain === 'car' && window.lcnp.scene && window.lcnp.scene.car_scene &&

@@ -10,7 +10,7 @@
 import { call, fetchBlob, fetchOk, openStream } from './api.js';
 import { drawArm, describeStatus, hasArm } from './arm.js';
 import { cameraPanel } from './camera.js';
-import { CAR_COLOURS, carCanvasHeight, carFigures, carSummary, carView, drawCarScene } from './car.js';
+import { CAR_COLOURS, carCanvasHeight, carFigures, loadCarPalette, carSummary, carView, drawCarScene } from './car.js';
 import { drawTable, makeView, pickEditable } from './draw.js';
 import { age, count, deg, degDelta, metres, ms } from './format.js';
 import { SLICE_LEGEND, TABLE_LEGEND, cssColour, fillLegend } from './legend.js';
@@ -27,7 +27,7 @@ let drag = null;    // {kind: 'obstacle'|'start'|'goal', id, pose, from: [x, y],
 let replay = null;  // {records, index, source, context} while a recorded run is shown
 let playTimer = null, cameraKey = '', lastCameraAt = 0;
 const cellGeometry = new Map();  // "i,j,k" → GET …/context?cell= (for replayed cells)
-let labels = [];  // the table's label boxes (canvas px)
+let labels = [], carLegend = [];  // the table's label boxes (canvas px)
 let shownBackend = null, plotLayout = null, paramSpecs = null, profiles = null;  // the backend the arm panel was last folded for
 let carAt = null, carRunKey = '', carPlayTimer = null, carSpecs = null;  // the car domain's view
 const PUSH_CANVAS_HEIGHT = canvas.height;
@@ -71,7 +71,7 @@ function redraw() {
   if (!scene) return;
   if (isCar() || scene.domain === 'car') {
     // the scene fetched may be of the other domain for a moment after a load: wait for the new one
-    if (isCar() && scene.domain === 'car') drawCarScene(canvas, scene, state.car_run, { holonomic: $('car-holonomic').checked, at: carAt });
+    if (isCar() && scene.domain === 'car') carLegend = drawCarScene(canvas, scene, state.car_run, { holonomic: $('car-holonomic').checked, at: carAt });
     return;
   }
   if (replay) {
@@ -757,6 +757,7 @@ async function start() {
   $('car-params').addEventListener('input', (ev) => { if (ev.target.dataset) ev.target.dataset.dirty = '1'; });
   drawArm($('arm'), null);
   try {
+    await loadCarPalette(async (u) => (await fetchOk(u)).json());
     const health = await call('GET', '/api/health');
     for (const b of health.backends || []) $('backend-name').add(new Option(b, b));
     const lists = await call('GET', '/api/scenes');
@@ -796,6 +797,7 @@ window.lcnp = {
   get replay() { return replay && { index: replay.index, count: replay.records.length, source: replay.source, record: replay.records[replay.index] }; },
   get camera() { return camera && camera.view; },
   get labels() { return labels; },
+  get carLegend() { return carLegend; },
   get errors() { return errorLog.map((e) => e.text); },
   get plot() { return plotLayout; },
   get slice() { return slice && { k: slice.k, nx: slice.nx, ny: slice.ny }; },

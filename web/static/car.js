@@ -6,13 +6,31 @@
 // "car_run" (carRunToJson with paths). Poses are [x, y, theta_deg] arrays; metres throughout.
 import { count, degDelta } from './format.js';
 
+// The colours: core/view's one palette (the studio's), read from palette.json (generated from
+// core/view/car_palette.h and palette.h) by loadCarPalette(); these are only until it has loaded.
 export const CAR_COLOURS = {
-  table: '#fbfbf7', border: '#555555', grid: '#e4e4dc', obstacle: '#5b6b7c', obstacleEdge: '#2f3b48',
-  start: '#1565c0', goal: '#2e7d32', forward: '#ef6c00', backward: '#7b1fa2', reversal: '#ffd600',
-  tracked: '#00897b', replanned: '#7cb342', holonomic: '#607d8b', plain: '#e53935', legend: '#333333',
+  table: '#3b3d45', border: '#333338', grid: '#ffffff0e', obstacle: '#4d6185', obstacleEdge: '#333338',
+  start: '#33a64d', startFill: '#33a64d73', goal: '#8c4dcc', goalFill: '#8c4dcc40', forward: '#409eff',
+  backward: '#ff8c1f', reversal: '#f240d9', tracked: '#ffe633', trackedFill: '#ffe63340', replanned: '#33f28c',
+  holonomic: '#d9d9e6', plain: '#f24d4d', tolerance: '#f2f2f2', legend: '#eeeeee',
 };
 
-const LEGEND_H = 26;  // px strip under the workspace for the legend
+const opaque = (hex) => hex.slice(0, 7);
+
+/** Fills CAR_COLOURS from palette.json (the shared palette); resolves when done. */
+export async function loadCarPalette(fetchJson) {
+  const p = await fetchJson('/palette.json');
+  const r = p.roles, c = p.car;
+  Object.assign(CAR_COLOURS, {
+    table: c.ground, border: r.workspace, grid: c.grid, obstacle: opaque(r.obstacle), obstacleEdge: r.workspace,
+    start: opaque(r['start-ghost']), startFill: r['start-ghost'], goal: opaque(r['goal-ghost']), goalFill: opaque(r['goal-ghost']) + '40',
+    forward: opaque(c.forward), backward: opaque(c.backward), reversal: opaque(c.reversal), tracked: opaque(c.track),
+    trackedFill: c['tracked-car'], replanned: opaque(c.replanned), holonomic: opaque(c.holonomic), plain: opaque(c.plain),
+    tolerance: opaque(c.tolerance),
+  });
+}
+
+const LEGEND_H = 44;  // px strip under the workspace for the legend (two rows)
 
 /** Canvas height that fits the workspace at the canvas' width (plus the legend strip). */
 export function carCanvasHeight(width, ws) {
@@ -144,15 +162,22 @@ function circle(ctx, v, x, y, r_px, stroke, fill, width = 1.5, dash) {
   ctx.setLineDash([]);
 }
 
+// Every entry shows: a row that is full wraps to the next one (the strip has room for two).
 function drawLegend(ctx, canvas, v, items) {
   ctx.font = '12px system-ui, sans-serif';
   ctx.textBaseline = 'middle';
-  let x = 12;
-  const y = v.legendY + 9;
+  let x = 12, y = v.legendY + 8;
+  const placed = [];
+  ctx.fillStyle = CAR_COLOURS.table;  // the strip in the ground's colour: the light entries show
+  ctx.fillRect(0, v.legendY - 4, canvas.width, canvas.height - v.legendY + 4);
   for (const [label, colour, kind] of items) {
+    const w = 26 + ctx.measureText(label).width;
+    if (x + w > canvas.width - 4 && x > 12) { x = 12; y += 18; }
     if (kind === 'dot') {
       ctx.beginPath(); ctx.arc(x + 7, y, 5, 0, 2 * Math.PI);
       ctx.fillStyle = colour; ctx.fill(); ctx.strokeStyle = '#000'; ctx.lineWidth = 1; ctx.stroke();
+    } else if (kind === 'fill') {
+      ctx.fillStyle = colour; ctx.fillRect(x, y - 5, 16, 10);
     } else {
       ctx.setLineDash(kind === 'dash' ? [5, 3] : []);
       ctx.strokeStyle = colour; ctx.lineWidth = 3;
@@ -161,9 +186,11 @@ function drawLegend(ctx, canvas, v, items) {
     }
     ctx.fillStyle = CAR_COLOURS.legend;
     ctx.fillText(label, x + 20, y);
-    x += 26 + ctx.measureText(label).width + 10;
-    if (x > canvas.width - 60) break;
+    placed.push({ label, x, y, w });
+    x += w + 10;
   }
+  ctx.textBaseline = 'alphabetic';
+  return placed;
 }
 
 /**
@@ -197,11 +224,11 @@ export function drawCarScene(canvas, scene, run, opts = {}) {
   const start = asArray(cs.start), goal = asArray(cs.goal);
   // the goal set: the car at the goal (dashed) and the position tolerance round its reference point
   const tol = cs.tolerance ? cs.tolerance.position : 0.3;
-  circle(ctx, v, goal[0], goal[1], Math.max(3, tol * v.s), C.goal, 'rgba(46,125,50,0.12)', 1.5, [4, 3]);
-  drawCarAt(ctx, v, body, goal, C.goal, 2, 'rgba(46,125,50,0.10)', [6, 4]);
-  drawCarAt(ctx, v, body, start, C.start, 2, 'rgba(21,101,192,0.12)');
+  circle(ctx, v, goal[0], goal[1], Math.max(3, tol * v.s), C.tolerance, 'rgba(242,242,242,0.15)', 1.5, [4, 3]);
+  drawCarAt(ctx, v, body, goal, C.goal, 2, C.goalFill, [6, 4]);
+  drawCarAt(ctx, v, body, start, C.start, 2, C.startFill);
 
-  const legend = [['start', C.start], ['goal', C.goal, 'dash']];
+  const legend = [['obstacle', C.obstacle, 'fill'], ['start', C.start], ['goal', C.goal, 'dash'], ['goal set', C.tolerance, 'dash']];
   if (run) {
     if (opts.holonomic && run.holonomic) {
       polyline(ctx, v, run.holonomic.waypoints || [], C.holonomic, 2, [6, 4]);
@@ -241,13 +268,13 @@ export function drawCarScene(canvas, scene, run, opts = {}) {
     if (tracked.length > 1) {
       const at = opts.at == null ? tracked.length - 1 : Math.max(0, Math.min(tracked.length - 1, opts.at));
       polyline(ctx, v, tracked.slice(0, at + 1), C.tracked, 2, [4, 3]);
-      drawCarAt(ctx, v, body, tracked[at], C.tracked, 2, 'rgba(0,137,123,0.25)');
+      drawCarAt(ctx, v, body, tracked[at], C.tracked, 2, C.trackedFill);
       legend.push(['tracked run', C.tracked, 'dash']);
     }
     // the reversal points on top of everything
     for (const i of reversalPoints(path)) circle(ctx, v, path[i][0], path[i][1], 6, '#000000', C.reversal, 1.5);
   }
-  drawLegend(ctx, canvas, v, legend);
+  return drawLegend(ctx, canvas, v, legend);
 }
 
 const fmt = (x, n = 2) => (typeof x === 'number' && Number.isFinite(x) ? x.toFixed(n) : '—');
