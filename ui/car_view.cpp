@@ -4,6 +4,7 @@
 #include "core/util/error.h"
 #include "core/view/triangulate.h"
 #include "ui/car_palette.h"
+#include "core/view/format.h"
 #include "ui/gl.h"
 #include "ui/studio.h"
 
@@ -129,8 +130,8 @@ void Studio::carFollowRun() {
     car_waiting_ = false;
     char buf[256];
     if (r->success)
-      std::snprintf(buf, sizeof buf, "car: succeeded — %.1f m, %d reversals, planned in %.0f ms, tracked within %.2f m",
-                    r->path_length, r->reversals, r->plan_ms, r->track_error);
+      std::snprintf(buf, sizeof buf, "car: succeeded — %.1f m, %s, planned in %.0f ms, tracked within %.2f m",
+                    r->path_length, countText(r->reversals, "reversal").c_str(), r->plan_ms, r->track_error);
     else
       std::snprintf(buf, sizeof buf, "car: failed — %s", r->reason.empty() ? "(no reason given)" : r->reason.c_str());
     status_ = buf;
@@ -217,8 +218,8 @@ void Studio::carSceneHeader() {
     ImGui::TextDisabled("%s", cs.description.c_str());
     ImGui::PopTextWrapPos();
   }
-  ImGui::Text("start %.2f %.2f %.0f°", cs.start.x, cs.start.y, radToDeg(cs.start.theta));
-  ImGui::Text("goal  %.2f %.2f %.0f°  (±%.2f m, ±%.0f°)", cs.goal.x, cs.goal.y, radToDeg(cs.goal.theta),
+  ImGui::Text("start %.2f %.2f %s", cs.start.x, cs.start.y, degText(radToDeg(cs.start.theta), 0).c_str());
+  ImGui::Text("goal  %.2f %.2f %s  (±%.2f m, ±%.0f°)", cs.goal.x, cs.goal.y, degText(radToDeg(cs.goal.theta), 0).c_str(),
               cs.tolerance.position, radToDeg(cs.tolerance.theta));
   if (ImGui::BeginTabBar("car-tabs")) {
     auto tab = [&](const char* label, PanelTab t) {
@@ -292,11 +293,12 @@ void Studio::carPanel() {
         row("table size", "%zu of %zu (%d/26 cells)", r->table_size, r->raw_sequences, r->coverage);
         row("expansions", "%zu", r->plan.expanded);
         row("start gap", "%.2f m, %.1f°", r->plan.start_gap, radToDeg(r->plan.start_gap_theta));
-        row("tracked", "%d steps, %d reversals, %d re-plans, %s", r->track.steps, r->track.reversals, r->track.replans,
+        row("tracked", "%s, %s, %s, %s", countText(r->track.steps, "step").c_str(), countText(r->track.reversals, "reversal").c_str(),
+            countText(r->track.replans, "re-plan").c_str(),
             r->track.success ? "in the goal set" : (r->track.collided ? "collided" : "missed the goal"));
         row("final error", "%.2f m, %.1f°", r->track.final_position_error, radToDeg(r->track.final_theta_error));
         row("holonomic path", "%s, %zu cells", r->holonomic.found ? "found" : "none", r->holonomic.cells.size());
-        row("plain controller", "%d steps, %d reversals, %s", r->plain.steps, r->plain.reversals,
+        row("plain controller", "%s, %s, %s", countText(r->plain.steps, "step").c_str(), countText(r->plain.reversals, "reversal").c_str(),
             r->plain.success ? "reached" : "did not reach");
         ImGui::EndTable();
       }
@@ -327,7 +329,7 @@ void Studio::carPanel() {
       ImGui::SameLine();
       if (ImGui::SmallButton(">|")) carScrubTo(n - 1);
       const Pose2& q = r->track.poses[size_t(carScrub())];
-      ImGui::Text("%d / %d: %.2f %.2f %.0f°", carScrub(), n - 1, q.x, q.y, radToDeg(wrapPi(q.theta)));
+      ImGui::Text("%d / %d: %.2f %.2f %s", carScrub(), n - 1, q.x, q.y, degDeltaText(radToDeg(q.theta), 0).c_str());
     }
   }
 
@@ -497,8 +499,8 @@ void Studio::carView() {
   if (run) {
     char fig[200];
     if (run->success || run->plan.found)
-      std::snprintf(fig, sizeof fig, "%s: %.1f m, %d reversals, %.0f ms, track error %.2f m   pose %d / %zu",
-                    run->success ? "succeeded" : "failed", run->path_length, run->reversals, run->plan_ms, run->track_error,
+      std::snprintf(fig, sizeof fig, "%s: %.1f m, %s, %.0f ms, track error %.2f m   pose %d / %zu",
+                    run->success ? "succeeded" : "failed", run->path_length, countText(run->reversals, "reversal").c_str(), run->plan_ms, run->track_error,
                     std::max(0, carScrub()), run->track.poses.empty() ? 0 : run->track.poses.size() - 1);
     else
       std::snprintf(fig, sizeof fig, "failed: %s", run->reason.c_str());

@@ -1,5 +1,6 @@
 // [SECTION] polygon tool · run logs and replay · metrics · parameters · backend · arm panel · camera panel
 #include "ui/studio.h"
+#include "core/view/format.h"
 
 #include "ui/arm_preview.h"
 
@@ -16,6 +17,11 @@
 namespace lcnp::ui {
 
 namespace {
+// "12 ms ago", or "none yet" before the first one (the rig client's 1e9 ms sentinel)
+std::string heartbeatText(double ms) {
+  const std::string t = agoText(ms);
+  return t == "none yet" ? t : t + " ago";
+}
 
 double nowSeconds() {
   using namespace std::chrono;
@@ -211,6 +217,87 @@ void Studio::replayPanel() {
 
 // ---------------------------------------------------------------- [SECTION] metrics
 
+namespace {
+// round tick values over [0, hi] (about n of them)
+std::vector<float> niceTicks(float hi, int n) {
+  if (!(hi > 0)) hi = 1;
+  const float raw = hi / float(n), mag = std::pow(10.0f, std::floor(std::log10(raw)));
+  float step = 10 * mag;
+  for (float f : {1.0f, 2.0f, 5.0f, 10.0f})
+    if (f * mag >= raw) { step = f * mag; break; }
+  std::vector<float> t{0};
+  while (t.back() < hi * 0.9999f) t.push_back(t.back() + step);  // the last tick covers hi
+  return t;
+}
+std::string tickText(float v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", double(std::round(v * 1000) / 1000));
+  return b;
+}
+} // namespace
+
+// One plot of run series against the log record: the y axis with ticks and labels in `unit`, the x
+// axis (record) with ticks and labels, a legend line naming each series with its value now.
+void Studio::drawPlot(const std::vector<PlotSeries>& series, const char* unit, float height, int at, nlohmann::json& plots) {
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const float lh = ImGui::GetTextLineHeight();
+  const float W = std::max(160.0f, ImGui::GetContentRegionAvail().x), H = height;
+  const ImVec2 o = ImGui::GetCursorScreenPos();
+  ImGui::Dummy({W, H});
+  float hi = 1e-3f;
+  int n = 0;
+  for (const PlotSeries& s : series) {
+    n = std::max(n, int(s.values->size()));
+    for (float v : *s.values) hi = std::max(hi, v);
+  }
+  const std::vector<float> yt = niceTicks(hi, 3);
+  const std::vector<float> xt = niceTicks(float(std::max(1, n - 1)), 5);
+  const float ymax = yt.back(), xmax = xt.back();
+  float yw = 0;
+  for (float t : yt) yw = std::max(yw, ImGui::CalcTextSize(tickText(t).c_str()).x);
+  const ImVec2 p0{o.x + yw + 10, o.y + lh + 4}, p1{o.x + W - 8, o.y + H - lh - 4};  // the plot area
+  const ImU32 axis = IM_COL32(200, 200, 200, 255), grid = IM_COL32(255, 255, 255, 28);
+  dl->AddRectFilled(p0, p1, IM_COL32(20, 22, 26, 255));
+  auto px = [&](float x) { return p0.x + (p1.x - p0.x) * x / xmax; };
+  auto py = [&](float y) { return p1.y - (p1.y - p0.y) * y / ymax; };
+  for (float t : yt) {
+    dl->AddLine({p0.x, py(t)}, {p1.x, py(t)}, grid);
+    dl->AddLine({p0.x - 4, py(t)}, {p0.x, py(t)}, axis);
+    const std::string s = tickText(t);
+    dl->AddText({p0.x - 6 - ImGui::CalcTextSize(s.c_str()).x, py(t) - lh / 2}, axis, s.c_str());
+  }
+  for (float t : xt) {
+    dl->AddLine({px(t), p1.y}, {px(t), p1.y + 3}, axis);
+    const std::string s = tickText(t + 1);  // records count from 1
+    dl->AddText({std::min(px(t) - ImGui::CalcTextSize(s.c_str()).x / 2, p1.x - ImGui::CalcTextSize(s.c_str()).x), p1.y + 3}, axis, s.c_str());
+  }
+  dl->AddLine(p0, {p0.x, p1.y}, axis);
+  dl->AddLine({p0.x, p1.y}, p1, axis);
+  // the legend line: a swatch, the series (unit) and its value at the shown record
+  float lx = o.x + 2;
+  nlohmann::json names = nlohmann::json::array();
+  bool fits = true;
+  for (const PlotSeries& s : series) {
+    std::vector<ImVec2> pts;
+    for (size_t i = 0; i < s.values->size(); ++i) pts.push_back({px(float(i)), py((*s.values)[i])});
+    dl->PushClipRect(p0, p1, true);
+    if (pts.size() > 1) dl->AddPolyline(pts.data(), int(pts.size()), s.colour, 0, 2.0f);
+    dl->PopClipRect();
+    char head[96];
+    const float now = s.values->empty() ? 0 : (*s.values)[size_t(std::clamp(at, 0, int(s.values->size()) - 1))];
+    std::snprintf(head, sizeof head, "%s%s%s%s %.0f", s.label, *unit ? " (" : "", unit, *unit ? ")" : "", double(now));
+    dl->AddLine({lx, o.y + lh / 2}, {lx + 14, o.y + lh / 2}, s.colour, 3.0f);
+    dl->AddText({lx + 18, o.y}, IM_COL32(230, 230, 230, 255), head);
+    lx += 18 + ImGui::CalcTextSize(head).x + 12;
+    fits = fits && lx - 12 <= o.x + W;
+    names.push_back(head);
+  }
+  if (replay_ && n > 1)  // where the scrubbed record is on the curves
+    dl->AddLine({px(float(at)), p0.y}, {px(float(at)), p1.y}, IM_COL32(255, 150, 30, 255), 1.5f);
+  plots.push_back({{"rect", {o.x, o.y, o.x + W, o.y + H}}, {"area", {p0.x, p0.y, p1.x, p1.y}}, {"legend", names},
+                   {"unit", unit}, {"yticks", yt}, {"xticks", xt.size()}, {"legend_fits", fits}});
+}
+
 void Studio::metricsPanel() {
   auto snap = engine_.snapshot();
   const std::vector<LogRecord>* log = &replay_log_;
@@ -230,24 +317,11 @@ void Studio::metricsPanel() {
   const int n = int(s.pushes.size());
   const int at = replay_ ? replay_index_ : n - 1;
   nlohmann::json plots = nlohmann::json::array();
-  auto plot = [&](const char* label, const std::vector<float>& v, const char* unit) {
-    char overlay[96];
-    std::snprintf(overlay, sizeof overlay, "%s: %.1f%s", label, v[size_t(at)], unit);
-    float hi = *std::max_element(v.begin(), v.end());
-    ImGui::SetNextItemWidth(-1);
-    ImGui::PlotLines(("##" + std::string(label)).c_str(), v.data(), int(v.size()), 0, overlay, 0.0f, std::max(hi * 1.1f, 1e-3f),
-                     {0, 56});
-    const ImVec2 lo = ImGui::GetItemRectMin(), up = ImGui::GetItemRectMax();
-    plots.push_back({lo.x, lo.y, up.x, up.y});
-    if (replay_ && v.size() > 1) {  // where the scrubbed record is on the curve
-      const ImVec2 pad = ImGui::GetStyle().FramePadding;
-      const float x = lo.x + pad.x + (up.x - lo.x - 2 * pad.x) * float(at) / float(v.size() - 1);
-      ImGui::GetWindowDrawList()->AddLine({x, lo.y + pad.y}, {x, up.y - pad.y}, IM_COL32(255, 150, 30, 255), 1.5f);
-    }
-  };
-  plot("pushes", s.pushes, "");
-  plot("distance to goal", s.goal_mm, " mm");
-  plot(s.deviation_from_path ? "deviation from the path" : "distance to the target", s.deviation_mm, " mm");
+  drawPlot({{"to goal", &s.goal_mm, IM_COL32(110, 190, 255, 255)},
+            {s.deviation_from_path ? "off path" : "to target", &s.deviation_mm, IM_COL32(255, 170, 60, 255)}},
+           "mm", 110, at, plots);
+  drawPlot({{"pushes", &s.pushes, IM_COL32(150, 230, 130, 255)}}, "", 72, at, plots);
+  ImGui::TextDisabled("x axis: log record; %s", s.deviation_from_path ? "off path: normalized x, y, d_max·θ" : "no path: distance to the record's target");
   ImGui::TextDisabled("%d records%s", n, replay_ ? " (replayed log)" : "");
   metrics_geom_ = {{"records", n}, {"pushes_total", int(s.pushes.back())}, {"shown", at}, {"plots", plots},
                    {"deviation_from_path", s.deviation_from_path}};
@@ -429,7 +503,7 @@ void Studio::backendPanel() {
     ImGui::TextDisabled("simulation: no arm, no link");
   } else {
     const std::string link = get<std::string>(st, "link", "?");
-    ImGui::Text("link %s, heartbeat %.0f ms%s", link.c_str(), get<double>(st, "heartbeat_age_ms", -1),
+    ImGui::Text("link %s, heartbeat %s%s", link.c_str(), heartbeatText(get<double>(st, "heartbeat_age_ms", -1)).c_str(),
                 get<bool>(st, "estop", false) ? ", E-STOPPED" : "");
   }
   ImGui::PushStyleColor(ImGuiCol_Button, ImVec4{0.75f, 0.08f, 0.08f, 1});
@@ -607,7 +681,7 @@ void Studio::armView() {
   ImGui::SameLine();
   ImGui::TextColored(lc, "%s", link.c_str());
   ImGui::SameLine();
-  ImGui::Text("  heartbeat %.0f ms ago", get<double>(st, "heartbeat_age_ms", -1));
+  ImGui::Text("  heartbeat %s", heartbeatText(get<double>(st, "heartbeat_age_ms", -1)).c_str());
   if (get<bool>(st, "estop", false)) ImGui::TextColored(kError, "E-STOP engaged");
   if (st.contains("faults") && st["faults"].is_array() && !st["faults"].empty()) {
     for (const auto& f : st["faults"]) ImGui::TextColored(kError, "fault: %s", f.is_string() ? f.get<std::string>().c_str() : f.dump().c_str());
@@ -666,7 +740,8 @@ void Studio::cameraClick(Vec2 pixel) {
 }
 
 void Studio::cameraView() {
-  if (!ImGui::Begin("Camera", nullptr, settings_.layout == Layout::Free ? 0 : ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
+  // the frame is the table seen from below (as the rig's camera looks up through it): mirrored
+  if (!ImGui::Begin("Camera: seen from under the table (mirrored)###Camera", nullptr, settings_.layout == Layout::Free ? 0 : ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
                                                                                  ImGuiWindowFlags_NoCollapse)) {
     ImGui::End();
     return;

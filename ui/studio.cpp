@@ -1,5 +1,6 @@
 // [SECTION] lifecycle · files · menus · shortcuts · side panel · status bar · modals · help
 #include "ui/studio.h"
+#include "core/view/format.h"
 
 #include "core/robot/rig_protocol.h"
 #include "core/scene/scene_io.h"
@@ -152,6 +153,7 @@ bool Studio::setView2D(const std::string& which, Vec2 centre, double scale) {
   if (!v || !(scale > 0)) return false;
   v->centre = centre;
   v->scale = scale;
+  v->user_moved = true;  // kept as the script set it, not fitted again
   return true;
 }
 
@@ -511,12 +513,21 @@ void Studio::sidePanel() {
       ImGui::EndCombo();
     }
     ImGui::Text("object %s", t.object.c_str());
-    ImGui::Text("start %.3f %.3f %.0f°", t.start.x, t.start.y, radToDeg(t.start.theta));
-    ImGui::Text("goal  %.3f %.3f %.0f°", t.goal.x, t.goal.y, radToDeg(t.goal.theta));
+    ImGui::Text("start %.3f %.3f %s", t.start.x, t.start.y, degText(radToDeg(t.start.theta), 0).c_str());
+    ImGui::Text("goal  %.3f %.3f %s", t.goal.x, t.goal.y, degText(radToDeg(t.goal.theta), 0).c_str());
   } else {
     ImGui::TextDisabled("no task in this scene");
   }
 
+  // short tab names: all four fit the panel at its default width (nothing cut to "Paramet...")
+  const char* run_label = replay_ ? "Replay###run" : "Run###run";
+  {
+    const ImGuiStyle& st = ImGui::GetStyle();
+    float w = 0;
+    for (const char* l : {"Scene", replay_ ? "Replay" : "Run", "Params", "Backend"})
+      w += ImGui::CalcTextSize(l).x + 2 * st.FramePadding.x + st.ItemInnerSpacing.x;
+    tabs_fit_ = w <= ImGui::GetContentRegionAvail().x;
+  }
   if (!ImGui::BeginTabBar("panel-tabs")) {
     ImGui::End();
     return;
@@ -531,14 +542,14 @@ void Studio::sidePanel() {
   const bool scene_tab = tab("Scene", PanelTab::Scene);
   if (scene_tab) sceneTab();
   if (scene_tab) ImGui::EndTabItem();
-  if (tab(replay_ ? "Run (REPLAY)###run" : "Run###run", PanelTab::Run)) {
+  if (tab(run_label, PanelTab::Run)) {
     if (ImGui::CollapsingHeader("Run", ImGuiTreeNodeFlags_DefaultOpen)) runPanel();
     if (ImGui::CollapsingHeader("Replay", ImGuiTreeNodeFlags_DefaultOpen)) replayPanel();
     if (ImGui::CollapsingHeader("Metrics", ImGuiTreeNodeFlags_DefaultOpen)) metricsPanel();
     if (ImGui::CollapsingHeader("Context", ImGuiTreeNodeFlags_DefaultOpen)) drawContextPanel();
     ImGui::EndTabItem();
   }
-  if (tab("Parameters", PanelTab::Params)) {
+  if (tab("Params", PanelTab::Params)) {
     paramsPanel();
     ImGui::EndTabItem();
   }
@@ -707,6 +718,8 @@ void Studio::modals() {
   if (save_log_modal_) { ImGui::OpenPopup("Save run log"); save_log_modal_ = false; modal_error_.clear(); }
   open_modal_name_.clear();
 
+  // Esc answers every dialog with Cancel
+  const bool esc = ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false);
   const ImVec2 centre = ImGui::GetMainViewport()->GetCenter();
   ImGui::SetNextWindowPos(centre, ImGuiCond_Appearing, {0.5f, 0.5f});
   if (ImGui::BeginPopupModal("Open scene", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
@@ -743,7 +756,7 @@ void Studio::modals() {
       requestOpen(p);
     }
     ImGui::SameLine();
-    if (ImGui::Button("Cancel")) ImGui::CloseCurrentPopup();
+    if (ImGui::Button("Cancel") || esc) ImGui::CloseCurrentPopup();
     ImGui::EndPopup();
   }
   ImGui::SetNextWindowPos(centre, ImGuiCond_Appearing, {0.5f, 0.5f});
@@ -758,7 +771,7 @@ void Studio::modals() {
       }
     }
     ImGui::SameLine();
-    if (ImGui::Button("Cancel")) { after_unsaved_ = nullptr; ImGui::CloseCurrentPopup(); }
+    if (ImGui::Button("Cancel") || esc) { after_unsaved_ = nullptr; ImGui::CloseCurrentPopup(); }
     ImGui::EndPopup();
   }
   ImGui::SetNextWindowPos(centre, ImGuiCond_Appearing, {0.5f, 0.5f});
@@ -780,7 +793,7 @@ void Studio::modals() {
       if (after_unsaved_) { auto f = std::move(after_unsaved_); after_unsaved_ = nullptr; f(); }
     }
     ImGui::SameLine();
-    if (ImGui::Button("Cancel") || answered("Cancel")) { after_unsaved_ = nullptr; ImGui::CloseCurrentPopup(); }
+    if (ImGui::Button("Cancel") || answered("Cancel") || esc) { after_unsaved_ = nullptr; ImGui::CloseCurrentPopup(); }
     ImGui::EndPopup();
   }
   // run logs: a path each, errors shown in the dialog
@@ -798,7 +811,7 @@ void Studio::modals() {
       if (ok) ImGui::CloseCurrentPopup();
     }
     ImGui::SameLine();
-    if (ImGui::Button("Cancel") || answered("Cancel")) ImGui::CloseCurrentPopup();
+    if (ImGui::Button("Cancel") || answered("Cancel") || esc) ImGui::CloseCurrentPopup();
     ImGui::EndPopup();
   }
   modal_answer_.clear();  // an answer for a modal that is not open is dropped
@@ -916,6 +929,13 @@ nlohmann::json Studio::viewGeometry() const {
     j["replay"]["shown"] = r;
   }
   if (metrics_frame_ == frame_no_) j["metrics"] = metrics_geom_;
+  j["tabs_fit"] = tabs_fit_;
+  if (auto c = currentCell()) j["context_cell"] = {c->i, c->j, c->k};  // what the context panel and highlight show
+  j["legends"] = nlohmann::json::object();
+  for (const auto& [view, g] : legend_geom_.items())
+    if (g["frame"] == frame_no_) j["legends"][view] = g;
+  if (table_frame_ == frame_no_) j["labels"] = label_geom_;
+  j["scale_bar"] = scale_bar_;
   j["panel_tab"] = tab_ == PanelTab::Run ? "run" : tab_ == PanelTab::Params ? "params" : tab_ == PanelTab::Backend ? "backend"
                   : tab_ == PanelTab::Car ? "car" : "scene";
   j["params"] = snap->params;

@@ -42,6 +42,8 @@ struct View2D {
   ImVec2 origin{0, 0}, size{1, 1};  // the canvas on screen
   double scale = 0;                 // pixels per metre; 0 = fit on the next frame
   Vec2 centre;                      // world point at the canvas centre
+  ImVec2 fitted_size{0, 0};         // the canvas size of the last fit: a new size fits again...
+  bool user_moved = false;          // ...unless the user (or a script) panned or zoomed since
   ImVec2 toScreen(Vec2 p) const;
   Vec2 toWorld(ImVec2 s) const;
   void fit(const Box2& b);
@@ -187,8 +189,16 @@ class Studio {
   void sliceView();
   void facetView();
   void tableInput(const SceneDrawing& d, bool hovered);
-  void drawLegend(ImDrawList* dl, ImVec2 at, float width, std::initializer_list<Role> roles);
-  float legendHeight() const;
+  // the legend under a view: every entry, in as many rows as `width` needs (recorded for the sidecar)
+  void drawLegend(ImDrawList* dl, ImVec2 at, float width, const std::vector<Role>& roles, const char* view);
+  float legendHeight(float width, const std::vector<Role>& roles) const;
+  std::vector<Role> tableLegend() const;  // the scene's roles, and the run overlay's while a run shows
+  struct PlotSeries {
+    const char* label;
+    const std::vector<float>* values;
+    ImU32 colour;
+  };
+  void drawPlot(const std::vector<PlotSeries>& series, const char* unit, float height, int at, nlohmann::json& plots);
   void drawContextPanel();
   std::optional<Cell> currentCell() const;
   /// The object's pose during a run (true pose when the world knows it), else nullopt.
@@ -297,6 +307,10 @@ class Studio {
   uint64_t metrics_version_ = ~0ull;
   std::vector<LogRecord> live_log_;
   nlohmann::json metrics_geom_;  // what the metrics panel drew, for the geometry sidecar
+  nlohmann::json legend_geom_ = nlohmann::json::object();  // view → what its legend drew (and in which frame)
+  nlohmann::json label_geom_ = nlohmann::json::array();    // the table's labels this frame
+  nlohmann::json scale_bar_;                               // the table's scale bar this frame
+  bool tabs_fit_ = true;                                   // the side panel's tab names fit its width
   int metrics_frame_ = -1;
 
   // parameters and backend

@@ -2,6 +2,7 @@
 #include "ui/studio.h"
 
 #include "core/scene/scene_io.h"
+#include "core/view/format.h"
 #include "ui/gl.h"
 
 #include <algorithm>
@@ -25,6 +26,14 @@ void View2D::fit(const Box2& b) {
   const double w = std::max(1e-9, b.xmax - b.xmin), h = std::max(1e-9, b.ymax - b.ymin);
   scale = std::min(size.x / w, size.y / h) * 0.90;
   centre = {(b.xmin + b.xmax) / 2, (b.ymin + b.ymax) / 2};
+  fitted_size = size;
+  user_moved = false;
+}
+
+// the view fits its box on the first frame and again whenever its canvas changes size (a layout
+// switch, a resized window), until the user pans or zooms
+static void fitIfResized(View2D& v, const Box2& b) {
+  if (v.scale == 0 || (!v.user_moved && (v.size.x != v.fitted_size.x || v.size.y != v.fitted_size.y))) v.fit(b);
 }
 
 // ---------------------------------------------------------------- [SECTION] drawing helpers
@@ -101,38 +110,73 @@ constexpr double kSnap = 0.0254 / 4;
 
 } // namespace
 
-float Studio::legendHeight() const {
-  return settings_.show_legend ? ImGui::GetTextLineHeight() + 10 : 0;
+namespace {
+// where each legend entry goes: rows of swatch + label, a full row wrapping to the next
+std::vector<ImVec2> legendLayout(float width, const std::vector<Role>& roles, int* rows) {
+  const float lh = ImGui::GetTextLineHeight() + 6;
+  std::vector<ImVec2> at;
+  float x = 8, y = 5;
+  for (Role r : roles) {
+    const float w = ImGui::CalcTextSize(roleLabel(r)).x + 16;
+    if (x + w > width - 4 && x > 8) { x = 8; y += lh; }
+    at.push_back({x, y});
+    x += w + 14;
+  }
+  *rows = roles.empty() ? 0 : int((y - 5) / lh + 1.5f);
+  return at;
+}
+} // namespace
+
+float Studio::legendHeight(float width, const std::vector<Role>& roles) const {
+  if (!settings_.show_legend) return 0;
+  int rows = 0;
+  legendLayout(width, roles, &rows);
+  return rows * (ImGui::GetTextLineHeight() + 6) + 6;
 }
 
-// one row of swatches under a view (so it never covers what the view shows)
-void Studio::drawLegend(ImDrawList* dl, ImVec2 at, float width, std::initializer_list<Role> roles) {
+// swatches under a view (so they never cover what the view shows), every entry with its label
+void Studio::drawLegend(ImDrawList* dl, ImVec2 at, float width, const std::vector<Role>& roles, const char* view) {
   if (!settings_.show_legend) return;
   const float lh = ImGui::GetTextLineHeight();
-  dl->AddRectFilled(at, {at.x + width, at.y + lh + 10}, IM_COL32(24, 26, 30, 255));
-  float x = at.x + 8;
-  const float y = at.y + 5;
-  for (Role r : roles) {
-    const char* name = roleName(r);
-    const float tw = ImGui::CalcTextSize(name).x;
-    if (x + tw + 22 > at.x + width) break;
+  int rows = 0;
+  const std::vector<ImVec2> pos = legendLayout(width, roles, &rows);
+  dl->AddRectFilled(at, {at.x + width, at.y + legendHeight(width, roles)}, IM_COL32(24, 26, 30, 255));
+  nlohmann::json entries = nlohmann::json::array();
+  bool inside = true;
+  for (size_t i = 0; i < roles.size(); ++i) {
+    const Role r = roles[i];
+    const float x = at.x + pos[i].x, y = at.y + pos[i].y;
     Rgba c = roleColour(r);
     c.a = std::max(c.a, 0.6f);
     dl->AddRectFilled({x, y + 2}, {x + 12, y + lh - 2}, packRgba(c));
     dl->AddRect({x, y + 2}, {x + 12, y + lh - 2}, IM_COL32(0, 0, 0, 200));
-    dl->AddText({x + 16, y}, IM_COL32(225, 225, 225, 255), name);
-    x += tw + 30;
+    dl->AddText({x + 16, y}, IM_COL32(225, 225, 225, 255), roleLabel(r));
+    const float right = x + 16 + ImGui::CalcTextSize(roleLabel(r)).x;
+    inside = inside && right <= at.x + width;
+    entries.push_back({{"role", roleName(r)}, {"label", roleLabel(r)}, {"x", x}, {"y", y}, {"right", right}});
   }
+  legend_geom_[view] = {{"frame", frame_no_}, {"entries", entries}, {"rows", rows}, {"inside", inside},
+                        {"origin", {at.x, at.y}}, {"width", width}};
+}
+
+std::vector<Role> Studio::tableLegend() const {
+  std::vector<Role> r = {Role::Obstacle, Role::Object, Role::SelectedObject, Role::StartGhost, Role::GoalGhost,
+                         Role::Path, Role::Waypoint};
+  if (shownRun().has)  // the run overlay: what each mark on the table is
+    r.insert(r.end(), {Role::Trail, Role::SensedPose, Role::SensingBall, Role::Push, Role::Target});
+  return r;
 }
 
 void Studio::panZoom(View2D& v, bool hovered, bool allow_wheel_zoom) {
   ImGuiIO& io = ImGui::GetIO();
   if (hovered && (ImGui::IsMouseDragging(ImGuiMouseButton_Right, 0) || ImGui::IsMouseDragging(ImGuiMouseButton_Middle, 0))) {
+    v.user_moved = true;
     v.centre.x -= io.MouseDelta.x / v.scale;
     v.centre.y += io.MouseDelta.y / v.scale;
   }
   if (hovered && allow_wheel_zoom && io.MouseWheel != 0) {
     Vec2 before = v.toWorld(io.MousePos);
+    v.user_moved = true;
     v.scale *= std::pow(1.15, io.MouseWheel);
     v.scale = std::clamp(v.scale, 50.0, 1e5);
     Vec2 after = v.toWorld(io.MousePos);
@@ -145,7 +189,8 @@ std::optional<Cell> Studio::currentCell() const {
   if (!cs || scene_.tasks.empty()) return std::nullopt;
   const RunFrame f = shownRun();
   if (f.has && f.context >= 0 && cs->grid->spec.inRange(f.cell)) return f.cell;
-  if (f.has && f.replay) return cs->grid->spec.cellOf(f.pose());
+  // a replayed record, or a run that ended (its last cycle sensed nothing): the cell of its last pose
+  if (f.has && (f.replay || !f.trail.empty() || f.true_pose)) return cs->grid->spec.cellOf(f.pose());
   return cs->grid->spec.cellOf(scene_.tasks[size_t(task_)].start);
 }
 
@@ -302,14 +347,15 @@ void Studio::tableView() {
   table_frame_ = frame_no_;
   ImDrawList* dl = ImGui::GetWindowDrawList();
   View2D& v = table_view_;
+  const std::vector<Role> legend = tableLegend();
   v.origin = ImGui::GetCursorScreenPos();
   v.size = ImGui::GetContentRegionAvail();
   v.size.x = std::max(v.size.x, 50.0f);
-  v.size.y = std::max(v.size.y - legendHeight(), 50.0f);
+  v.size.y = std::max(v.size.y - legendHeight(v.size.x, legend), 50.0f);
   ImGui::InvisibleButton("table-canvas", v.size,
                          ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight | ImGuiButtonFlags_MouseButtonMiddle);
   const bool hovered = ImGui::IsItemHovered();
-  if (v.scale == 0) v.fit(scene_.workspace);
+  fitIfResized(v, scene_.workspace);
 
   SceneViewOptions opt;
   opt.task = task_;
@@ -341,17 +387,46 @@ void Studio::tableView() {
     outlinePolygon(dl, v, s.polygon, ghost ? col(s.role, 1.0f / std::max(0.01f, roleColour(s.role).a)) : darker(s.role),
                    ghost ? 2.0f : 1.5f);
     if (s.task >= 0) headingMark(dl, v, s.pose, ghost ? col(s.role, 2.0f) : darker(s.role, 0.45f), 0.02);
-    // labels where they fit
-    Box2 b = bounds(s.polygon);
-    const char* label = s.role == Role::GoalGhost ? "goal" : s.role == Role::StartGhost ? "start" : s.id.c_str();
-    ImVec2 ts = ImGui::CalcTextSize(label);
-    if ((b.xmax - b.xmin) * v.scale > ts.x + 4 || s.task >= 0) {
-      Vec2 c = areaCentroid(s.polygon);
-      ImVec2 p = v.toScreen(c);
-      if (s.task >= 0) p = v.toScreen({c.x, b.ymin});
-      dl->AddText({p.x - ts.x / 2, s.task >= 0 ? p.y + 2 : p.y - ts.y / 2},
-                  s.role == Role::Obstacle ? IM_COL32(255, 255, 255, 230) : IM_COL32(40, 40, 40, 255), label);
-    }
+  }
+  // labels: obstacles where they fit inside, the task's goal, start and pushed object always, each
+  // moved down past a label already placed so that none overlap (no "gpeg")
+  label_geom_ = nlohmann::json::array();
+  {
+    std::vector<ImVec4> placed;  // x0, y0, x1, y1 on screen
+    auto overlaps = [&](const ImVec4& r) {
+      for (const ImVec4& o : placed)
+        if (r.x < o.z + 2 && o.x < r.z + 2 && r.y < o.w + 1 && o.y < r.w + 1) return &o;
+      return static_cast<const ImVec4*>(nullptr);
+    };
+    for (int pass = 0; pass < 2; ++pass)  // the task's labels first: they must show
+      for (const DrawShape& s : d.shapes) {
+        if ((s.task >= 0) != (pass == 0)) continue;
+        Box2 b = bounds(s.polygon);
+        std::string text = s.role == Role::GoalGhost ? "goal" : s.role == Role::StartGhost ? "start"
+                           : s.task == task_ ? "pushed: " + s.id : s.id;  // another task's object: its name
+        ImVec2 ts = ImGui::CalcTextSize(text.c_str());
+        if (s.task < 0 && (b.xmax - b.xmin) * v.scale <= ts.x + 4) continue;
+        Vec2 c = areaCentroid(s.polygon);
+        ImVec2 p = s.task >= 0 ? v.toScreen({c.x, b.ymin}) : v.toScreen(c);
+        ImVec4 r{p.x - ts.x / 2, s.task >= 0 ? p.y + 2 : p.y - ts.y / 2, 0, 0};
+        r.z = r.x + ts.x;
+        r.w = r.y + ts.y;
+        bool skip = false;
+        for (int guard = 0; guard < 6; ++guard) {
+          const ImVec4* o = overlaps(r);
+          if (!o) break;
+          if (s.task < 0 || guard == 5) { skip = s.task < 0; break; }  // an obstacle's name gives way
+          const float dy = o->w + 1 - r.y;
+          r.y += dy;
+          r.w += dy;
+        }
+        if (skip) continue;
+        placed.push_back(r);
+        if (s.task >= 0)  // a dark plate under the task's labels: readable over anything
+          dl->AddRectFilled({r.x - 2, r.y}, {r.z + 2, r.w}, IM_COL32(255, 255, 255, 190), 2);
+        dl->AddText({r.x, r.y}, s.role == Role::Obstacle ? IM_COL32(255, 255, 255, 230) : IM_COL32(30, 30, 30, 255), text.c_str());
+        label_geom_.push_back({{"text", text}, {"rect", {r.x, r.y, r.z, r.w}}});
+      }
   }
 
   // the nominal path (not when the engine refused the edited scene: it belongs to the old one)
@@ -406,16 +481,24 @@ void Studio::tableView() {
     if (pts.size() >= 3) dl->AddCircle(pts[0], 9, IM_COL32(255, 255, 255, 220), 0, 1.5f);  // "click here to close"
   }
 
-  // scale bar and legend
+  // the scale bar: the longest round length (¼ in … 10 ft) that stays 50–160 px at this zoom
   {
+    static const std::pair<double, const char*> kBars[] = {
+        {0.0254 / 4, "1/4 in"}, {0.0254 / 2, "1/2 in"}, {0.0254, "1 in"}, {0.0254 * 3, "3 in"}, {0.0254 * 6, "6 in"},
+        {0.3048, "1 ft"}, {0.3048 * 2, "2 ft"}, {0.3048 * 5, "5 ft"}, {0.3048 * 10, "10 ft"}};
+    size_t k = 0;
+    while (k + 1 < std::size(kBars) && kBars[k + 1].first * v.scale <= 160) ++k;
     const ImVec2 o{v.origin.x + 12, v.origin.y + v.size.y - 16};
-    const float inch = float(0.0254 * v.scale);
-    dl->AddLine(o, {o.x + 3 * inch, o.y}, IM_COL32(240, 240, 240, 255), 3.0f);
-    dl->AddText({o.x, o.y - 18}, IM_COL32(240, 240, 240, 255), "3 in");
+    const float len = float(kBars[k].first * v.scale);
+    dl->AddRectFilled({o.x - 6, o.y - 22}, {o.x + std::max(len, 40.0f) + 6, o.y + 6}, IM_COL32(20, 22, 26, 170), 3);
+    dl->AddLine(o, {o.x + len, o.y}, IM_COL32(240, 240, 240, 255), 3.0f);
+    dl->AddLine({o.x, o.y - 4}, {o.x, o.y + 4}, IM_COL32(240, 240, 240, 255), 2.0f);
+    dl->AddLine({o.x + len, o.y - 4}, {o.x + len, o.y + 4}, IM_COL32(240, 240, 240, 255), 2.0f);
+    dl->AddText({o.x, o.y - 20}, IM_COL32(240, 240, 240, 255), kBars[k].second);
+    scale_bar_ = {{"metres", kBars[k].first}, {"px", len}, {"label", kBars[k].second}};
   }
   dl->PopClipRect();
-  drawLegend(dl, {v.origin.x, v.origin.y + v.size.y}, v.size.x,
-             {Role::Obstacle, Role::Object, Role::SelectedObject, Role::StartGhost, Role::GoalGhost, Role::Path});
+  drawLegend(dl, {v.origin.x, v.origin.y + v.size.y}, v.size.x, legend, "table");
   dl->PushClipRect(v.origin, {v.origin.x + v.size.x, v.origin.y + v.size.y}, true);
   char info[160];
   std::snprintf(info, sizeof info, "%s  %.0f × %.0f mm%s", scene_.name.c_str(),
@@ -443,14 +526,16 @@ void Studio::sliceView() {
   slice_frame_ = frame_no_;
   ImDrawList* dl = ImGui::GetWindowDrawList();
   View2D& v = slice_view_;
+  static const std::vector<Role> legend = {Role::FreeCell, Role::OccupiedCell, Role::CObstacleBoundary, Role::CurrentCell,
+                                           Role::NeighbourFree, Role::NeighbourOccupied, Role::Path};
   v.origin = ImGui::GetCursorScreenPos();
   v.size = ImGui::GetContentRegionAvail();
   v.size.x = std::max(v.size.x, 50.0f);
-  v.size.y = std::max(v.size.y - legendHeight(), 50.0f);
+  v.size.y = std::max(v.size.y - legendHeight(v.size.x, legend), 50.0f);
   ImGui::InvisibleButton("slice-canvas", v.size, ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
                                                      ImGuiButtonFlags_MouseButtonMiddle);
   const bool hovered = ImGui::IsItemHovered();
-  if (v.scale == 0) v.fit(scene_.workspace);
+  fitIfResized(v, scene_.workspace);
   panZoom(v, hovered, true);
   // left drag scrubs θ: up/down moves through the slices
   if (hovered && ImGui::IsMouseDragging(ImGuiMouseButton_Left, 2)) setTheta(settings_.theta_deg - ImGui::GetIO().MouseDelta.y);
@@ -508,7 +593,7 @@ void Studio::sliceView() {
     char info[160];
     size_t occ = 0;
     for (uint8_t b : slice_.occupied) occ += b;
-    std::snprintf(info, sizeof info, "θ = %.1f°   slice %d / %d   %zu of %zu cells occupied", radToDeg(slice_.theta), k,
+    std::snprintf(info, sizeof info, "θ = %s   slice %d / %d   %zu of %zu cells occupied", degText(radToDeg(slice_.theta)).c_str(), k,
                   cs->grid->spec.nt, occ, slice_.occupied.size());
     overlayText(dl, {v.origin.x + v.size.x - ImGui::CalcTextSize(info).x - 12, v.origin.y + 8}, info);
     if (hovered) {
@@ -529,9 +614,7 @@ void Studio::sliceView() {
     overlayText(dl, {v.origin.x + (v.size.x - ts.x) / 2, v.origin.y + v.size.y / 2}, msg);
   }
   dl->PopClipRect();
-  drawLegend(dl, {v.origin.x, v.origin.y + v.size.y}, v.size.x,
-             {Role::FreeCell, Role::OccupiedCell, Role::CObstacleBoundary, Role::CurrentCell, Role::NeighbourFree,
-              Role::NeighbourOccupied, Role::Path});
+  drawLegend(dl, {v.origin.x, v.origin.y + v.size.y}, v.size.x, legend, "slice");
   ImGui::End();
 }
 
@@ -542,9 +625,11 @@ void Studio::facetView() {
     ImGui::End();
     return;
   }
+  static const std::vector<Role> legend = {Role::Facet, Role::SlicePlane, Role::TruePose, Role::CurrentCell,
+                                           Role::NeighbourFree, Role::NeighbourOccupied, Role::Path};
   ImVec2 size = ImGui::GetContentRegionAvail();
   size.x = std::max(size.x, 50.0f);
-  size.y = std::max(size.y - legendHeight(), 50.0f);
+  size.y = std::max(size.y - legendHeight(size.x, legend), 50.0f);
   const ImVec2 origin = ImGui::GetCursorScreenPos();
   facet_frame_ = frame_no_;
   facet_origin_ = origin;
@@ -605,7 +690,7 @@ void Studio::facetView() {
   };
   label({1.05f, -0.02f, 0}, "x");
   label({-0.02f, 1.05f, 0}, "y");
-  label({-0.02f, -0.02f, 1.04f}, "θ = 360°");
+  label({-0.02f, -0.02f, 1.04f}, "θ 0-360°");
   label({-0.06f, -0.06f, 0}, "0");
   char info[128];
   if (cs)
@@ -616,9 +701,7 @@ void Studio::facetView() {
   overlayText(dl, {origin.x + size.x - ImGui::CalcTextSize(info).x - 12, origin.y + 8}, info);
   overlayText(dl, {origin.x + 8, origin.y + size.y - 24}, "drag: orbit   wheel: zoom");
   dl->PopClipRect();
-  drawLegend(dl, {origin.x, origin.y + size.y}, size.x,
-             {Role::Facet, Role::SlicePlane, Role::TruePose, Role::CurrentCell, Role::NeighbourFree,
-              Role::NeighbourOccupied, Role::Path});
+  drawLegend(dl, {origin.x, origin.y + size.y}, size.x, legend, "facets");
   ImGui::End();
 }
 
@@ -660,9 +743,12 @@ void Studio::drawContextPanel() {
     if (f.replay) ImGui::TextColored({1, 0.6f, 0.1f, 1}, "REPLAY record %d (cycle %d)", f.record + 1, f.cycle);
     if (f.replay) ImGui::Text("controller %d", f.controller);
     else ImGui::Text("controller %d, table of %zu entries", snap->controller, snap->table_size);
-    ImGui::Text("segment %d, target %.3f %.3f %.0f°", f.segment, f.target.x, f.target.y, radToDeg(f.target.theta));
+    ImGui::Text("segment %d, target %.3f %.3f %s", f.segment, f.target.x, f.target.y, degText(radToDeg(f.target.theta), 0).c_str());
     if (f.push) ImGui::Text("push at %.3f %.3f by %.1f mm", f.push->start.x, f.push->start.y, 1000 * norm(f.push->delta));
     ImGui::Text("%s: %s", f.replay ? "this cycle" : "last cycle", f.outcome.c_str());
+  } else if (f.has) {
+    ImGui::TextDisabled("the run's last pose (%s%s)", f.outcome.empty() ? "its last cycle sensed nothing" : "last cycle: ",
+                        f.outcome.c_str());
   } else {
     ImGui::TextDisabled("(the task's start cell; a run shows its own)");
   }

@@ -168,10 +168,7 @@ std::string resolveCarScenePath(const std::string& arg) {
     std::string lib = carLibraryPath(name);
     if (fs::is_regular_file(lib, ec)) return lib;
   }
-  std::string names;
-  for (const std::string& e : listCarScenes()) names += (names.empty() ? "" : ", ") + e;
-  throw InputError(arg, "", "no such car scene file, and not a library car scene (library: " +
-                                (names.empty() ? std::string("none") : names) + ")");
+  throw InputError(arg, "", unknownSceneReason(arg));
 }
 
 bool isCarSceneJson(const nlohmann::json& j) {

@@ -38,6 +38,9 @@ std::vector<std::string> listEnvironments();
 /// A path to an existing file, or a library name like "peg-in-hole" → assets/environments/peg-in-hole.json.
 /// Throws InputError naming the available environments when neither exists.
 std::string resolveScenePath(const std::string& arg);
+/// Why `arg` names no scene: both libraries listed (pushing environments and car scenes,
+/// assets/car/), the nearest name first as a suggestion (`peg_in_hole` → "did you mean 'peg-in-hole'?").
+std::string unknownSceneReason(const std::string& arg);
 
 /// Polygon loops as {"outer": [[x, y], ...], "holes": [[[x, y], ...], ...]}.
 nlohmann::json polygonToJson(const Polygon& p);

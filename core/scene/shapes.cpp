@@ -102,10 +102,30 @@ std::string resolveScenePath(const std::string& arg) {
     std::string lib = assetDir() + "/environments/" + name + ".json";
     if (fs::is_regular_file(lib, ec)) return lib;
   }
-  std::string envs;
-  for (const std::string& e : listEnvironments()) envs += (envs.empty() ? "" : ", ") + e;
-  throw InputError(arg, "", "no such scene file, and not a library environment (library: " +
-                                (envs.empty() ? std::string("none") : envs) + ")");
+  throw InputError(arg, "", unknownSceneReason(arg));
+}
+
+std::string unknownSceneReason(const std::string& arg) {
+  // compared without case, "_" as "-" and a ".json" ending, so `peg_in_hole` finds `peg-in-hole`
+  auto norm = [](std::string s) {
+    if (s.size() > 5 && s.compare(s.size() - 5, 5, ".json") == 0) s.resize(s.size() - 5);
+    for (char& c : s) c = c == '_' || c == ' ' ? '-' : char(std::tolower((unsigned char)c));
+    return s;
+  };
+  const std::vector<std::string> envs = listEnvironments(), cars = jsonStems(assetDir() + "/car");
+  const std::string want = norm(fs::path(arg).filename().string());
+  std::string best;
+  size_t best_d = std::max<size_t>(2, want.size() / 3) + 1;
+  for (const auto* list : {&envs, &cars})
+    for (const std::string& n : *list)
+      if (size_t d = editDistance(want, norm(n)); d < best_d) best_d = d, best = n;
+  auto join = [](const std::vector<std::string>& v) {
+    std::string s;
+    for (const std::string& e : v) s += (s.empty() ? "" : ", ") + e;
+    return s.empty() ? std::string("none") : s;
+  };
+  return "no such scene file, and not a library scene" + (best.empty() ? std::string() : "; did you mean '" + best + "'?") +
+         " (pushing scenes: " + join(envs) + "; car scenes: " + join(cars) + ")";
 }
 
 } // namespace lcnp

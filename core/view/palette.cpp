@@ -41,7 +41,18 @@ static_assert(sizeof(kEntries) / sizeof(kEntries[0]) == size_t(Role::Count), "on
 
 } // namespace
 
+// legend labels, in Role order
+constexpr const char* kLabels[] = {
+    "table",          "inch grid",          "workspace",      "obstacle",       "pushed object",
+    "selected",       "start",              "goal",           "nominal path",   "waypoint",
+    "free cell",      "occupied cell",      "exact C-obstacle boundary",        "current cell",
+    "free neighbour", "occupied neighbour", "C-obstacle facet", "θ slice plane", "true pose",
+    "sensed pose",    "sensing error",      "trail",          "pusher and push", "target waypoint",
+};
+static_assert(sizeof(kLabels) / sizeof(kLabels[0]) == size_t(Role::Count), "one label per role");
+
 const char* roleName(Role r) { return r < Role::Count ? kEntries[size_t(r)].name : "unknown"; }
+const char* roleLabel(Role r) { return r < Role::Count ? kLabels[size_t(r)] : "unknown"; }
 Rgba roleColour(Role r) { return r < Role::Count ? kEntries[size_t(r)].colour : Rgba{1, 0, 1, 1}; }
 
 uint32_t packRgba(Rgba c, float alpha) {

@@ -39,6 +39,8 @@ enum class Role : uint8_t {
 
 /// Lower-case name used in JSON ("obstacle", "c-obstacle-boundary", ...).
 const char* roleName(Role r);
+/// What a person reads in a legend ("pushed object", "exact C-obstacle boundary", ...).
+const char* roleLabel(Role r);
 /// The role's colour (straight alpha).
 Rgba roleColour(Role r);
 /// 8-bit RGBA packed as 0xAABBGGRR (ImGui's ImU32 layout), alpha scaled by `alpha`.

@@ -306,7 +306,8 @@ TEST(StudioEditor, PlaceDuplicateDeleteUndoRedoMoveAndSave) {
   nlohmann::json g = loadJson(shot.string() + ".json");
   EXPECT_TRUE(g["scene"]["dirty"].get<bool>());
   ViewMap m(g["table"]);
-  EXPECT_GT(interiorMatch(im, m, placed->polygon, roleColour(Role::SelectedObject), 6, nullptr), 0.75);
+  // (its duplicate, one inch right and up, covers a quarter of it: at most 3/4 shows)
+  EXPECT_GT(interiorMatch(im, m, placed->polygon, roleColour(Role::SelectedObject), 6, nullptr), 0.68);
   EXPECT_GT(interiorMatch(im, m, middle->polygon, roleColour(Role::Obstacle), 6, nullptr), 0.75);
 }
 

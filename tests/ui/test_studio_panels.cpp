@@ -189,13 +189,29 @@ TEST(StudioReplay, SavedRunLogReplaysAndTheScrubberMovesThePose) {
   ASSERT_TRUE(mt.is_object()) << gb.dump();
   EXPECT_EQ(mt["records"].get<size_t>(), recs.size());
   EXPECT_EQ(mt["pushes_total"].get<int>(), 12);
-  ASSERT_EQ(mt["plots"].size(), 3u);
+  ASSERT_EQ(mt["plots"].size(), 2u);  // millimetres (to the goal, off the path) and pushes
   Image bk = loadPng((d / "replay-back.png").string());
-  for (const auto& rect : mt["plots"]) {
+  for (const auto& plot : mt["plots"]) {
+    const auto& rect = plot["rect"];
+    const auto& area = plot["area"];
     int x0 = rect[0], y0 = rect[1], x1 = rect[2], y1 = rect[3];
+    int ax0 = area[0], ay0 = area[1], ax1 = area[2], ay1 = area[3];
     EXPECT_GT(x1 - x0, 100);
-    EXPECT_GT(countColour(bk, x0, y0, x1, y1, {156, 156, 156}, 12), 30) << "plot at " << rect.dump();
+    EXPECT_LE(y1, bk.h) << "the plot is on screen at 1280×800";
+    // the y tick labels left of the area, the x tick labels under it, the legend line above it,
+    // and a curve inside (pixel checks on those regions)
+    EXPECT_GT(countColour(bk, x0, ay0 - 8, ax0 - 4, ay1 + 8, {200, 200, 200}, 40), 15) << "y tick labels of " << plot.dump();
+    EXPECT_GT(countColour(bk, ax0, ay1 + 2, ax1, y1, {200, 200, 200}, 40), 15) << "x tick labels of " << plot.dump();
+    EXPECT_GT(countColour(bk, x0, y0, x1, ay0, {230, 230, 230}, 30), 20) << "legend text of " << plot.dump();
+    EXPECT_GE(plot["yticks"].size(), 2u);
+    EXPECT_TRUE(plot["legend_fits"].get<bool>()) << plot["legend"];
   }
+  const auto& mm = mt["plots"][0];
+  EXPECT_GT(countColour(bk, int(mm["area"][0]), int(mm["area"][1]), int(mm["area"][2]), int(mm["area"][3]), {110, 190, 255}, 20), 30)
+      << "the distance-to-goal curve";
+  EXPECT_GT(countColour(bk, int(mm["rect"][0]), int(mm["rect"][1]), int(mm["rect"][2]), int(mm["area"][1]), {110, 190, 255}, 20), 10)
+      << "its legend swatch";
+  EXPECT_NE(mm["legend"][0].get<std::string>().find("(mm)"), std::string::npos) << "the unit in the legend";
 }
 
 TEST(StudioParams, PanelValuesReachTheSessionAndBadOnesShowTheMessage) {

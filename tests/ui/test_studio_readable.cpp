@@ -1,0 +1,172 @@
+// What a person reads in lcnp-studio at 1280×800 (issue 17): legends with every entry inside their
+// view in the tiled layout, the run overlay's legend, table labels that name the pushed object and
+// never overlap, a scale bar that follows the zoom, tab names that fit, Esc closing the Open dialog,
+// and the context panel showing the run's last cell after the run ended. Each test drives the real
+// program with a --script and reads the screenshot's geometry sidecar (and its pixels).
+#include "core/cspace/cspace.h"
+#include "core/scene/scene_io.h"
+#include "tests/ui/ui_util.h"
+
+#include <gtest/gtest.h>
+
+using namespace uitest;
+using namespace lcnp;
+
+namespace {
+
+bool overlap(const nlohmann::json& a, const nlohmann::json& b) {
+  return a[0].get<double>() < b[2].get<double>() && b[0].get<double>() < a[2].get<double>() &&
+         a[1].get<double>() < b[3].get<double>() && b[1].get<double>() < a[3].get<double>();
+}
+
+std::vector<std::string> legendRoles(const nlohmann::json& legend) {
+  std::vector<std::string> out;
+  for (const auto& e : legend["entries"]) out.push_back(e["role"]);
+  return out;
+}
+
+bool has(const std::vector<std::string>& v, const std::string& x) { return std::find(v.begin(), v.end(), x) != v.end(); }
+
+} // namespace
+
+TEST(StudioReadable, TiledLegendsShowEveryEntryAndTheRunOverlayInsideTheirViews) {
+  if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed";
+  fs::path d = outDir();
+  nlohmann::json script = nlohmann::json::array({
+      {{"action", "wait_cspace"}},
+      {{"action", "plan"}},
+      {{"action", "step"}, {"n", 4}},
+      {{"action", "select_view"}, {"view", "tiled"}},
+      {{"action", "screenshot"}, {"file", (d / "readable-tiled.png").string()}},
+  });
+  RunResult r = run(kScene + " --frames 1 --script " + writeScript("readable-tiled.json", script));
+  ASSERT_EQ(r.code, 0) << r.out;
+  nlohmann::json g = loadJson((d / "readable-tiled.png.json").string());
+  ASSERT_TRUE(g["legends"].contains("table") && g["legends"].contains("slice") && g["legends"].contains("facets")) << g["legends"];
+  for (const char* view : {"table", "slice", "facets"}) {
+    const auto& l = g["legends"][view];
+    EXPECT_TRUE(l["inside"].get<bool>()) << view << ": an entry runs past the view's edge " << l.dump();
+    for (const auto& e : l["entries"]) {
+      EXPECT_LE(e["right"].get<double>(), l["origin"][0].get<double>() + l["width"].get<double>()) << view << " " << e;
+      const std::string role = e["role"];
+      if (role.find('-') != std::string::npos) EXPECT_NE(e["label"], role) << "a code name, not a label";
+    }
+  }
+  // the table's legend names the scene's things and, with a run, its overlay
+  const std::vector<std::string> t = legendRoles(g["legends"]["table"]);
+  for (const char* role : {"obstacle", "object", "start-ghost", "goal-ghost", "path", "trail", "sensed-pose", "push", "target"})
+    EXPECT_TRUE(has(t, role)) << "the table legend lacks " << role;
+  EXPECT_EQ(legendRoles(g["legends"]["slice"]).size(), 7u);
+  EXPECT_EQ(legendRoles(g["legends"]["facets"]).size(), 7u);
+  EXPECT_GE(g["legends"]["table"]["rows"].get<int>(), 2) << "the tiled table view is narrow: its legend wraps";
+  // the pixels: legend text (light grey) in the last row of each view's legend strip
+  Image im = loadPng((d / "readable-tiled.png").string());
+  const auto& tl = g["legends"]["table"];
+  const auto& last = tl["entries"].back();
+  int light = 0;
+  for (int y = int(last["y"]); y < int(last["y"]) + 14; ++y)
+    for (int x = int(last["x"]) + 16; x < int(last["right"]); ++x)
+      if (x >= 0 && y >= 0 && x < im.w && y < im.h) light += im.at(x, y)[0] > 170 && im.at(x, y)[1] > 170;
+  EXPECT_GT(light, 10) << "the last table legend entry is drawn";
+  EXPECT_TRUE(g["tabs_fit"].get<bool>()) << "the side panel's tab names are cut at 1280×800";
+}
+
+TEST(StudioReadable, TableLabelsNameThePushedObjectAndDoNotOverlap) {
+  if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed";
+  fs::path d = outDir();
+  // the goal moved next to the object's start: their labels would collide ("gpeg")
+  Scene s = loadScene(kScene);
+  const Task& t = s.tasks[0];
+  nlohmann::json script = nlohmann::json::array({
+      {{"action", "move"}, {"id", t.object}, {"x", t.start.x + 0.01}, {"y", t.start.y + 0.005}, {"goal", true}},
+      {{"action", "select_view"}, {"view", "table"}},
+      {{"action", "screenshot"}, {"file", (d / "readable-labels.png").string()}},
+  });
+  RunResult r = run(kScene + " --frames 1 --script " + writeScript("readable-labels.json", script));
+  ASSERT_EQ(r.code, 0) << r.out;
+  nlohmann::json g = loadJson((d / "readable-labels.png.json").string());
+  const auto& labels = g["labels"];
+  ASSERT_TRUE(labels.is_array() && labels.size() >= 2) << g.dump();
+  bool pushed = false, goal = false;
+  for (const auto& l : labels) {
+    pushed = pushed || l["text"] == "pushed: " + t.object;
+    goal = goal || l["text"] == "goal";
+  }
+  EXPECT_TRUE(pushed && goal) << labels;
+  for (size_t i = 0; i < labels.size(); ++i)
+    for (size_t j = i + 1; j < labels.size(); ++j)
+      EXPECT_FALSE(overlap(labels[i]["rect"], labels[j]["rect"])) << labels[i] << " overlaps " << labels[j];
+}
+
+TEST(StudioReadable, ScaleBarFollowsTheZoomAndTheTableFitsItsView) {
+  if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed";
+  fs::path d = outDir();
+  nlohmann::json script = nlohmann::json::array({
+      {{"action", "select_view"}, {"view", "tiled"}},
+      {{"action", "screenshot"}, {"file", (d / "readable-fit-tiled.png").string()}},
+      {{"action", "select_view"}, {"view", "table"}},
+      {{"action", "screenshot"}, {"file", (d / "readable-fit-table.png").string()}},
+      {{"action", "zoom"}, {"view", "table"}, {"centre", nlohmann::json::array({0.2, 0.2})}, {"scale", 8000}},
+      {{"action", "screenshot"}, {"file", (d / "readable-zoomed.png").string()}},
+  });
+  RunResult r = run(kScene + " --frames 1 --script " + writeScript("readable-zoom.json", script));
+  ASSERT_EQ(r.code, 0) << r.out;
+  Scene s = loadScene(kScene);
+  const double ww = s.workspace.xmax - s.workspace.xmin, wh = s.workspace.ymax - s.workspace.ymin;
+  for (const char* shot : {"readable-fit-tiled", "readable-fit-table"}) {
+    nlohmann::json g = loadJson((d / (std::string(shot) + ".png.json")).string());
+    const double scale = g["table"]["scale"], vw = g["table"]["size"][0], vh = g["table"]["size"][1];
+    // the whole table in the view, filling most of its smaller side (fitted to this layout's size)
+    EXPECT_LE(ww * scale, vw + 1) << shot;
+    EXPECT_LE(wh * scale, vh + 1) << shot;
+    EXPECT_GT(std::max(ww * scale / vw, wh * scale / vh), 0.85) << shot << ": the table is not fitted to its view";
+    const double px = g["scale_bar"]["px"];
+    EXPECT_GE(px, 40) << shot;
+    EXPECT_LE(px, 160) << shot;
+  }
+  nlohmann::json fit = loadJson((d / "readable-fit-table.png.json").string());
+  nlohmann::json zoom = loadJson((d / "readable-zoomed.png.json").string());
+  EXPECT_LT(zoom["scale_bar"]["metres"].get<double>(), fit["scale_bar"]["metres"].get<double>())
+      << "zoomed in, the bar stands for less: " << zoom["scale_bar"] << " vs " << fit["scale_bar"];
+  EXPECT_GE(zoom["scale_bar"]["px"].get<double>(), 40);
+  EXPECT_LE(zoom["scale_bar"]["px"].get<double>(), 160);
+}
+
+TEST(StudioReadable, EscClosesTheOpenDialog) {
+  if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed";
+  fs::path d = outDir();
+  nlohmann::json script = nlohmann::json::array({
+      {{"action", "key"}, {"key", "o"}, {"ctrl", true}},
+      {{"action", "screenshot"}, {"file", (d / "readable-open.png").string()}},
+      {{"action", "key"}, {"key", "escape"}},
+      {{"action", "screenshot"}, {"file", (d / "readable-open-esc.png").string()}},
+  });
+  RunResult r = run(kScene + " --frames 1 --script " + writeScript("readable-esc.json", script));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(loadJson((d / "readable-open.png.json").string())["modal"], "Open scene");
+  EXPECT_EQ(loadJson((d / "readable-open-esc.png.json").string())["modal"], "");
+}
+
+TEST(StudioReadable, AfterARunTheContextShowsItsLastCell) {
+  if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed";
+  fs::path d = outDir();
+  nlohmann::json script = nlohmann::json::array({
+      {{"action", "wait_cspace"}},
+      {{"action", "plan"}},
+      {{"action", "run"}, {"timeout_s", 60}},
+      {{"action", "wait_idle"}},
+      {{"action", "screenshot"}, {"file", (d / "readable-after-run.png").string()}},
+  });
+  RunResult r = run(kScene + " --frames 1 --script " + writeScript("readable-after.json", script));
+  ASSERT_EQ(r.code, 0) << r.out;
+  nlohmann::json g = loadJson((d / "readable-after-run.png.json").string());
+  ASSERT_TRUE(g.contains("run") && g.contains("context_cell")) << g.dump();
+  Scene s = loadScene(kScene);
+  GridSpec spec{s.grid.nx, s.grid.ny, s.grid.nt, s.workspace};
+  const Cell start = *spec.cellOf(s.tasks[0].start);
+  const auto& c = g["context_cell"];
+  EXPECT_FALSE(c[0] == start.i && c[1] == start.j && c[2] == start.k) << "the context shows the start cell after the run";
+  const auto& p = g["run"].contains("true") ? g["run"]["true"] : g["run"]["sensed"];
+  const Cell last = *spec.cellOf({p[0].get<double>(), p[1].get<double>(), p[2].get<double>()});
+  EXPECT_EQ(c, nlohmann::json({last.i, last.j, last.k})) << "the context shows the run's last cell";
+}
