@@ -67,6 +67,7 @@ const std::map<std::string, Spec>& specs() {
       {"step", {{{"n", T::Num, false}}, "n sense–context–act cycles of the run (default 1)"}},
       {"run", {{{"timeout_s", T::Num, false}}, "run the task to its end (or the timeout)"}},
       {"pause", {{}, "pause a run"}},
+      {"accept_snap", {{}, "move a start or goal that is not free to the pose the planner would snap it to"}},
       {"reset", {{}, "drop the run; the next step starts from the start"}},
       {"wait_idle", {{{"timeout_s", T::Num, false}}, "wait until the engine has no work"}},
       {"tool", {{{"tool", T::Str, true}}, "editor tool: select, place, wall or polygon"}},
@@ -310,9 +311,14 @@ bool ScriptPlayer::beforeFrame(Studio& st) {
       if (!st.setView2D(j["view"], c, j["scale"].get<double>())) return fail("view is table or slice, scale > 0");
     } else if (n == "step") {
       if (!st.engine().waitCSpace(120)) return fail("C-space not built: " + st.engine().status().error);
+      if (st.refuseBlocked("step")) return true;  // refused as the Step button is: the status says why
       st.engine().stepNow(std::max(1, j.value("n", 1)));
       if (!st.engine().status().error.empty()) return fail(st.engine().status().error);
+    } else if (n == "accept_snap") {
+      if (!st.engine().waitCSpace(120)) return fail("C-space not built: " + st.engine().status().error);
+      st.acceptSnap();
     } else if (n == "run") {
+      if (st.engine().waitCSpace(120) && st.refuseBlocked("run")) return true;
       st.engine().speed = 0;
       st.engine().run();
       if (!st.engine().waitIdle(j.value("timeout_s", 120.0))) {

@@ -164,7 +164,57 @@ void Studio::setTask(int t) {
   setTheta(radToDeg(scene_.tasks[size_t(t)].start.theta));
 }
 
+std::optional<Studio::BlockedPose> Studio::blockedPose() const {
+  auto cs = engine_.cspace();
+  if (car_mode_ || !cs || !cs->grid || scene_.tasks.empty()) return std::nullopt;
+  const OccupancyGrid& g = *cs->grid;
+  const Task& t = scene_.tasks[size_t(task_)];
+  for (const auto& [which, pose] : {std::pair<const char*, Pose2>{"start", t.start}, {"goal", t.goal}}) {
+    const auto c = g.spec.cellOf(pose);
+    if (!c || !g.occupied(*c)) continue;
+    BlockedPose b{which, pose, std::nullopt};
+    if (auto f = g.nearestFree(pose)) b.snapped = g.spec.cellCentre(*f);
+    return b;
+  }
+  return std::nullopt;
+}
+
+bool Studio::refuseBlocked(const char* what) {
+  const auto b = blockedPose();
+  if (!b) return false;
+  char msg[256];
+  if (b->snapped)
+    std::snprintf(msg, sizeof msg, "%s refused: the %s pose is not free (the object overlaps an obstacle); the planner would snap "
+                  "it to %.3f %.3f %s: use the snapped %s or move it", what, b->which.c_str(), b->snapped->x, b->snapped->y,
+                  degText(radToDeg(b->snapped->theta), 0).c_str(), b->which.c_str());
+  else
+    std::snprintf(msg, sizeof msg, "%s refused: the %s pose is not free and no free cell is near: move it", what, b->which.c_str());
+  status_ = msg;
+  return true;
+}
+
+void Studio::acceptSnap() {
+  const auto b = blockedPose();
+  if (!b || !b->snapped) return;
+  const Pose2 p = *b->snapped;
+  const bool goal = b->which == "goal";
+  edit([&](Scene& s) {
+    Task& t = s.tasks[size_t(task_)];
+    (goal ? t.goal : t.start) = p;
+  });
+  status_ = std::string("the ") + b->which + " moved to its snapped pose";
+}
+
+void Studio::stepChecked() {
+  if (!refuseBlocked("step")) engine_.step();
+}
+
+void Studio::runChecked() {
+  if (!refuseBlocked("run")) engine_.run();
+}
+
 void Studio::plan(SearchKind kind) {
+  if (refuseBlocked("plan")) return;
   engine_.plan(kind);
   status_ = std::string("planning (") + searchKindName(kind) + ")";
 }
@@ -390,8 +440,8 @@ void Studio::shortcuts() {
       return;
     }
   }
-  if (pressed(GLFW_KEY_SPACE)) engine_.running() ? engine_.pause() : engine_.run();
-  if (pressed(GLFW_KEY_O)) engine_.step();
+  if (pressed(GLFW_KEY_SPACE)) engine_.running() ? engine_.pause() : runChecked();
+  if (pressed(GLFW_KEY_O)) stepChecked();
   if (pressed(GLFW_KEY_R)) engine_.reset();
   if (pressed(GLFW_KEY_DELETE) || pressed(GLFW_KEY_BACKSPACE)) deleteSelected();
   if (pressed(GLFW_KEY_ESCAPE)) {
@@ -515,6 +565,20 @@ void Studio::sidePanel() {
     ImGui::Text("object %s", t.object.c_str());
     ImGui::Text("start %.3f %.3f %s", t.start.x, t.start.y, degText(radToDeg(t.start.theta), 0).c_str());
     ImGui::Text("goal  %.3f %.3f %s", t.goal.x, t.goal.y, degText(radToDeg(t.goal.theta), 0).c_str());
+    // a start or goal inside an obstacle: said at once, with the pose the planner would use instead
+    if (const auto b = blockedPose()) {
+      ImGui::PushStyleColor(ImGuiCol_Text, ImVec4{1, 0.55f, 0.3f, 1});
+      ImGui::PushTextWrapPos(0);
+      if (b->snapped)
+        ImGui::Text("The %s is not free: the object overlaps an obstacle. The planner would snap it to %.3f %.3f %s. "
+                    "Plan, Step and Run are refused until you use that pose or move the %s.", b->which.c_str(), b->snapped->x,
+                    b->snapped->y, degText(radToDeg(b->snapped->theta), 0).c_str(), b->which.c_str());
+      else
+        ImGui::Text("The %s is not free and no free cell is near it: move it.", b->which.c_str());
+      ImGui::PopTextWrapPos();
+      ImGui::PopStyleColor();
+      if (b->snapped && ImGui::Button(("Use the snapped " + b->which).c_str(), {-1, 0})) acceptSnap();
+    }
   } else {
     ImGui::TextDisabled("no task in this scene");
   }
@@ -930,6 +994,10 @@ nlohmann::json Studio::viewGeometry() const {
   }
   if (metrics_frame_ == frame_no_) j["metrics"] = metrics_geom_;
   j["tabs_fit"] = tabs_fit_;
+  if (const auto b = blockedPose()) {
+    j["pose_warning"] = {{"which", b->which}, {"pose", {b->pose.x, b->pose.y, b->pose.theta}}};
+    if (b->snapped) j["pose_warning"]["snapped"] = {b->snapped->x, b->snapped->y, b->snapped->theta};
+  }
   if (auto c = currentCell()) j["context_cell"] = {c->i, c->j, c->k};  // what the context panel and highlight show
   j["legends"] = nlohmann::json::object();
   for (const auto& [view, g] : legend_geom_.items())

@@ -113,6 +113,20 @@ class Studio {
   void setLayout(Layout l) { settings_.layout = l; relayout_ = true; }
   void setTask(int t);
   void plan(SearchKind kind);
+  /// The task's start or goal whose cell is occupied (the C-space built): the planner would snap it.
+  struct BlockedPose {
+    std::string which;  // "start" or "goal"
+    Pose2 pose;
+    std::optional<Pose2> snapped;  // the nearest free cell's centre (none: no free cell)
+  };
+  std::optional<BlockedPose> blockedPose() const;
+  /// True, with the reason in the status bar, when a blocked pose refuses `what` (plan, step, run).
+  bool refuseBlocked(const char* what);
+  /// Moves the blocked pose to its snapped pose (an undoable edit).
+  void acceptSnap();
+  void stepChecked();
+  void runChecked();
+  std::string statusText() const { return status_; }
   void select(const std::string& id) { selected_ = id; }
   const std::string& selected() const { return selected_; }
   /// Applies an edit: records the undo snapshot, marks dirty, hands the scene to the engine.

@@ -439,6 +439,22 @@ void Studio::tableView() {
 
   drawRunOverlay(dl, v);
 
+  // a start or goal that is not free: the pose in red, the pose the planner would use instead
+  if (const auto b = blockedPose()) {
+    auto snap = engine_.snapshot();
+    if (!snap->object.outer.empty()) {
+      outlinePolygon(dl, v, transformed(snap->object, b->pose), IM_COL32(230, 40, 30, 255), 3.0f);
+      if (b->snapped) {
+        const Role r = b->which == "goal" ? Role::GoalGhost : Role::StartGhost;
+        outlinePolygon(dl, v, transformed(snap->object, *b->snapped), col(r, 1.0f / std::max(0.01f, roleColour(r).a)), 2.0f);
+        dl->AddLine(v.toScreen({b->pose.x, b->pose.y}), v.toScreen({b->snapped->x, b->snapped->y}), IM_COL32(230, 40, 30, 255), 1.5f);
+        const std::string t = "snapped " + b->which;
+        const ImVec2 p = v.toScreen({b->snapped->x, b->snapped->y});
+        overlayText(dl, {p.x + 8, p.y + 8}, t.c_str());
+      }
+    }
+  }
+
   // editor overlays: rotate handle, place preview, wall preview
   for (const DrawShape& s : d.shapes)
     if (s.role == Role::SelectedObject) {
@@ -798,9 +814,9 @@ void Studio::drawRunOverlay(ImDrawList* dl, const View2D& v) {
 void Studio::runPanel() {
   auto snap = engine_.snapshot();
   const bool run = engine_.running();
-  if (ImGui::Button(run ? "Pause" : "Run", {70, 0})) run ? engine_.pause() : engine_.run();
+  if (ImGui::Button(run ? "Pause" : "Run", {70, 0})) run ? engine_.pause() : runChecked();
   ImGui::SameLine();
-  if (ImGui::Button("Step", {60, 0})) engine_.step();
+  if (ImGui::Button("Step", {60, 0})) stepChecked();
   ImGui::SameLine();
   if (ImGui::Button("Reset", {60, 0})) engine_.reset();
   ImGui::SetNextItemWidth(-110);

@@ -170,3 +170,51 @@ TEST(StudioReadable, AfterARunTheContextShowsItsLastCell) {
   const Cell last = *spec.cellOf({p[0].get<double>(), p[1].get<double>(), p[2].get<double>()});
   EXPECT_EQ(c, nlohmann::json({last.i, last.j, last.k})) << "the context shows the run's last cell";
 }
+
+TEST(StudioReadable, AGoalInsideAnObstacleIsReportedWithItsSnapAndTheRunRefused) {
+  if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed";
+  fs::path d = outDir();
+  Scene s = loadScene(kScene);
+  const Task& t = s.tasks[0];
+  const Obstacle* middle = nullptr;
+  for (const Obstacle& o : s.obstacles)
+    if (o.id == "block-middle") middle = &o;
+  ASSERT_TRUE(middle);
+  const Vec2 inside = areaCentroid(middle->polygon);
+  nlohmann::json script = nlohmann::json::array({
+      {{"action", "wait_cspace"}},
+      {{"action", "move"}, {"id", t.object}, {"x", inside.x}, {"y", inside.y}, {"goal", true}},
+      {{"action", "select_view"}, {"view", "table"}},
+      {{"action", "plan"}},
+      {{"action", "step"}},
+      {{"action", "screenshot"}, {"file", (d / "readable-blocked.png").string()}},
+      {{"action", "accept_snap"}},
+      {{"action", "plan"}},
+      {{"action", "screenshot"}, {"file", (d / "readable-snapped.png").string()}},
+  });
+  RunResult r = run(kScene + " --frames 1 --script " + writeScript("readable-blocked.json", script));
+  ASSERT_EQ(r.code, 0) << r.out;
+  nlohmann::json g = loadJson((d / "readable-blocked.png.json").string());
+  ASSERT_TRUE(g.contains("pose_warning")) << "no warning for a goal inside block-middle";
+  EXPECT_EQ(g["pose_warning"]["which"], "goal");
+  ASSERT_TRUE(g["pose_warning"].contains("snapped"));
+  const auto& sp = g["pose_warning"]["snapped"];
+  EXPECT_FALSE(pointInPolygon(middle->polygon, {sp[0].get<double>(), sp[1].get<double>()})) << "the snapped goal is free";
+  const std::string st = g["status_text"];
+  EXPECT_NE(st.find("refused"), std::string::npos) << st;
+  EXPECT_NE(st.find("not free"), std::string::npos) << st;
+  EXPECT_FALSE(g.contains("run")) << "the step ran although the goal is not free";
+  // the blocked pose drawn in red on the table
+  Image im = loadPng((d / "readable-blocked.png").string());
+  ViewMap m(g["table"]);
+  int red = 0;
+  const Box2 b = bounds(middle->polygon);
+  for (int y = int(m.py(b.ymax)) - 10; y <= int(m.py(b.ymin)) + 10; ++y)
+    for (int x = int(m.px(b.xmin)) - 10; x <= int(m.px(b.xmax)) + 10; ++x)
+      if (x >= 0 && y >= 0 && x < im.w && y < im.h) red += near(im.at(x, y), Rgba{230 / 255.f, 40 / 255.f, 30 / 255.f, 1}, 30);
+  EXPECT_GT(red, 30) << "the goal that is not free is outlined in red";
+  // accepted: the goal is where the planner put it, and planning goes ahead
+  nlohmann::json g2 = loadJson((d / "readable-snapped.png.json").string());
+  EXPECT_FALSE(g2.contains("pose_warning"));
+  EXPECT_EQ(g2["status_text"].get<std::string>().find("refused"), std::string::npos) << g2["status_text"];
+}
