@@ -169,11 +169,17 @@ std::optional<Studio::BlockedPose> Studio::blockedPose() const {
   if (car_mode_ || !cs || !cs->grid || scene_.tasks.empty()) return std::nullopt;
   const OccupancyGrid& g = *cs->grid;
   const Task& t = scene_.tasks[size_t(task_)];
+  const Polygon& object = engine_.snapshot()->object;
+  if (object.outer.empty()) return std::nullopt;
   for (const auto& [which, pose] : {std::pair<const char*, Pose2>{"start", t.start}, {"goal", t.goal}}) {
+    // the object there overlaps an obstacle (touching counts, as for the library's tasks); a goal
+    // merely in an occupied cell of a coarse grid (a peg in its hole) is the planner's business
+    std::vector<std::string> hit = collidingObstacles(scene_, object, pose);
+    if (hit.empty()) continue;
+    BlockedPose b{which, pose, hit, std::nullopt};
     const auto c = g.spec.cellOf(pose);
-    if (!c || !g.occupied(*c)) continue;
-    BlockedPose b{which, pose, std::nullopt};
-    if (auto f = g.nearestFree(pose)) b.snapped = g.spec.cellCentre(*f);
+    if (c && g.occupied(*c))
+      if (auto f = g.nearestFree(pose)) b.snapped = g.spec.cellCentre(*f);
     return b;
   }
   return std::nullopt;
@@ -184,11 +190,12 @@ bool Studio::refuseBlocked(const char* what) {
   if (!b) return false;
   char msg[256];
   if (b->snapped)
-    std::snprintf(msg, sizeof msg, "%s refused: the %s pose is not free (the object overlaps an obstacle); the planner would snap "
-                  "it to %.3f %.3f %s: use the snapped %s or move it", what, b->which.c_str(), b->snapped->x, b->snapped->y,
-                  degText(radToDeg(b->snapped->theta), 0).c_str(), b->which.c_str());
+    std::snprintf(msg, sizeof msg, "%s refused: the %s pose is not free (the object overlaps %s); the planner would snap "
+                  "it to %.3f %.3f %s: use the snapped %s or move it", what, b->which.c_str(), b->obstacles[0].c_str(), b->snapped->x,
+                  b->snapped->y, degText(radToDeg(b->snapped->theta), 0).c_str(), b->which.c_str());
   else
-    std::snprintf(msg, sizeof msg, "%s refused: the %s pose is not free and no free cell is near: move it", what, b->which.c_str());
+    std::snprintf(msg, sizeof msg, "%s refused: the %s pose is not free (the object overlaps %s): move it", what, b->which.c_str(),
+                  b->obstacles[0].c_str());
   status_ = msg;
   return true;
 }
@@ -570,11 +577,13 @@ void Studio::sidePanel() {
       ImGui::PushStyleColor(ImGuiCol_Text, ImVec4{1, 0.55f, 0.3f, 1});
       ImGui::PushTextWrapPos(0);
       if (b->snapped)
-        ImGui::Text("The %s is not free: the object overlaps an obstacle. The planner would snap it to %.3f %.3f %s. "
-                    "Plan, Step and Run are refused until you use that pose or move the %s.", b->which.c_str(), b->snapped->x,
-                    b->snapped->y, degText(radToDeg(b->snapped->theta), 0).c_str(), b->which.c_str());
+        ImGui::Text("The %s is not free: the object overlaps %s. The planner would snap it to x %.3f, y %.3f, θ %s. "
+                    "Plan, Step and Run are refused until you use that pose or move the %s.", b->which.c_str(),
+                    b->obstacles[0].c_str(), b->snapped->x, b->snapped->y, degText(radToDeg(b->snapped->theta), 0).c_str(),
+                    b->which.c_str());
       else
-        ImGui::Text("The %s is not free and no free cell is near it: move it.", b->which.c_str());
+        ImGui::Text("The %s is not free: the object overlaps %s. Plan, Step and Run are refused until you move it.",
+                    b->which.c_str(), b->obstacles[0].c_str());
       ImGui::PopTextWrapPos();
       ImGui::PopStyleColor();
       if (b->snapped && ImGui::Button(("Use the snapped " + b->which).c_str(), {-1, 0})) acceptSnap();

@@ -117,6 +117,7 @@ class Studio {
   struct BlockedPose {
     std::string which;  // "start" or "goal"
     Pose2 pose;
+    std::vector<std::string> obstacles;  // what the object overlaps there
     std::optional<Pose2> snapped;  // the nearest free cell's centre (none: no free cell)
   };
   std::optional<BlockedPose> blockedPose() const;

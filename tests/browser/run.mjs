@@ -522,6 +522,7 @@ async function pushSection(browser, url) {
   await api('POST', `/api/sessions/${id}/command`, { cmd: 'set_params', values: { ...QUICK, sim_step: 0.00005 } });
   await page.click('#plan');
   await until(() => page.evaluate(() => window.lcnp.state.path && window.lcnp.state.path.found), 'the replanned path', 20000);
+  await page.selectOption('#pace', '0');  // the server's own run (full speed), stopped mid-run below
   let stoppedMidRun = false;
   for (let attempt = 0; attempt < 6 && !stoppedMidRun; ++attempt) {
     await api('POST', `/api/sessions/${id}/reset`);
@@ -778,6 +779,37 @@ async function layoutSection(browser) {
   check(true, 'joining a listed session is one click');
   await page2.close();
 
+  // a goal inside an obstacle: said at once with the snapped pose; Plan/Step/Run refused until accepted
+  {
+    const sc = await api('GET', `/api/sessions/${own}/scene`);
+    const mid = sc.drawing.shapes.find((x) => x.id === 'block-middle');
+    const cx = mid.outer.reduce((a, p) => a + p[0], 0) / mid.outer.length, cy = mid.outer.reduce((a, p) => a + p[1], 0) / mid.outer.length;
+    await api('POST', `/api/sessions/${own}/reset`);
+    await api('POST', `/api/sessions/${own}/command`, { cmd: 'set_goal', x: cx, y: cy, theta_deg: 0 });
+    await until(() => page.evaluate(() => window.lcnp.blocked && window.lcnp.blocked.which === 'goal'), 'the goal-in-obstacle warning', 10000);
+    check(await page.isVisible('#pose-warning'), 'a goal inside an obstacle is reported at once');
+    const warn = await page.textContent('#pose-warning');
+    check(/goal pose .* is not free/.test(warn) && /snap it to x=/.test(warn), 'with the snapped pose', warn);
+    const sn = await page.evaluate(() => window.lcnp.blocked.snapped);
+    const insideMid = (p) => { let c = false; const L = mid.outer; for (let i = 0, j = L.length - 1; i < L.length; j = i++) { const [xi, yi] = L[i], [xj, yj] = L[j]; if ((yi > p.y) !== (yj > p.y) && p.x < ((xj - xi) * (p.y - yi)) / (yj - yi) + xi) c = !c; } return c; };
+    check(sn && !insideMid(sn), 'the snapped goal is outside the block', JSON.stringify(sn));
+    await sleep(200);
+    await shot(page, '28-goal-blocked');
+    await page.click('#step');
+    await sleep(400);
+    check(!(await api('GET', `/api/sessions/${own}/state`)).run, 'Step is refused while the goal is not free');
+    check((await page.evaluate(() => window.lcnp.errors)).some((t) => t.includes('step refused')), 'and the refusal is in the error log');
+    await page.click('#accept-snap');
+    await until(() => page.evaluate(() => !window.lcnp.blocked), 'the warning gone after accepting the snap', 10000);
+    const g = (await api('GET', `/api/sessions/${own}/state`)).task.goal;
+    check(Math.abs(g.x - sn.x) < 1e-9 && Math.abs(g.y - sn.y) < 1e-9, 'accepting sets the snapped goal', JSON.stringify([g, sn]));
+    check(!(await page.isVisible('#pose-warning')), 'and the warning hides');
+    for (const b of await page.$$('#errors li button')) await b.click();
+    await api('POST', `/api/sessions/${own}/command`, { cmd: 'load', path: 'peg-in-hole' });
+    await api('POST', `/api/sessions/${own}/command`, { cmd: 'set_params', values: QUICK });
+    await api('POST', `/api/sessions/${own}/plan`);
+  }
+
   // the phone: 390×844, watch a run, step, pause, E-STOP
   const phone = await browser.newPage({ viewport: { width: 390, height: 844 }, deviceScaleFactor: 2, isMobile: true, hasTouch: true });
   phone.on('pageerror', (e) => errors.push(e.message));
@@ -793,11 +825,21 @@ async function layoutSection(browser) {
   check(await inViewport(phone, '#estop') && await inViewport(phone, '#status'), 'E-STOP and the status stay in the phone\'s viewport');
   await shot(phone, '26-phone');
   await phone.tap('#step');
-  await until(() => phone.evaluate(() => window.lcnp.state.run && window.lcnp.state.run.trail.length >= 6), 'a step on the phone');
+  await until(() => phone.evaluate(() => window.lcnp.state.run && window.lcnp.state.run.trail.length >= 2), 'a step on the phone');
+  // Run goes at the default pace a person can watch: a step every 1/pace s, not the whole run at once
+  const n0 = await phone.evaluate(() => window.lcnp.state.run.trail.length);
   await phone.tap('#run');
-  await until(() => phone.evaluate(() => ['running', 'succeeded', 'failed'].includes(window.lcnp.state.status)), 'the run on the phone');
+  await until(() => phone.evaluate(() => window.lcnp.pacing), 'the paced run on the phone');
+  const t0 = Date.now();
+  await until(() => phone.evaluate((n0) => window.lcnp.state.run.trail.length >= n0 + 3, n0), 'three paced steps', 10000);
+  const dt = Date.now() - t0;
+  check(dt > 250, 'the default pace can be watched (3 steps not at once)', `${dt} ms`);
+  check(/running at \d+ steps\/s/.test(await phone.textContent('#status')), 'the status says the run goes at its pace', await phone.textContent('#status'));
   await phone.tap('#pause');
-  await until(() => phone.evaluate(() => window.lcnp.state.status !== 'running'), 'paused on the phone');
+  await until(() => phone.evaluate(() => !window.lcnp.pacing && window.lcnp.state.status !== 'running'), 'paused on the phone');
+  const n1 = await phone.evaluate(() => window.lcnp.state.run.trail.length);
+  await sleep(600);
+  check(await phone.evaluate(() => window.lcnp.state.run.trail.length) === n1, 'Pause stops the paced run');
   await phone.tap('#estop');
   check(true, 'step, run, pause and E-STOP work by touch on the phone');
   check((await clipped(phone)).length === 0, 'no clipped text on the phone', (await clipped(phone)).join(' | '));

@@ -69,6 +69,7 @@ TEST(StudioReadable, TiledLegendsShowEveryEntryAndTheRunOverlayInsideTheirViews)
       if (x >= 0 && y >= 0 && x < im.w && y < im.h) light += im.at(x, y)[0] > 170 && im.at(x, y)[1] > 170;
   EXPECT_GT(light, 10) << "the last table legend entry is drawn";
   EXPECT_TRUE(g["tabs_fit"].get<bool>()) << "the side panel's tab names are cut at 1280×800";
+  EXPECT_FALSE(g.contains("pose_warning")) << "the library task's goal (the peg in its hole) is free: " << g["pose_warning"];
 }
 
 TEST(StudioReadable, TableLabelsNameThePushedObjectAndDoNotOverlap) {

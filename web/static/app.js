@@ -11,11 +11,12 @@ import { call, fetchBlob, fetchOk, openStream } from './api.js';
 import { drawArm, describeStatus, hasArm } from './arm.js';
 import { cameraPanel } from './camera.js';
 import { CAR_COLOURS, carCanvasHeight, carFigures, loadCarPalette, carSummary, carView, drawCarScene } from './car.js';
-import { drawTable, makeView, pickEditable } from './draw.js';
+import { drawBlocked, drawTable, makeView, pickEditable } from './draw.js';
 import { age, count, deg, degDelta, metres, ms } from './format.js';
 import { SLICE_LEGEND, TABLE_LEGEND, cssColour, fillLegend } from './legend.js';
 import { drawPlot, runSeries } from './plot.js';
 import { describeRecord, parseRunLog, recordedContext, replayState } from './replay.js';
+import { blockedPose } from './poses.js';
 import { drawSlice } from './slice.js';
 
 const $ = (id) => document.getElementById(id);
@@ -27,7 +28,9 @@ let drag = null;    // {kind: 'obstacle'|'start'|'goal', id, pose, from: [x, y],
 let replay = null;  // {records, index, source, context} while a recorded run is shown
 let playTimer = null, cameraKey = '', lastCameraAt = 0;
 const cellGeometry = new Map();  // "i,j,k" → GET …/context?cell= (for replayed cells)
-let labels = [], carLegend = [];  // the table's label boxes (canvas px)
+let labels = [], carLegend = [];
+let blocked = null, blockedKey = '';  // a start or goal inside an obstacle (poses.js), found when the C-space is there
+let pacer = null;  // the paced run: one step every 1/pace s, so a person can watch it  // the table's label boxes (canvas px)
 let shownBackend = null, plotLayout = null, paramSpecs = null, profiles = null;  // the backend the arm panel was last folded for
 let carAt = null, carRunKey = '', carPlayTimer = null, carSpecs = null;  // the car domain's view
 const PUSH_CANVAS_HEIGHT = canvas.height;
@@ -80,6 +83,7 @@ function redraw() {
               { index: replay.index, count: replay.records.length, source: replay.source });
   } else {
     labels = drawTable(canvas, scene, state, context, drag, null);
+    if (blocked && state && state.object) drawBlocked(canvas, scene, state.object, blocked);
   }
   fillLegend($('table-legend'), TABLE_LEGEND, scene.palette);
 }
@@ -108,7 +112,9 @@ function summary(s) {
     failed: 'failed',
     error: 'error',
   }[s.status] || s.status;
-  const parts = [what + (s.message ? ' — ' + s.message : '')];
+  const paced = pacer && s.status !== 'succeeded' && s.status !== 'failed'
+    ? `running at ${$('pace').value} steps/s: ${count(pushes, 'push', 'pushes')} — Pause stops it` : '';
+  const parts = [(paced || what) + (s.message ? ' — ' + s.message : '')];
   if (r) {
     const bits = Object.entries(r.context_bits).filter(([, b]) => b).map(([k]) => k.replace('theta', 'θ').replace('-', '−')).join(' ') || 'free';
     if (segs) parts.push(`segment ${r.segment + 1}/${segs}`);
@@ -181,6 +187,7 @@ async function chooseBackend() {
 }
 
 async function emergencyStop() {
+  stopPacer();
   if (!sessionId) return;
   try {
     const r = await call('POST', `/api/sessions/${sessionId}/estop`, {});
@@ -364,6 +371,14 @@ async function onState(s) {
     }
     const lk = [s.cspace ? s.cspace.ms : '', $('theta').value, ck, s.path ? s.path.ms : ''].join(':');
     if (lk !== sliceKey) { sliceKey = lk; updateSlice(); }
+    const bk = s.cspace && s.task ? [s.cspace.ms, JSON.stringify(s.task.start), JSON.stringify(s.task.goal)].join('|') : '';
+    if (bk !== blockedKey) {
+      blockedKey = bk;
+      blocked = bk && s.object && scene && scene.drawing
+        ? await blockedPose(s.task, s.cspace.grid, (k, th) => call('GET', `/api/sessions/${sessionId}/slice?theta_deg=${th}&format=json`),
+                            scene.drawing.shapes, s.object) : null;
+      showBlocked();
+    }
     await buildParams();
   } catch (e) { /* transient (busy, deleted): the next state retries */ }
   if (state !== s) return;
@@ -476,9 +491,73 @@ async function showSessions(why) {
   $('sessions-panel').hidden = false;
 }
 
+// A start or goal inside an obstacle: said at once with the pose the planner would snap it to;
+// Plan, Step and Run are refused until that pose is accepted or the pose is moved.
+function showBlocked() {
+  const box = $('pose-warning');
+  box.textContent = '';
+  box.hidden = !blocked;
+  for (const id of ['plan', 'step', 'run']) $(id).classList.toggle('refused', !!blocked);
+  if (!blocked) return;
+  const b = blocked, q = b.snapped;
+  const t = document.createElement('div');
+  t.textContent = `The ${b.which} pose (x=${metres(b.pose.x)}, y=${metres(b.pose.y)}, θ=${deg(b.pose.theta_deg, 0)}) is not free: ` +
+    `the object overlaps ${b.obstacles.join(', ')} there. ` + (q ? `The planner would snap it to x=${metres(q.x)}, y=${metres(q.y)}, θ=${deg(q.theta_deg, 0)}. ` +
+    'Plan, Step and Run are refused until you use that pose or move the ' + b.which + '.' : 'Plan, Step and Run are refused until you move it.');
+  box.append(t);
+  if (q) {
+    const use = document.createElement('button');
+    use.id = 'accept-snap';
+    use.textContent = `Use the snapped ${b.which}`;
+    use.onclick = async () => {
+      try {
+        await call('POST', `/api/sessions/${sessionId}/command`, { cmd: b.which === 'goal' ? 'set_goal' : 'set_start', ...q });
+        poll();
+      } catch (e) { showError(e); }
+    };
+    box.append(use);
+  }
+  fitBar();
+}
+
+function refused(what) {
+  if (!blocked || !['plan', 'step', 'run'].includes(what)) return false;
+  showError(new Error(`${what} refused: the ${blocked.which} pose is not free (see the warning under the table)`));
+  return true;
+}
+
+// ---- the paced run: Step at the chosen pace until the run ends, Pause, E-STOP or Reset -------------
+
+function stopPacer() {
+  if (!pacer) return;
+  clearInterval(pacer);
+  pacer = null;
+  if (state && !isCar()) $('status').textContent = summary(state);  // no longer "running at …"
+}
+
+async function runAtPace() {
+  if (!sessionId || refused('run')) return;
+  const pace = Number($('pace').value);
+  stopPacer();
+  if (!pace) return action('run')();
+  let busy = false;
+  pacer = setInterval(async () => {
+    if (busy) return;
+    if (state && ['succeeded', 'failed', 'error'].includes(state.status) && state.run) { stopPacer(); poll(); return; }
+    busy = true;
+    try {
+      await call('POST', `/api/sessions/${sessionId}/step`, { n: 1 });
+    } catch (e) {
+      if (e.status !== 409) { stopPacer(); showError(e); }  // 409: still busy with the last one
+    } finally { busy = false; }
+    if (!ws || ws.readyState !== WebSocket.OPEN) poll();
+  }, 1000 / pace);
+  if (state) $('status').textContent = summary(state);
+}
+
 function action(path, bodyFn) {
   return async () => {
-    if (!sessionId) return;
+    if (!sessionId || refused(path)) return;
     try {
       await call('POST', `/api/sessions/${sessionId}/${path}`, bodyFn ? bodyFn() : {});
       if (!ws || ws.readyState !== WebSocket.OPEN) poll();
@@ -728,9 +807,10 @@ async function start() {
   $('camera-panel').addEventListener('toggle', () => { if ($('camera-panel').open) camera.refresh(); });
   $('plan').onclick = action('plan');
   $('step').onclick = action('step', () => ({ n: Math.max(1, parseInt($('n').value, 10) || 1) }));
-  $('run').onclick = action('run');
-  $('pause').onclick = action('pause');
-  $('reset').onclick = action('reset');
+  $('run').onclick = runAtPace;
+  const pause = action('pause'), reset = action('reset');
+  $('pause').onclick = () => { stopPacer(); return pause(); };
+  $('reset').onclick = () => { stopPacer(); return reset(); };
   $('estop').onclick = emergencyStop;
   $('backend-apply').onclick = chooseBackend;
   $('new').onclick = () => newSession().catch(showError);
@@ -797,6 +877,8 @@ window.lcnp = {
   get replay() { return replay && { index: replay.index, count: replay.records.length, source: replay.source, record: replay.records[replay.index] }; },
   get camera() { return camera && camera.view; },
   get labels() { return labels; },
+  get blocked() { return blocked; },
+  get pacing() { return !!pacer; },
   get carLegend() { return carLegend; },
   get errors() { return errorLog.map((e) => e.text); },
   get plot() { return plotLayout; },

@@ -90,6 +90,41 @@ export function livePose(run) {
   return run.true || run.sensed;
 }
 
+/**
+ * A start or goal that is not free (poses.js): the object at that pose outlined in red, at the pose
+ * the planner would snap it to outlined in its ghost colour, a line between and a "snapped" label.
+ */
+export function drawBlocked(canvas, scene, object, blocked) {
+  const ctx = canvas.getContext('2d');
+  const v = makeView(canvas, scene.drawing.workspace);
+  const pal = scene.palette;
+  ctx.lineWidth = 3;
+  ctx.strokeStyle = BLOCKED_COLOUR;
+  ctx.beginPath();
+  loopPath(ctx, v, placed(object.outer, blocked.pose));
+  ctx.stroke();
+  if (!blocked.snapped) return;
+  const ghost = (pal[blocked.which === 'goal' ? 'goal-ghost' : 'start-ghost'] || '#000000').slice(0, 7);
+  ctx.lineWidth = 2;
+  ctx.strokeStyle = ghost;
+  ctx.setLineDash([5, 3]);
+  ctx.beginPath();
+  loopPath(ctx, v, placed(object.outer, blocked.snapped));
+  ctx.stroke();
+  ctx.setLineDash([]);
+  line(ctx, v, [blocked.pose.x, blocked.pose.y], [blocked.snapped.x, blocked.snapped.y], BLOCKED_COLOUR, 1.5);
+  const [px, py] = v.px(blocked.snapped.x, blocked.snapped.y);
+  ctx.font = 'bold 13px system-ui, sans-serif';
+  ctx.lineWidth = 3;
+  ctx.strokeStyle = 'rgba(255,255,255,0.9)';
+  ctx.strokeText(`snapped ${blocked.which}`, px + 8, py - 8);
+  ctx.fillStyle = '#111';
+  ctx.fillText(`snapped ${blocked.which}`, px + 8, py - 8);
+}
+
+/** The red of a pose that is not free. */
+export const BLOCKED_COLOUR = '#e6281e';
+
 /** The colour of the REPLAY mark (frame and banner) on the table canvas. */
 export const REPLAY_COLOUR = '#ff5500';
 
