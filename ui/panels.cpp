@@ -190,6 +190,10 @@ void Studio::replayPanel() {
   ImGui::SameLine();
   if (ImGui::Button("Replay this run")) replayCurrentRun();
   ImGui::EndDisabled();
+  // an edit drops the run: its log is kept here so it can still be replayed
+  if (!last_run_log_.empty() && ImGui::Button(("Replay the run before the edit (" + std::to_string(last_run_log_.size()) +
+                                               " records)").c_str(), {-1, 0}))
+    startReplay(last_run_log_, "the run before the edit");
   if (!replay_) {
     ImGui::TextDisabled("live run; open or drop a .jsonl to replay it");
     return;
@@ -490,6 +494,7 @@ void Studio::backendPanel() {
     ImGui::InputText("address", address_buf_, sizeof address_buf_);
   }
   if (ImGui::Button("Use this backend", {-1, 0})) applyBackend(backend_choice_, address_buf_);
+  ImGui::PushTextWrapPos(0.0f);  // long errors and hints wrap at the panel's edge instead of being cut
   if (!backend_error_.empty()) ImGui::TextColored(kError, "%s", backend_error_.c_str());
   if (snap->status == "error" || snap->status == "failed" || snap->message.find("world fault") != std::string::npos)
     if (!snap->message.empty()) {
@@ -511,6 +516,7 @@ void Studio::backendPanel() {
   if (ImGui::Button("E-STOP##panel", {-1, 30})) emergencyStop();
   ImGui::PopStyleColor(2);
   ImGui::TextDisabled("6 (View > Camera and arm) shows the arm and camera panels");
+  ImGui::PopTextWrapPos();
 }
 
 // ---------------------------------------------------------------- [SECTION] arm panel

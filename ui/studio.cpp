@@ -165,9 +165,9 @@ void Studio::setTask(int t) {
 }
 
 std::optional<Studio::BlockedPose> Studio::blockedPose() const {
-  auto cs = engine_.cspace();
-  if (car_mode_ || !cs || !cs->grid || scene_.tasks.empty()) return std::nullopt;
-  const OccupancyGrid& g = *cs->grid;
+  auto cs = engine_.cspace();  // without it the overlap is said; the snapped pose waits for it
+  if (car_mode_ || scene_.tasks.empty()) return std::nullopt;
+  const OccupancyGrid* g = cs && cs->grid ? cs->grid.get() : nullptr;
   const Task& t = scene_.tasks[size_t(task_)];
   const Polygon& object = engine_.snapshot()->object;
   if (object.outer.empty()) return std::nullopt;
@@ -177,9 +177,9 @@ std::optional<Studio::BlockedPose> Studio::blockedPose() const {
     std::vector<std::string> hit = collidingObstacles(scene_, object, pose);
     if (hit.empty()) continue;
     BlockedPose b{which, pose, hit, std::nullopt};
-    const auto c = g.spec.cellOf(pose);
-    if (c && g.occupied(*c))
-      if (auto f = g.nearestFree(pose)) b.snapped = g.spec.cellCentre(*f);
+    const auto c = g ? g->spec.cellOf(pose) : std::nullopt;
+    if (c && g->occupied(*c))
+      if (auto f = g->nearestFree(pose)) b.snapped = g->spec.cellCentre(*f);
     return b;
   }
   return std::nullopt;
@@ -227,6 +227,14 @@ void Studio::plan(SearchKind kind) {
 }
 
 void Studio::edit(const std::function<void(Scene&)>& change) {
+  // the edit drops the run (the engine starts anew on the edited scene): keep its log for replay
+  if (engine_.snapshot()->has_run && !replay_) {
+    std::vector<LogRecord> log = engine_.session().runLogSoFar();
+    if (!log.empty()) {
+      last_run_log_ = std::move(log);
+      status_ = "the edit ended the run; its log is kept: Run > Replay > Replay the run before the edit";
+    }
+  }
   Scene before = scene_;
   change(scene_);
   history_.push(before);
@@ -1003,6 +1011,7 @@ nlohmann::json Studio::viewGeometry() const {
   }
   if (metrics_frame_ == frame_no_) j["metrics"] = metrics_geom_;
   j["tabs_fit"] = tabs_fit_;
+  j["last_run_records"] = last_run_log_.size();
   if (const auto b = blockedPose()) {
     j["pose_warning"] = {{"which", b->which}, {"pose", {b->pose.x, b->pose.y, b->pose.theta}}};
     if (b->snapped) j["pose_warning"]["snapped"] = {b->snapped->x, b->snapped->y, b->snapped->theta};

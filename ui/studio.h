@@ -325,7 +325,8 @@ class Studio {
   nlohmann::json legend_geom_ = nlohmann::json::object();  // view → what its legend drew (and in which frame)
   nlohmann::json label_geom_ = nlohmann::json::array();    // the table's labels this frame
   nlohmann::json scale_bar_;                               // the table's scale bar this frame
-  bool tabs_fit_ = true;                                   // the side panel's tab names fit its width
+  bool tabs_fit_ = true;
+  std::vector<LogRecord> last_run_log_;  // the run an edit dropped, kept for replay                                   // the side panel's tab names fit its width
   int metrics_frame_ = -1;
 
   // parameters and backend

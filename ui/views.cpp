@@ -822,7 +822,10 @@ void Studio::runPanel() {
   ImGui::SetNextItemWidth(-110);
   ImGui::SliderFloat("steps/s", &engine_.speed, 0, 60, engine_.speed <= 0 ? "full speed" : "%.0f");
   ImGui::Checkbox("slice follows the state", &settings_.follow);
-  ImGui::Text("status: %s%s%s", snap->status.c_str(), snap->message.empty() ? "" : " — ", snap->message.c_str());
+  // a paced run steps one cycle at a time, so between steps the session reads "paused": say what goes on
+  std::string state = snap->status;
+  if (run && snap->status == "paused") state = engine_.speed > 0 ? "running at " + std::to_string(int(engine_.speed)) + " steps/s" : "running";
+  ImGui::Text("status: %s%s%s", state.c_str(), snap->message.empty() ? "" : " — ", snap->message.c_str());
   if (snap->has_run) {
     const RunMetrics& m = snap->metrics;
     ImGui::Text("pushes %d, cycles %d, replans %d", m.steps, m.cycles, m.replans);

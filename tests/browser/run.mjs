@@ -760,6 +760,25 @@ async function layoutSection(browser) {
   check(/paused after \d+ push/.test(st) && !/−0\.0°|θ=360/.test(st), 'the status reads what is happening', st);
   await shot(page, '24-desktop');
 
+  // an edit ends the run, but its log is kept for replay
+  const trailLen = await page.evaluate(() => window.lcnp.state.run.trail.length);
+  const tb0 = await page.locator('#table').boundingBox();
+  const mp = await page.evaluate(() => {
+    const sh = window.lcnp.scene.drawing.shapes.find((x) => x.id === 'block-middle');
+    const c = sh.outer.reduce((a, p) => [a[0] + p[0] / sh.outer.length, a[1] + p[1] / sh.outer.length], [0, 0]);
+    return window.lcnp.toCanvas(c[0], c[1]);
+  });
+  await page.mouse.move(tb0.x + mp[0], tb0.y + mp[1]);
+  await page.mouse.down();
+  for (let i = 1; i <= 4; ++i) await page.mouse.move(tb0.x + mp[0] + 3 * i, tb0.y + mp[1]);
+  await page.mouse.up();
+  await until(() => page.isVisible('#replay-last'), 'the kept log of the run before the edit');
+  await page.click('#replay-last');
+  await until(() => page.evaluate(() => window.lcnp.replay && window.lcnp.replay.source === 'the run before the edit'), 'its replay');
+  check(await page.evaluate(() => window.lcnp.replay.count) >= trailLen - 1, 'an edit after a run keeps its log for replay',
+        `${await page.evaluate(() => window.lcnp.replay.count)} records, trail ${trailLen}`);
+  await page.click('#live');
+
   // a stale ?session= is an error on the page, with the list to choose from; nothing is attached
   const page2 = await browser.newPage({ viewport: { width: 1280, height: 800 } });
   page2.on('pageerror', (e) => errors.push(e.message));
@@ -787,7 +806,10 @@ async function layoutSection(browser) {
     await api('POST', `/api/sessions/${own}/reset`);
     await api('POST', `/api/sessions/${own}/command`, { cmd: 'set_goal', x: cx, y: cy, theta_deg: 0 });
     await until(() => page.evaluate(() => window.lcnp.blocked && window.lcnp.blocked.which === 'goal'), 'the goal-in-obstacle warning', 10000);
-    check(await page.isVisible('#pose-warning'), 'a goal inside an obstacle is reported at once');
+    check(await page.isVisible('#pose-warning'), 'a goal inside an obstacle is reported at once (before the C-space)');
+    check((await page.textContent('#pose-warning')).includes('block-middle'), 'naming the obstacle', await page.textContent('#pose-warning'));
+    await api('POST', `/api/sessions/${own}/build_cspace`);
+    await until(() => page.evaluate(() => window.lcnp.blocked && window.lcnp.blocked.snapped), 'the snapped goal', 20000);
     const warn = await page.textContent('#pose-warning');
     check(/goal pose .* is not free/.test(warn) && /snap it to x=/.test(warn), 'with the snapped pose', warn);
     const sn = await page.evaluate(() => window.lcnp.blocked.snapped);

@@ -219,3 +219,20 @@ TEST(StudioReadable, AGoalInsideAnObstacleIsReportedWithItsSnapAndTheRunRefused)
   EXPECT_FALSE(g2.contains("pose_warning"));
   EXPECT_EQ(g2["status_text"].get<std::string>().find("refused"), std::string::npos) << g2["status_text"];
 }
+
+TEST(StudioReadable, AnEditAfterARunKeepsItsLogForReplay) {
+  if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed";
+  fs::path d = outDir();
+  nlohmann::json script = nlohmann::json::array({
+      {{"action", "wait_cspace"}},
+      {{"action", "plan"}},
+      {{"action", "step"}, {"n", 5}},
+      {{"action", "move"}, {"id", "block-middle"}, {"x", 0.32}, {"y", 0.2}},
+      {{"action", "screenshot"}, {"file", (d / "readable-edit-kept.png").string()}},
+  });
+  RunResult r = run(kScene + " --frames 1 --script " + writeScript("readable-edit.json", script));
+  ASSERT_EQ(r.code, 0) << r.out;
+  nlohmann::json g = loadJson((d / "readable-edit-kept.png.json").string());
+  EXPECT_GE(g["last_run_records"].get<int>(), 5) << "the edit dropped the run and its log";
+  EXPECT_FALSE(g.contains("run")) << "the edit ends the run (the log above is what is left of it)";
+}

@@ -30,6 +30,7 @@ let playTimer = null, cameraKey = '', lastCameraAt = 0;
 const cellGeometry = new Map();  // "i,j,k" → GET …/context?cell= (for replayed cells)
 let labels = [], carLegend = [];
 let blocked = null, blockedKey = '';  // a start or goal inside an obstacle (poses.js), found when the C-space is there
+let lastRunLog = null;  // the log of the run an edit ended (kept for replay)
 let pacer = null;  // the paced run: one step every 1/pace s, so a person can watch it  // the table's label boxes (canvas px)
 let shownBackend = null, plotLayout = null, paramSpecs = null, profiles = null;  // the backend the arm panel was last folded for
 let carAt = null, carRunKey = '', carPlayTimer = null, carSpecs = null;  // the car domain's view
@@ -371,11 +372,11 @@ async function onState(s) {
     }
     const lk = [s.cspace ? s.cspace.ms : '', $('theta').value, ck, s.path ? s.path.ms : ''].join(':');
     if (lk !== sliceKey) { sliceKey = lk; updateSlice(); }
-    const bk = s.cspace && s.task ? [s.cspace.ms, JSON.stringify(s.task.start), JSON.stringify(s.task.goal)].join('|') : '';
+    const bk = s.task ? [s.cspace ? s.cspace.ms : '', JSON.stringify(s.task.start), JSON.stringify(s.task.goal), sceneKey].join('|') : '';
     if (bk !== blockedKey) {
       blockedKey = bk;
       blocked = bk && s.object && scene && scene.drawing
-        ? await blockedPose(s.task, s.cspace.grid, (k, th) => call('GET', `/api/sessions/${sessionId}/slice?theta_deg=${th}&format=json`),
+        ? await blockedPose(s.task, s.cspace ? s.cspace.grid : null, (k, th) => call('GET', `/api/sessions/${sessionId}/slice?theta_deg=${th}&format=json`),
                             scene.drawing.shapes, s.object) : null;
       showBlocked();
     }
@@ -503,7 +504,9 @@ function showBlocked() {
   const t = document.createElement('div');
   t.textContent = `The ${b.which} pose (x=${metres(b.pose.x)}, y=${metres(b.pose.y)}, θ=${deg(b.pose.theta_deg, 0)}) is not free: ` +
     `the object overlaps ${b.obstacles.join(', ')} there. ` + (q ? `The planner would snap it to x=${metres(q.x)}, y=${metres(q.y)}, θ=${deg(q.theta_deg, 0)}. ` +
-    'Plan, Step and Run are refused until you use that pose or move the ' + b.which + '.' : 'Plan, Step and Run are refused until you move it.');
+    'Plan, Step and Run are refused until you use that pose or move the ' + b.which + '.'
+      : b.noGrid ? 'Build the C-space to see the pose the planner would snap it to; Plan, Step and Run are refused until then or until you move it.'
+      : 'Plan, Step and Run are refused until you move it.');
   box.append(t);
   if (q) {
     const use = document.createElement('button');
@@ -677,6 +680,18 @@ function setupDragging() {
     const d = drag;
     drag = null;
     if (Math.hypot(d.dx, d.dy) < 1e-4) { redraw(); return; }
+    // the edit ends the run: its log is kept first, for "Replay the run before the edit"
+    if (state && state.run) {
+      try {
+        const text = await (await fetchOk(`/api/sessions/${sessionId}/log`)).text();
+        const n = text.split('\n').filter((l) => l.trim()).length;
+        if (n) {
+          lastRunLog = text;
+          $('replay-last').hidden = false;
+          $('replay-last').textContent = `Replay the run before the edit (${count(n, 'record')})`;
+        }
+      } catch (e) { /* no log to keep */ }
+    }
     try {
       await call('POST', `/api/sessions/${sessionId}/command`, editCommand(d));
       sceneKey = '';
@@ -763,6 +778,7 @@ async function replayServerLog() {
 
 function setupReplay() {
   $('replay-server').onclick = replayServerLog;
+  $('replay-last').onclick = () => lastRunLog && replayText(lastRunLog, 'the run before the edit');
   $('replay-file').onchange = async (ev) => {
     const f = ev.target.files[0];
     if (f) await replayText(await f.text(), f.name);

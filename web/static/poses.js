@@ -36,7 +36,7 @@ export function collidingObstacles(shapes, object, pose) {
  * getSlice(k, theta_deg) → the slice JSON.
  */
 export async function blockedPose(task, grid, getSlice, shapes, object) {
-  const [nx, ny, nt] = grid;
+  const [nx, ny, nt] = grid || [0, 0, 0];  // no grid yet: the overlap is said, the snap waits for the C-space
   const slices = new Map();
   const sliceAt = async (k) => {
     if (!slices.has(k)) slices.set(k, await getSlice(k, (k * 360) / nt));
@@ -47,6 +47,7 @@ export async function blockedPose(task, grid, getSlice, shapes, object) {
     const p = task[which];
     const hit = collidingObstacles(shapes, object, p);
     if (!hit.length) continue;
+    if (!grid) return { which, pose: p, obstacles: hit, snapped: null, noGrid: true };
     const k0 = Math.round((((p.theta_deg % 360) + 360) % 360) / (360 / nt)) % nt;
     const s0 = await sliceAt(k0);
     const [x0, y0, x1, y1] = s0.workspace;
