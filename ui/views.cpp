@@ -823,8 +823,8 @@ void Studio::runPanel() {
   ImGui::SliderFloat("steps/s", &engine_.speed, 0, 60, engine_.speed <= 0 ? "full speed" : "%.0f");
   ImGui::Checkbox("slice follows the state", &settings_.follow);
   // a paced run steps one cycle at a time, so between steps the session reads "paused": say what goes on
-  std::string state = snap->status;
-  if (run && snap->status == "paused") state = engine_.speed > 0 ? "running at " + std::to_string(int(engine_.speed)) + " steps/s" : "running";
+  std::string state = statusName(snap->status);
+  if (run && state == "paused") state = engine_.speed > 0 ? "running at " + std::to_string(int(engine_.speed)) + " steps/s" : "running";
   ImGui::Text("status: %s%s%s", state.c_str(), snap->message.empty() ? "" : " — ", snap->message.c_str());
   if (snap->has_run) {
     const RunMetrics& m = snap->metrics;

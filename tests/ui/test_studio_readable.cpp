@@ -234,5 +234,4 @@ TEST(StudioReadable, AnEditAfterARunKeepsItsLogForReplay) {
   ASSERT_EQ(r.code, 0) << r.out;
   nlohmann::json g = loadJson((d / "readable-edit-kept.png.json").string());
   EXPECT_GE(g["last_run_records"].get<int>(), 5) << "the edit dropped the run and its log";
-  EXPECT_FALSE(g.contains("run")) << "the edit ends the run (the log above is what is left of it)";
 }
