@@ -729,8 +729,36 @@ async function layoutSection(browser) {
   await page.click('#errors li button');
   await until(() => page.evaluate(() => document.querySelectorAll('#errors li').length === 0), 'the error dismissed');
   check(true, 'dismissing the error removes it');
+  // a rig that cannot be reached: the step fails with the reason, and cancel, reset and the switch
+  // back to sim all work (the session is never left stuck)
+  await page.selectOption('#backend-name', 'rig');
+  await page.fill('#backend-address', '127.0.0.1:9');
+  await page.click('#backend-apply');
+  await until(async () => (await page.textContent('#backend-active')).includes('backend: rig'), 'the unreachable rig chosen');
+  await page.click('#reset');
+  await page.click('#step');
+  await until(async () => {
+    const st = await api('GET', `/api/sessions/${own}/state`);
+    return !['building', 'planning', 'running'].includes(st.status) && st.run ? st : null;
+  }, 'the step against the unreachable rig', 20000);
+  await sleep(300);
+  const rigState = await api('GET', `/api/sessions/${own}/state`);
+  const says = (await page.textContent('#status')) + ' ' + (await page.evaluate(() => window.lcnp.errors.join(' ')));
+  check(/rig|link|connect/i.test(says), 'an unreachable rig is reported on the page', says.slice(0, 300));
+  for (const route of ['cancel', 'reset']) {
+    const r = await fetch(`${base}/api/sessions/${own}/${route}`, { method: 'POST', headers: auth() });
+    check(r.ok, `after the rig failure ${route} works (not 409)`, `${r.status} (status was ${rigState.status})`);
+  }
   await page.selectOption('#backend-name', 'sim');
   await page.fill('#backend-address', '');
+  await page.click('#backend-apply');
+  await until(async () => (await page.textContent('#backend-active')).includes('backend: sim'), 'back to sim after the rig failure', 10000)
+    .catch(async (e) => { throw new Error(e.message + ' — page errors: ' + (await page.evaluate(() => window.lcnp.errors.join(' | '))) + ' — badge: ' + (await page.textContent('#backend-active'))); });
+  check(true, 'and the switch back to sim works');
+  await page.click('#step');
+  await until(() => page.evaluate(() => window.lcnp.state.run && window.lcnp.state.run.context >= 0), 'a step with sim again', 20000);
+  check(true, 'the session steps again with sim');
+  for (const b of await page.$$('#errors li button')) await b.click();
 
   // the run's figures: a plot with axes, tick labels, titles and a legend (pixels in known regions)
   for (let k = 0; k < 4; ++k) { await page.click('#step'); await sleep(150); }

@@ -32,6 +32,7 @@ let labels = [], carLegend = [];
 let blocked = null, blockedKey = '';  // a start or goal inside an obstacle (poses.js), found when the C-space is there
 let lastRunLog = null;  // the log of the run an edit ended (kept for replay)
 let pacer = null;  // the paced run: one step every 1/pace s, so a person can watch it  // the table's label boxes (canvas px)
+let selectorBackend = null;  // the session backend the selector last showed
 let shownBackend = null, plotLayout = null, paramSpecs = null, profiles = null;  // the backend the arm panel was last folded for
 let carAt = null, carRunKey = '', carPlayTimer = null, carSpecs = null;  // the car domain's view
 const PUSH_CANVAS_HEIGHT = canvas.height;
@@ -147,9 +148,11 @@ function showBackend(s) {
   if (bs.estop) text += ' — E-STOP';
   badge.textContent = text;
   badge.className = 'badge' + (bs.link ? ' ' + bs.link : '');
-  if (document.activeElement !== $('backend-name') && $('backend-name').value !== s.backend &&
-      [...$('backend-name').options].some((o) => o.value === s.backend))
+  // the selector follows the session's backend when that changes, never over a choice not yet applied
+  if (s.backend !== selectorBackend && [...$('backend-name').options].some((o) => o.value === s.backend)) {
+    selectorBackend = s.backend;
     $('backend-name').value = s.backend;
+  }
   // the arm panel: folded while the backend is the simulation (no arm), unfolded when it changes to one
   if (s.backend !== shownBackend) {
     shownBackend = s.backend;
@@ -448,7 +451,7 @@ function follow(id) {
   $('sessions-panel').hidden = true;
   carSpecs = paramSpecs = profiles = null;
   $('params').textContent = '';
-  shownBackend = null;
+  shownBackend = selectorBackend = null;
   sessionId = id;
   sceneKey = contextKey = sliceKey = cameraKey = carRunKey = '';
   scene = null;
