@@ -232,7 +232,7 @@ export function drawCarScene(canvas, scene, run, opts = {}) {
   if (run) {
     if (opts.holonomic && run.holonomic) {
       polyline(ctx, v, run.holonomic.waypoints || [], C.holonomic, 2, [6, 4]);
-      polyline(ctx, v, run.holonomic.plain_tracked || [], C.plain, 1);
+      polyline(ctx, v, run.holonomic.plain_tracked || [], C.plain, 2);
       legend.push(['holonomic path', C.holonomic, 'dash'], ['plain controller', C.plain]);
     }
     const path = run.path || [];
