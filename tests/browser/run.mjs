@@ -807,6 +807,36 @@ async function layoutSection(browser) {
         `${await page.evaluate(() => window.lcnp.replay.count)} records, trail ${trailLen}`);
   await page.click('#live');
 
+  // the parameter profiles (the params answer's "profiles", the "profile" command; faked here: the
+  // server's profiles come with the prof branch): a selector in the Parameters panel
+  {
+    const pp = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+    const asked = [];
+    await pp.route(/\/api\/sessions\/[^/]+\/command$/, async (route) => {
+      const body = JSON.parse(route.request().postData() || '{}');
+      if (body.cmd === 'params') {
+        const resp = await route.fetch();
+        const j = await resp.json();
+        j.profiles = [{ name: 'thesis', help: 'the thesis settings', values: { k: 3 } }, { name: 'fast', help: 'quick', values: { k: 2 } }];
+        j.profile = '';
+        return route.fulfill({ response: resp, json: j });
+      }
+      if (body.cmd === 'profile') { asked.push(body.name); return route.fulfill({ json: { ok: true, profile: body.name } }); }
+      return route.continue();
+    });
+    await pp.goto(pageUrl('session=' + own));
+    await until(() => pp.evaluate(() => window.lcnp && window.lcnp.state && document.querySelectorAll('#profile option').length > 1), 'the profile selector');
+    await pp.click('#params-panel summary');
+    check(await pp.isVisible('#profile'), 'the Parameters panel shows a profile selector when the server has profiles');
+    await pp.selectOption('#profile', 'thesis');
+    await until(() => asked.length > 0, 'the profile command');
+    check(asked[0] === 'thesis', 'choosing a profile sends {"cmd": "profile", "name"}', JSON.stringify(asked));
+    const nParams = await pp.locator('#params [data-name]').count();
+    check(nParams >= 10, 'the Parameters panel lists the declared parameters', String(nParams));
+    await shot(pp, '29-params-profile');
+    await pp.close();
+  }
+
   // a stale ?session= is an error on the page, with the list to choose from; nothing is attached
   const page2 = await browser.newPage({ viewport: { width: 1280, height: 800 } });
   page2.on('pageerror', (e) => errors.push(e.message));
