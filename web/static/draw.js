@@ -179,7 +179,9 @@ export function drawTable(canvas, scene, state, context, drag, replay) {
       ctx.fillRect(px - 3, py - 3, 6, 6);
     }
   if (run) drawRun(ctx, v, pal, state, run, live, context);
-  const labels = drawLabels(ctx, v, d, state, live);
+  // labels keep about 13 CSS px however small the canvas is shown (a phone shows it at half size)
+  const k = Math.min(2.2, Math.max(1, canvas.width / (canvas.clientWidth || canvas.width)));
+  const labels = drawLabels(ctx, v, d, state, live, k);
   if (replay) drawReplayMark(ctx, canvas, replay);
   return labels;
 }
@@ -193,7 +195,7 @@ function bbox(loop) {
  * The labels of the task's pushed object, its start and its goal, each above its shape (white halo,
  * moved down past a label already placed so that none overlap). Returns the placed boxes.
  */
-export function labelBoxes(ctx, v, drawing, state, live) {
+export function labelBoxes(ctx, v, drawing, state, live, k = 1) {
   const object = state && state.task ? state.task.object : null;
   if (!object) return [];
   const want = [];
@@ -212,11 +214,11 @@ export function labelBoxes(ctx, v, drawing, state, live) {
   const ghost = drawing.shapes.some((sh) => sh.id === object && sh.role === 'start-ghost');
   if (!ghost) for (const w of want) if (w.text.startsWith('pushed object')) w.text += ' (at its start)';
   if (live && state.object) add(placed(state.object.outer, live), `pushed object: ${object}`);
-  ctx.font = 'bold 13px system-ui, sans-serif';
+  ctx.font = `bold ${Math.round(13 * k)}px system-ui, sans-serif`;
   const boxes = [];
   for (const w of want) {
     const tw = ctx.measureText(w.text).width;
-    let b = { text: w.text, x: Math.max(2, Math.min(v.width - tw - 2, w.x - tw / 2)), y: Math.max(14, w.y), w: tw, h: 15 };
+    let b = { text: w.text, x: Math.max(2, Math.min(v.width - tw - 2, w.x - tw / 2)), y: Math.max(14 * k, w.y), w: tw, h: 15 * k };
     for (let guard = 0; guard < 8; ++guard) {
       const hit = boxes.find((o) => b.x < o.x + o.w + 4 && o.x < b.x + b.w + 4 && b.y - b.h < o.y && o.y - o.h < b.y);
       if (!hit) break;
@@ -227,8 +229,8 @@ export function labelBoxes(ctx, v, drawing, state, live) {
   return boxes;
 }
 
-function drawLabels(ctx, v, drawing, state, live) {
-  const boxes = labelBoxes(ctx, v, drawing, state, live);
+function drawLabels(ctx, v, drawing, state, live, k) {
+  const boxes = labelBoxes(ctx, v, drawing, state, live, k);
   for (const b of boxes) {
     ctx.lineWidth = 3;
     ctx.strokeStyle = 'rgba(255,255,255,0.9)';
