@@ -64,6 +64,7 @@ const std::map<std::string, Spec>& specs() {
                  "scripted mouse: window pixels, left button, one wheel event; stays until changed"}},
       {"zoom", {{{"view", T::Str, true}, {"centre", T::Any, true}, {"scale", T::Num, true}},
                 "centre a 2-D view (table or slice) on [x, y] or on \"cell\" (the current cell), at pixels per metre"}},
+      {"accept_snap", {{}, "move a start or goal that is not free to the pose the planner would snap it to"}},
       {"wait_idle", {{{"timeout_s", T::Num, false}}, "wait until the engine has no work"}},
       {"tool", {{{"tool", T::Str, true}}, "editor tool: select, place, wall or polygon"}},
       {"key", {{{"key", T::Str, true}, {"ctrl", T::Bool, false}, {"shift", T::Bool, false}},
@@ -241,6 +242,8 @@ bool ScriptPlayer::beforeFrame(Studio& st) {
       if (c->domain == CommandDomain::Push && c->lane == CommandLane::Long && !st.carMode() &&
           !st.engine().waitCSpace(120))
         return fail("C-space not built: " + st.engine().status().error);
+      // refused as the Step and Run buttons are while a start or goal is not free: the status says why
+      if ((n == "step" || n == "run" || n == "plan") && st.refuseBlocked(n.c_str())) return true;
       const std::string why = st.engine().command(commandArgs(j), j.value("timeout_s", 120.0));
       if (!why.empty()) return fail(why);
     } else if (n == "wait_cspace" && st.carMode()) {
@@ -335,6 +338,9 @@ bool ScriptPlayer::beforeFrame(Studio& st) {
         return fail("centre is [x, y] or \"cell\"");
       }
       if (!st.setView2D(j["view"], c, j["scale"].get<double>())) return fail("view is table or slice, scale > 0");
+    } else if (n == "accept_snap") {
+      if (!st.engine().waitCSpace(120)) return fail("C-space not built: " + st.engine().status().error);
+      st.acceptSnap();
     } else if (n == "wait_idle") {
       if (!st.engine().waitIdle(j.value("timeout_s", 120.0))) return fail("the engine stayed busy");
     } else if (n == "tool") {

@@ -1,5 +1,6 @@
 // [SECTION] lifecycle · files · menus · shortcuts · side panel · status bar · modals · help
 #include "ui/studio.h"
+#include "core/view/format.h"
 
 #include "core/robot/rig_protocol.h"
 #include "core/scene/scene_io.h"
@@ -152,6 +153,7 @@ bool Studio::setView2D(const std::string& which, Vec2 centre, double scale) {
   if (!v || !(scale > 0)) return false;
   v->centre = centre;
   v->scale = scale;
+  v->user_moved = true;  // kept as the script set it, not fitted again
   return true;
 }
 
@@ -162,12 +164,77 @@ void Studio::setTask(int t) {
   setTheta(radToDeg(scene_.tasks[size_t(t)].start.theta));
 }
 
+std::optional<Studio::BlockedPose> Studio::blockedPose() const {
+  auto cs = engine_.cspace();  // without it the overlap is said; the snapped pose waits for it
+  if (car_mode_ || scene_.tasks.empty()) return std::nullopt;
+  const OccupancyGrid* g = cs && cs->grid ? cs->grid.get() : nullptr;
+  const Task& t = scene_.tasks[size_t(task_)];
+  const Polygon& object = engine_.snapshot()->object;
+  if (object.outer.empty()) return std::nullopt;
+  for (const auto& [which, pose] : {std::pair<const char*, Pose2>{"start", t.start}, {"goal", t.goal}}) {
+    // the object there overlaps an obstacle (touching counts, as for the library's tasks); a goal
+    // merely in an occupied cell of a coarse grid (a peg in its hole) is the planner's business
+    std::vector<std::string> hit = collidingObstacles(scene_, object, pose);
+    if (hit.empty()) continue;
+    BlockedPose b{which, pose, hit, std::nullopt};
+    const auto c = g ? g->spec.cellOf(pose) : std::nullopt;
+    if (c && g->occupied(*c))
+      if (auto f = g->nearestFree(pose)) b.snapped = g->spec.cellCentre(*f);
+    return b;
+  }
+  return std::nullopt;
+}
+
+bool Studio::refuseBlocked(const char* what) {
+  const auto b = blockedPose();
+  if (!b) return false;
+  char msg[256];
+  if (b->snapped)
+    std::snprintf(msg, sizeof msg, "%s refused: the %s pose is not free (the object overlaps %s); the planner would snap "
+                  "it to %.3f %.3f %s: use the snapped %s or move it", what, b->which.c_str(), b->obstacles[0].c_str(), b->snapped->x,
+                  b->snapped->y, degText(radToDeg(b->snapped->theta), 0).c_str(), b->which.c_str());
+  else
+    std::snprintf(msg, sizeof msg, "%s refused: the %s pose is not free (the object overlaps %s): move it", what, b->which.c_str(),
+                  b->obstacles[0].c_str());
+  status_ = msg;
+  return true;
+}
+
+void Studio::acceptSnap() {
+  const auto b = blockedPose();
+  if (!b || !b->snapped) return;
+  const Pose2 p = *b->snapped;
+  const bool goal = b->which == "goal";
+  edit([&](Scene& s) {
+    Task& t = s.tasks[size_t(task_)];
+    (goal ? t.goal : t.start) = p;
+  });
+  status_ = std::string("the ") + b->which + " moved to its snapped pose";
+}
+
+void Studio::stepChecked() {
+  if (!refuseBlocked("step")) engine_.step();
+}
+
+void Studio::runChecked() {
+  if (!refuseBlocked("run")) engine_.run();
+}
+
 void Studio::plan(SearchKind kind) {
+  if (refuseBlocked("plan")) return;
   engine_.plan(kind);
   status_ = std::string("planning (") + searchKindName(kind) + ")";
 }
 
 void Studio::edit(const std::function<void(Scene&)>& change) {
+  // the edit drops the run (the engine starts anew on the edited scene): keep its log for replay
+  if (engine_.snapshot()->has_run && !replay_) {
+    std::vector<LogRecord> log = engine_.session().runLogSoFar();
+    if (!log.empty()) {
+      last_run_log_ = std::move(log);
+      status_ = "the edit ended the run; its log is kept: Run > Replay > Replay the run before the edit";
+    }
+  }
   Scene before = scene_;
   change(scene_);
   history_.push(before);
@@ -388,8 +455,8 @@ void Studio::shortcuts() {
       return;
     }
   }
-  if (pressed(GLFW_KEY_SPACE)) engine_.running() ? engine_.pause() : engine_.run();
-  if (pressed(GLFW_KEY_O)) engine_.step();
+  if (pressed(GLFW_KEY_SPACE)) engine_.running() ? engine_.pause() : runChecked();
+  if (pressed(GLFW_KEY_O)) stepChecked();
   if (pressed(GLFW_KEY_R)) engine_.reset();
   if (pressed(GLFW_KEY_DELETE) || pressed(GLFW_KEY_BACKSPACE)) deleteSelected();
   if (pressed(GLFW_KEY_ESCAPE)) {
@@ -511,12 +578,37 @@ void Studio::sidePanel() {
       ImGui::EndCombo();
     }
     ImGui::Text("object %s", t.object.c_str());
-    ImGui::Text("start %.3f %.3f %.0f°", t.start.x, t.start.y, radToDeg(t.start.theta));
-    ImGui::Text("goal  %.3f %.3f %.0f°", t.goal.x, t.goal.y, radToDeg(t.goal.theta));
+    ImGui::Text("start %.3f %.3f %s", t.start.x, t.start.y, degText(radToDeg(t.start.theta), 0).c_str());
+    ImGui::Text("goal  %.3f %.3f %s", t.goal.x, t.goal.y, degText(radToDeg(t.goal.theta), 0).c_str());
+    // a start or goal inside an obstacle: said at once, with the pose the planner would use instead
+    if (const auto b = blockedPose()) {
+      ImGui::PushStyleColor(ImGuiCol_Text, ImVec4{1, 0.55f, 0.3f, 1});
+      ImGui::PushTextWrapPos(0);
+      if (b->snapped)
+        ImGui::Text("The %s is not free: the object overlaps %s. The planner would snap it to x %.3f, y %.3f, θ %s. "
+                    "Plan, Step and Run are refused until you use that pose or move the %s.", b->which.c_str(),
+                    b->obstacles[0].c_str(), b->snapped->x, b->snapped->y, degText(radToDeg(b->snapped->theta), 0).c_str(),
+                    b->which.c_str());
+      else
+        ImGui::Text("The %s is not free: the object overlaps %s. Plan, Step and Run are refused until you move it.",
+                    b->which.c_str(), b->obstacles[0].c_str());
+      ImGui::PopTextWrapPos();
+      ImGui::PopStyleColor();
+      if (b->snapped && ImGui::Button(("Use the snapped " + b->which).c_str(), {-1, 0})) acceptSnap();
+    }
   } else {
     ImGui::TextDisabled("no task in this scene");
   }
 
+  // short tab names: all four fit the panel at its default width (nothing cut to "Paramet...")
+  const char* run_label = replay_ ? "Replay###run" : "Run###run";
+  {
+    const ImGuiStyle& st = ImGui::GetStyle();
+    float w = 0;
+    for (const char* l : {"Scene", replay_ ? "Replay" : "Run", "Params", "Backend"})
+      w += ImGui::CalcTextSize(l).x + 2 * st.FramePadding.x + st.ItemInnerSpacing.x;
+    tabs_fit_ = w <= ImGui::GetContentRegionAvail().x;
+  }
   if (!ImGui::BeginTabBar("panel-tabs")) {
     ImGui::End();
     return;
@@ -531,14 +623,14 @@ void Studio::sidePanel() {
   const bool scene_tab = tab("Scene", PanelTab::Scene);
   if (scene_tab) sceneTab();
   if (scene_tab) ImGui::EndTabItem();
-  if (tab(replay_ ? "Run (REPLAY)###run" : "Run###run", PanelTab::Run)) {
+  if (tab(run_label, PanelTab::Run)) {
     if (ImGui::CollapsingHeader("Run", ImGuiTreeNodeFlags_DefaultOpen)) runPanel();
     if (ImGui::CollapsingHeader("Replay", ImGuiTreeNodeFlags_DefaultOpen)) replayPanel();
     if (ImGui::CollapsingHeader("Metrics", ImGuiTreeNodeFlags_DefaultOpen)) metricsPanel();
     if (ImGui::CollapsingHeader("Context", ImGuiTreeNodeFlags_DefaultOpen)) drawContextPanel();
     ImGui::EndTabItem();
   }
-  if (tab("Parameters", PanelTab::Params)) {
+  if (tab("Params", PanelTab::Params)) {
     paramsPanel();
     ImGui::EndTabItem();
   }
@@ -707,6 +799,8 @@ void Studio::modals() {
   if (save_log_modal_) { ImGui::OpenPopup("Save run log"); save_log_modal_ = false; modal_error_.clear(); }
   open_modal_name_.clear();
 
+  // Esc answers every dialog with Cancel
+  const bool esc = ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false);
   const ImVec2 centre = ImGui::GetMainViewport()->GetCenter();
   ImGui::SetNextWindowPos(centre, ImGuiCond_Appearing, {0.5f, 0.5f});
   if (ImGui::BeginPopupModal("Open scene", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
@@ -743,7 +837,7 @@ void Studio::modals() {
       requestOpen(p);
     }
     ImGui::SameLine();
-    if (ImGui::Button("Cancel")) ImGui::CloseCurrentPopup();
+    if (ImGui::Button("Cancel") || esc) ImGui::CloseCurrentPopup();
     ImGui::EndPopup();
   }
   ImGui::SetNextWindowPos(centre, ImGuiCond_Appearing, {0.5f, 0.5f});
@@ -758,7 +852,7 @@ void Studio::modals() {
       }
     }
     ImGui::SameLine();
-    if (ImGui::Button("Cancel")) { after_unsaved_ = nullptr; ImGui::CloseCurrentPopup(); }
+    if (ImGui::Button("Cancel") || esc) { after_unsaved_ = nullptr; ImGui::CloseCurrentPopup(); }
     ImGui::EndPopup();
   }
   ImGui::SetNextWindowPos(centre, ImGuiCond_Appearing, {0.5f, 0.5f});
@@ -780,7 +874,7 @@ void Studio::modals() {
       if (after_unsaved_) { auto f = std::move(after_unsaved_); after_unsaved_ = nullptr; f(); }
     }
     ImGui::SameLine();
-    if (ImGui::Button("Cancel") || answered("Cancel")) { after_unsaved_ = nullptr; ImGui::CloseCurrentPopup(); }
+    if (ImGui::Button("Cancel") || answered("Cancel") || esc) { after_unsaved_ = nullptr; ImGui::CloseCurrentPopup(); }
     ImGui::EndPopup();
   }
   // run logs: a path each, errors shown in the dialog
@@ -798,7 +892,7 @@ void Studio::modals() {
       if (ok) ImGui::CloseCurrentPopup();
     }
     ImGui::SameLine();
-    if (ImGui::Button("Cancel") || answered("Cancel")) ImGui::CloseCurrentPopup();
+    if (ImGui::Button("Cancel") || answered("Cancel") || esc) ImGui::CloseCurrentPopup();
     ImGui::EndPopup();
   }
   modal_answer_.clear();  // an answer for a modal that is not open is dropped
@@ -916,6 +1010,18 @@ nlohmann::json Studio::viewGeometry() const {
     j["replay"]["shown"] = r;
   }
   if (metrics_frame_ == frame_no_) j["metrics"] = metrics_geom_;
+  j["tabs_fit"] = tabs_fit_;
+  j["last_run_records"] = last_run_log_.size();
+  if (const auto b = blockedPose()) {
+    j["pose_warning"] = {{"which", b->which}, {"pose", {b->pose.x, b->pose.y, b->pose.theta}}};
+    if (b->snapped) j["pose_warning"]["snapped"] = {b->snapped->x, b->snapped->y, b->snapped->theta};
+  }
+  if (auto c = currentCell()) j["context_cell"] = {c->i, c->j, c->k};  // what the context panel and highlight show
+  j["legends"] = nlohmann::json::object();
+  for (const auto& [view, g] : legend_geom_.items())
+    if (g["frame"] == frame_no_) j["legends"][view] = g;
+  if (table_frame_ == frame_no_) j["labels"] = label_geom_;
+  j["scale_bar"] = scale_bar_;
   j["panel_tab"] = tab_ == PanelTab::Run ? "run" : tab_ == PanelTab::Params ? "params" : tab_ == PanelTab::Backend ? "backend"
                   : tab_ == PanelTab::Car ? "car" : "scene";
   j["params"] = snap->params;
