@@ -1,7 +1,6 @@
 // [SECTION] polygon tool · run logs and replay · metrics · parameters · backend · arm panel · camera panel
 #include "ui/studio.h"
 
-#include "ui/arm_preview.h"
 
 #include "core/robot/rig_protocol.h"
 #include "core/util/error.h"
@@ -577,14 +576,17 @@ void Studio::armView() {
       const nlohmann::json key = {f.push->start.x, f.push->start.y, f.push->delta.x, f.push->delta.y, snap->version, replay_index_};
       if (key != arm_preview_key_) {
         try {
-          arm_preview_ = armPreviewStatus(*f.push, *snap->scene, transformed(snap->object, f.sensed));
+          arm_preview_ = engine_.session().execute({{"cmd", "arm_preview"}, {"start_x", f.push->start.x},
+                                                    {"start_y", f.push->start.y}, {"dx", f.push->delta.x},
+                                                    {"dy", f.push->delta.y}, {"x", f.sensed.x}, {"y", f.sensed.y},
+                                                    {"theta_deg", radToDeg(f.sensed.theta)}});
         } catch (const std::exception& e) {
           arm_preview_ = {{"kind", "preview"}, {"ok", false}, {"reason", e.what()}};
         }
         arm_preview_key_ = key;
       }
       ImGui::Separator();
-      ImGui::Text("preview: the chosen push on the Puma (core/arm planPush)");
+      ImGui::Text("preview: the chosen push on the Puma (the arm_preview command)");
       if (!arm_preview_.value("ok", false))
         ImGui::TextColored(kError, "the arm would refuse it: %s", arm_preview_.value("reason", std::string()).c_str());
       else

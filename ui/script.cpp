@@ -1,6 +1,8 @@
 #include "ui/script.h"
 
+#include "core/robot/rig_protocol.h"
 #include "core/scene/json_read.h"
+#include "core/scene/scene.h"
 #include "core/session/command.h"
 #include "core/util/error.h"
 #include "core/util/files.h"
@@ -275,7 +277,7 @@ bool ScriptPlayer::beforeFrame(Studio& st) {
       if (st.scene().obstacles.size() == before) return fail("unknown shape \"" + j["shape"].get<std::string>() + "\"");
     } else if (n == "wall") {
       Vec2 f{j["from"][0].get<double>(), j["from"][1].get<double>()}, t{j["to"][0].get<double>(), j["to"][1].get<double>()};
-      double th = j.value("thickness", 0.0254);
+      double th = j.value("thickness", kDefaultWallThickness);
       std::string id;
       st.edit([&](Scene& s) { id = addWall(s, f, t, th); });
       st.select(id);
@@ -386,7 +388,7 @@ bool ScriptPlayer::beforeFrame(Studio& st) {
       if (ok == expect_error) return fail(ok ? "the value was accepted" : st.engine().snapshot()->message);
       st.engine().waitIdle(30);
     } else if (n == "backend") {
-      st.applyBackend(j["name"], j.value("address", std::string("127.0.0.1:7650")));
+      st.applyBackend(j["name"], j.value("address", rigDefaultAddress()));
       st.engine().waitIdle(30);
     } else if (n == "estop") {
       st.emergencyStop();

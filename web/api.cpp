@@ -109,15 +109,8 @@ bool isLibraryCarScene(const std::string& name) {
   return std::find(names.begin(), names.end(), name) != names.end();
 }
 
-// The library file itself (never a file of that name in the server's working directory).
-std::string libraryCarScenePath(const std::string& name) { return assetDir() + "/car/" + name + ".json"; }
-
 std::string availableScenes() {
   return "scenes: " + joinNames(listEnvironments()) + "; car scenes: " + joinNames(libraryCarScenes());
-}
-
-bool isCarSceneObject(const json& j) {
-  return j.is_object() && j.contains("format") && j["format"].is_string() && j["format"] == "lcnp-car-scene/1";
 }
 
 json sessionSummary(const SessionEntry& e) {
@@ -140,7 +133,7 @@ json remoteCommand(const json& command) {
     if (!push && !isLibraryCarScene(name)) fail(404, "unknown library scene '" + name + "' (" + availableScenes() + ")");
     if (!push) {
       c["cmd"] = "load_car";
-      c["path"] = libraryCarScenePath(name);
+      c["path"] = carLibraryPath(name);
     }
   }
   return c;
@@ -261,6 +254,7 @@ const std::vector<Route>& Api::routes() {
       {"GET", "/api/sessions/{id}/backend", "backends", Answer::Json, ""},
       {"POST", "/api/sessions/{id}/backend", "set_backend", Answer::Json, ""},
       {"POST", "/api/sessions/{id}/estop", "estop", Answer::Json, ""},
+      {"GET", "/api/sessions/{id}/arm_preview", "arm_preview", Answer::Json, ""},
       {"GET", "/api/sessions/{id}/camera", "camera", Answer::Json, ""},
       {"GET", "/api/sessions/{id}/camera.png", "camera_png", Answer::Image, ""},
       {"GET", "/api/sessions/{id}/ws", "", Answer::Server, "the session's WebSocket (an Upgrade request)",
@@ -470,13 +464,13 @@ Response Api::createSession(const Request& r, const std::string&) {
     if (!body["scene"].is_object())
       fail(400, "\"scene\" must be a scene object (docs/scene-format.md, or a car scene: docs/car.md)");
     // a car scene says so by its format; anything else is read as a pushing scene
-    if (isCarSceneObject(body["scene"])) s->setCarScene(parseCarScene(body["scene"], "<posted car scene>"));
+    if (isCarSceneJson(body["scene"])) s->setCarScene(parseCarScene(body["scene"], "<posted car scene>"));
     else s->setScene(parseScene(body["scene"], "<posted scene>"));
   } else {
     if (!body["scene_id"].is_string()) fail(400, "\"scene_id\" must be a string");
     const std::string name = body["scene_id"].get<std::string>();
     if (isLibraryScene(name)) s->loadScene(name);
-    else if (isLibraryCarScene(name)) s->loadCarScene(libraryCarScenePath(name));
+    else if (isLibraryCarScene(name)) s->loadCarScene(carLibraryPath(name));
     else fail(404, "unknown scene_id '" + name + "' (" + availableScenes() + ")");
   }
   if (body.contains("params")) s->setParams(body["params"]);

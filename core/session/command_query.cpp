@@ -4,6 +4,7 @@
 #include "core/session/session_state.h"
 
 #include "core/exec/runlog.h"
+#include "core/session/arm_preview.h"
 #include "core/render/slice_png.h"
 #include "core/scene/scene_io.h"
 #include "core/view/view_json.h"
@@ -17,12 +18,6 @@ namespace {
 
 nlohmann::json poseJson(const Pose2& p) { return {{"x", p.x}, {"y", p.y}, {"theta_deg", radToDeg(p.theta)}}; }
 nlohmann::json cellJson(const Cell& c) { return {c.i, c.j, c.k}; }
-
-std::vector<Polygon> obstaclePolygons(const Scene& s) {
-  std::vector<Polygon> out;
-  for (const Obstacle& o : s.obstacles) out.push_back(o.polygon);
-  return out;
-}
 
 // The snapshot's C-space, or NotReadyError saying how to get one.
 const OccupancyGrid& gridOf(const Snapshot& snap) {
@@ -135,7 +130,7 @@ void addQueryCommands(std::vector<CommandSpec>& out) {
                    auto snap = s.snapshot();
                    const OccupancyGrid& g = gridOf(*snap);
                    const int k = g.spec.sliceOf(degToRad(c.value("theta_deg", 0.0)));
-                   const std::vector<Polygon> obstacles = obstaclePolygons(*snap->scene);
+                   const std::vector<Polygon> obstacles = obstaclePolygons(snap->scene->obstacles);
                    SliceDrawing d = drawSlice(g, k, snap->object, obstacles);
                    if (format == "json") {
                      nlohmann::json j = toJson(d);
@@ -210,6 +205,35 @@ void addQueryCommands(std::vector<CommandSpec>& out) {
                    return {{"object", s.st_->task.object}, {"workspace", {b.xmin, b.ymin, b.xmax, b.ymax}},
                            {"vertex_count", m->vertices.size()}, {"triangle_count", m->triangles.size()},
                            {"vertices", v}, {"triangles", t}};
+                 }});
+  out.push_back({"arm_preview", CommandDomain::Push, CommandLane::Immediate,
+                 {{"start_x", ArgType::Number, false, "the push's start, metres (default: the run's last push)"},
+                  {"start_y", ArgType::Number, false, "metres"},
+                  {"dx", ArgType::Number, false, "the push's displacement, metres"},
+                  {"dy", ArgType::Number, false, "metres"},
+                  {"x", ArgType::Number, false, "the object's pose, metres (default: the run's sensed pose)"},
+                  {"y", ArgType::Number, false, "metres"},
+                  {"theta_deg", ArgType::Number, false, "degrees"}},
+                 "how the Puma would execute a push (core/arm planPush, default rig geometry): the arm at the "
+                 "end of the descent, the four waypoints and the verdict, in the rig's status format",
+                 [](Session& s, const nlohmann::json& c) -> nlohmann::json {
+                   auto snap = s.snapshot();
+                   if (!snap->scene) throw NotReadyError("", "", "the session has no scene");
+                   auto all = [&](std::initializer_list<const char*> keys) {
+                     size_t n = 0;
+                     for (const char* k : keys) n += c.contains(k);
+                     if (n != 0 && n != keys.size())
+                       throw InputError("", std::string("/") + *keys.begin(), "give all of " + std::string(*keys.begin()) + "… or none");
+                     return n != 0;
+                   };
+                   std::optional<PushAction> push = snap->push;
+                   Pose2 pose = snap->sensed;
+                   if (all({"start_x", "start_y", "dx", "dy"}))
+                     push = PushAction{{c["start_x"].get<double>(), c["start_y"].get<double>()}, {c["dx"].get<double>(), c["dy"].get<double>()}};
+                   if (all({"x", "y", "theta_deg"})) pose = {c["x"].get<double>(), c["y"].get<double>(), degToRad(c["theta_deg"].get<double>())};
+                   else if (!snap->has_run && push) pose = snap->task.start;
+                   if (!push) throw NotReadyError("", "", "no push yet: step the run, or give start_x, start_y, dx, dy");
+                   return armPreviewStatus(*push, *snap->scene, transformed(snap->object, pose));
                  }});
   out.push_back({"camera", CommandDomain::Push, CommandLane::Immediate,
                  {{"detect", ArgType::Bool, false, "run the recognizer on the frame (default true)"}},

@@ -226,14 +226,22 @@ async function carSection(browser, url) {
   check(run.reversals <= rmax && fig.reversals.startsWith(String(run.reversals)), 'the figures show the reversals (≤ R_max)', fig.reversals);
   for (const k of ['success', 'plan_ms', 'track_error', 'k', 'delta_t', 'table_size', 'expanded', 'plain'])
     check(typeof fig[k] === 'string' && fig[k].length > 0, `figure "${k}" shown`, fig[k]);
-  const cusps = await page.evaluate(async () => (await import('/car.js')).reversalPoints(window.lcnp.carRun.path).length);
+  // the path is drawn from core/view's car drawing (GET …/scene, car_drawing), fetched after the run
+  await until(() => page.evaluate(() => (window.lcnp.scene.car_drawing || { path: [] }).path.length > 0), 'the car drawing of the run', 10000);
+  const cusps = await page.evaluate(() => window.lcnp.scene.car_drawing.reversals.length);
   check(cusps === run.reversals, 'the reversal marks drawn are the path\'s reversals', `${cusps} vs ${run.reversals}`);
   await sleep(150);
   const s1 = await shot(table, '11-car-planned');
   const c1 = await analyse(page, s1, colours, 20);
   check(c1.colours.forward.n + c1.colours.backward.n > 150, 'the backchained path and car outlines are drawn', JSON.stringify([c1.colours.forward, c1.colours.backward]));
   // each direction driven for more than a metre shows in its colour
-  const driven = await page.evaluate(async () => (await import('/car.js')).directionLengths(window.lcnp.carRun.path));
+  const driven = await page.evaluate(() => {
+    const out = { forward: 0, backward: 0 };
+    for (const st of window.lcnp.scene.car_drawing.path)
+      for (let i = 1; i < st.points.length; ++i)
+        out[st.forward ? 'forward' : 'backward'] += Math.hypot(st.points[i][0] - st.points[i - 1][0], st.points[i][1] - st.points[i - 1][1]);
+    return out;
+  });
   for (const dir of ['forward', 'backward'])
     if (driven[dir] > 1) check(c1.colours[dir].n > 40, `the ${dir} parts in their colour (${driven[dir].toFixed(1)} m)`, JSON.stringify(c1.colours[dir]));
   if (run.reversals > 0) check(c1.colours.reversal.n > 20, 'the reversal points are marked', JSON.stringify(c1.colours.reversal));

@@ -121,3 +121,36 @@ TEST(Commands, QueriesAnswerPlainDataOrNotReady) {
   EXPECT_EQ(f["triangles"].size(), f["triangle_count"].get<size_t>());
   EXPECT_EQ(s.execute({{"cmd", "drawing"}})["domain"], "push");
 }
+
+TEST(Commands, ArmPreviewPlansThePushOnThePuma) {
+  Session s;
+  s.execute({{"cmd", "load"}, {"path", "open-table"}});
+  s.setParams(kQuick);
+  EXPECT_THROW(s.execute({{"cmd", "arm_preview"}}), NotReadyError);  // no run, no push given
+  EXPECT_THROW(s.execute({{"cmd", "arm_preview"}, {"start_x", 0.1}}), InputError);  // a push is all four or none
+  const Pose2 start = s.snapshot()->task.start;
+  // a short push at the object's start pose, from 5 cm beside it
+  const json near = {{"cmd", "arm_preview"}, {"start_x", start.x - 0.05}, {"start_y", start.y}, {"dx", 0.02}, {"dy", 0.0}};
+  const json p = s.execute(near);
+  EXPECT_EQ(p["kind"], "preview");
+  ASSERT_TRUE(p["ok"].get<bool>()) << p.dump();
+  EXPECT_EQ(p["arm"]["waypoints"].size(), 4u);
+  EXPECT_EQ(p["arm"]["joints"].size(), 6u);
+  EXPECT_GT(p["arm"]["frames"].size(), 1u);
+  EXPECT_GT(p["duration_s"].get<double>(), 0.0);
+  // the same push far off the table is refused with a reason
+  json far = near;
+  far["start_x"] = 5.0;
+  const json q = s.execute(far);
+  EXPECT_FALSE(q["ok"].get<bool>());
+  EXPECT_FALSE(q["reason"].get<std::string>().empty());
+  // after a step, the run's last push at its sensed pose is the default
+  s.step();
+  auto snap = s.snapshot();
+  ASSERT_TRUE(snap->push);
+  const json d = s.execute({{"cmd", "arm_preview"}});
+  const json e = s.execute({{"cmd", "arm_preview"}, {"start_x", snap->push->start.x}, {"start_y", snap->push->start.y},
+                            {"dx", snap->push->delta.x}, {"dy", snap->push->delta.y}, {"x", snap->sensed.x},
+                            {"y", snap->sensed.y}, {"theta_deg", radToDeg(snap->sensed.theta)}});
+  EXPECT_EQ(d, e);
+}

@@ -60,3 +60,26 @@ TEST(Routes, CommandsAndDescribeServeTheTable) {
   EXPECT_EQ(http.request("GET", "/api/sessions/" + id + "/slice?theta_deg=0").status, 409);  // no C-space yet
   server.stop();
 }
+
+TEST(Routes, ArmPreviewIsAQueryRoute) {
+  lcnp::web::ServerOptions o;
+  o.port = 0;
+  lcnp::web::Server server(o);
+  server.start();
+  webtest::HttpClient http(server.port());
+  webtest::HttpResult c = http.request("POST", "/api/sessions", R"({"scene_id": "open-table"})");
+  ASSERT_EQ(c.status, 201) << c.body;
+  const std::string base = "/api/sessions/" + json::parse(c.body)["id"].get<std::string>() + "/arm_preview";
+  EXPECT_EQ(http.request("GET", base).status, 409);                 // no run: no push to preview
+  EXPECT_EQ(http.request("GET", base + "?start_x=0.1").status, 400);  // a push is all four numbers or none
+  const json st = json::parse(http.request("GET", "/api/sessions/" + json::parse(c.body)["id"].get<std::string>() + "/state").body);
+  const double x = st["task"]["start"]["x"].get<double>(), y = st["task"]["start"]["y"].get<double>();
+  webtest::HttpResult r = http.request("GET", base + "?start_x=" + std::to_string(x - 0.05) + "&start_y=" + std::to_string(y) +
+                                                  "&dx=0.02&dy=0");
+  ASSERT_EQ(r.status, 200) << r.body;
+  const json p = json::parse(r.body);
+  EXPECT_EQ(p["kind"], "preview");
+  EXPECT_TRUE(p["ok"].get<bool>()) << r.body;
+  EXPECT_EQ(p["arm"]["waypoints"].size(), 4u);
+  server.stop();
+}

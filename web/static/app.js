@@ -233,7 +233,8 @@ async function onCarState(s) {
   $('state').textContent = JSON.stringify({ ...s, car_run: brief, params: undefined }, null, 1);
   $('car-run').disabled = s.status === 'planning';
   try {
-    const sk = ['car', s.status === 'idle' || s.status === 'empty' ? s.version : ''].join('|');
+    // the scene again once idle, and after each new run (its car_drawing draws the run's path)
+    const sk = ['car', s.status === 'idle' || s.status === 'empty' ? s.version : '', cr ? cr.plan_ms : ''].join('|');
     if (sk !== sceneKey || !scene || scene.domain !== 'car') { sceneKey = sk; await refreshScene(); }
     await buildCarParams();
   } catch (e) { /* transient (busy, deleted): the next state retries */ }

@@ -2,8 +2,9 @@
 // workspace, obstacles, the car at its start and goal with the goal tolerance), and after a run the
 // backchained path (car outlines along it, forwards and backwards in two colours, reversals marked),
 // the tracked run under noise, and on request the holonomic path with the plain controller's run
-// (Fig. 4-38). Data: GET /scene in the car domain ({domain, car_scene, drawing}) and the state's
-// "car_run" (carRunToJson with paths). Poses are [x, y, theta_deg] arrays; metres throughout.
+// (Fig. 4-38). Data: GET /scene in the car domain ({domain, car_scene, drawing, car_drawing}: the
+// path split at its reversals and the outlines come drawn from core/view) and the state's "car_run"
+// (carRunToJson with paths: the tracked run, the holonomic path). Metres throughout.
 
 export const CAR_COLOURS = {
   table: '#fbfbf7', border: '#555555', grid: '#e4e4dc', obstacle: '#5b6b7c', obstacleEdge: '#2f3b48',
@@ -43,48 +44,6 @@ export function placeLoop(loop, pose) {
 }
 
 const asArray = (p) => (Array.isArray(p) ? p : [p.x, p.y, p.theta_deg]);
-
-/**
- * The direction of each step of a pose sequence: +1 forwards, −1 backwards (the displacement
- * against the heading); a step that does not move keeps the previous direction.
- */
-export function stepDirections(poses) {
-  const dirs = [];
-  let last = 1;
-  for (let i = 1; i < poses.length; ++i) {
-    const [x0, y0, t0] = poses[i - 1], [x1, y1] = poses[i];
-    const dx = x1 - x0, dy = y1 - y0;
-    if (Math.hypot(dx, dy) > 1e-6) {
-      const t = t0 * Math.PI / 180;
-      last = dx * Math.cos(t) + dy * Math.sin(t) >= 0 ? 1 : -1;
-    }
-    dirs.push(last);
-  }
-  return dirs;
-}
-
-/** Indices of the poses where the direction changes (the cusps). */
-export function reversalPoints(poses) {
-  const d = stepDirections(poses), out = [];
-  for (let i = 1; i < d.length; ++i) if (d[i] !== d[i - 1]) out.push(i);
-  return out;
-}
-
-/** Metres driven forwards and backwards along a pose sequence. */
-export function directionLengths(poses) {
-  const d = stepDirections(poses), out = { forward: 0, backward: 0 };
-  for (let i = 1; i < poses.length; ++i) {
-    const L = Math.hypot(poses[i][0] - poses[i - 1][0], poses[i][1] - poses[i - 1][1]);
-    if (d[i - 1] > 0) out.forward += L; else out.backward += L;
-  }
-  return out;
-}
-
-function pathLength(poses) {
-  let L = 0;
-  for (let i = 1; i < poses.length; ++i) L += Math.hypot(poses[i][0] - poses[i - 1][0], poses[i][1] - poses[i - 1][1]);
-  return L;
-}
 
 function strokeLoop(ctx, v, loop, stroke, width, fill, dash) {
   ctx.beginPath();
@@ -207,32 +166,14 @@ export function drawCarScene(canvas, scene, run, opts = {}) {
       polyline(ctx, v, run.holonomic.plain_tracked || [], C.plain, 1);
       legend.push(['holonomic path', C.holonomic, 'dash'], ['plain controller', C.plain]);
     }
-    const path = run.path || [];
-    if (path.length > 1) {
-      const dirs = stepDirections(path);
-      // car outlines along the path, spaced by arc length, in the colour of the direction driven
-      const L = pathLength(path), spacing = Math.max(0.8, L / 10);
-      let acc = 0;
-      for (let i = 1; i < path.length; ++i) {
-        acc += Math.hypot(path[i][0] - path[i - 1][0], path[i][1] - path[i - 1][1]);
-        if (acc >= spacing && i < path.length - 1) {
-          acc = 0;
-          drawCarAt(ctx, v, body, path[i], dirs[i - 1] > 0 ? C.forward : C.backward, 1, null, null, true);
-        }
-      }
-      // the path itself, one run of segments per direction
-      let from = 0;
-      for (let i = 1; i <= dirs.length; ++i) {
-        if (i === dirs.length || dirs[i] !== dirs[from]) {
-          polyline(ctx, v, path.slice(from, i + 1), dirs[from] > 0 ? C.forward : C.backward, 3);
-          from = i;
-        }
-      }
-      const driven = directionLengths(path);
-      if (driven.forward > 0) legend.push(['forwards', C.forward]);
-      if (driven.backward > 0) legend.push(['backwards', C.backward]);
-      if (dirs.some((x, i) => i && x !== dirs[i - 1])) legend.push(['reversal', C.reversal, 'dot']);
-    }
+    // the backchained path as core/view drew it (the drawing command's car_drawing): stretches split
+    // at the reversals, car outlines along it, in the colour of the direction driven
+    const cd = scene.car_drawing || { path: [], outlines: [], reversals: [] };
+    for (const o of cd.outlines) drawCarAt(ctx, v, body, asArray(o.pose), o.forward ? C.forward : C.backward, 1, null, null, true);
+    for (const st of cd.path) polyline(ctx, v, st.points, st.forward ? C.forward : C.backward, 3);
+    if (cd.path.some((st) => st.forward)) legend.push(['forwards', C.forward]);
+    if (cd.path.some((st) => !st.forward)) legend.push(['backwards', C.backward]);
+    if (cd.reversals.length) legend.push(['reversal', C.reversal, 'dot']);
     const replanned = run.replanned || [];
     for (const p of replanned) polyline(ctx, v, p, C.replanned, 1.5);
     if (replanned.length) legend.push(['re-planned path', C.replanned]);
@@ -244,7 +185,7 @@ export function drawCarScene(canvas, scene, run, opts = {}) {
       legend.push(['tracked run', C.tracked, 'dash']);
     }
     // the reversal points on top of everything
-    for (const i of reversalPoints(path)) circle(ctx, v, path[i][0], path[i][1], 6, '#000000', C.reversal, 1.5);
+    for (const [x, y] of cd.reversals) circle(ctx, v, x, y, 6, '#000000', C.reversal, 1.5);
   }
   drawLegend(ctx, canvas, v, legend);
 }

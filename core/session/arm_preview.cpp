@@ -1,8 +1,8 @@
-#include "ui/arm_preview.h"
+#include "core/session/arm_preview.h"
 
 #include "core/arm/push_motion.h"
 
-namespace lcnp::ui {
+namespace lcnp {
 
 nlohmann::json armPreviewStatus(const PushAction& push, const Scene& scene, const Polygon& object) {
   static const PumaModel model = puma560();
@@ -38,4 +38,4 @@ nlohmann::json armPreviewStatus(const PushAction& push, const Scene& scene, cons
   return {{"kind", "preview"}, {"table", table}, {"ok", p.ok}, {"reason", p.reason}, {"duration_s", p.ok ? p.duration() : 0.0}, {"arm", arm}};
 }
 
-} // namespace lcnp::ui
+} // namespace lcnp
