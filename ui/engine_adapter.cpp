@@ -17,22 +17,13 @@ constexpr double kDebounceSeconds = 0.25;  // a drag hands over its scene when i
 
 } // namespace
 
-struct EngineAdapter::FacetJob {
-  std::thread thread;
-  std::atomic<bool> done{false};
-  std::shared_ptr<const OccupancyGrid> grid;  // the grid these facets belong to
-  std::shared_ptr<FacetMesh> mesh;
-  size_t count = 0;
-  std::string error;
-};
-
 EngineAdapter::EngineAdapter() : snap_(session_.snapshot()) {}
 
-EngineAdapter::~EngineAdapter() {
-  session_.cancel();
-  if (facets_) retired_.push_back(facets_);
-  for (auto& j : retired_)
-    if (j->thread.joinable()) j->thread.join();
+EngineAdapter::~EngineAdapter() { session_.cancel(); }
+
+void EngineAdapter::postCSpace() {
+  session_.postBuildCSpace();
+  session_.post({{"cmd", "facets"}, {"mesh", false}});  // the mesh comes in the snapshot
 }
 
 void EngineAdapter::setScene(const Scene& s, int task) {
@@ -50,20 +41,18 @@ void EngineAdapter::pushScene() {
   try {
     session_.setScene(scene_);
     if (!scene_.tasks.empty()) session_.selectTask(scene_.tasks[size_t(task_)].id);
-    session_.postBuildCSpace();
+    postCSpace();
   } catch (const std::exception& e) {
     error_ = e.what();
   }
 }
 
+// The C-space the views draw is the snapshot's: its grid and, once the facets command ran, its mesh.
 void EngineAdapter::takeSnapshot() {
   snap_ = session_.snapshot();
-  if (snap_->occupancy == grid_seen_) return;
+  if (snap_->occupancy == grid_seen_ && snap_->facets == mesh_seen_) return;
   grid_seen_ = snap_->occupancy;
-  if (facets_) {
-    retired_.push_back(facets_);
-    facets_.reset();
-  }
+  mesh_seen_ = snap_->facets;
   ++version_;
   if (!grid_seen_) {
     cspace_.reset();
@@ -72,48 +61,16 @@ void EngineAdapter::takeSnapshot() {
   auto d = std::make_shared<CSpaceData>();
   d->grid = grid_seen_;
   d->build_ms = snap_->cspace_ms;
+  d->mesh = mesh_seen_;
+  d->facet_count = mesh_seen_ ? mesh_seen_->facet_count : 0;
   cspace_ = d;
   object_ = snap_->object;
   obstacles_ = snap_->scene ? obstaclePolygons(snap_->scene->obstacles) : std::vector<Polygon>{};
-  auto job = std::make_shared<FacetJob>();
-  job->grid = grid_seen_;
-  facets_ = job;
-  job->thread = std::thread([job, object = object_, obstacles = obstacles_] {
-    try {
-      std::vector<Facet> f = computeFacets(object, obstacles);
-      job->count = f.size();
-      job->mesh = std::make_shared<FacetMesh>(facetMesh(object, obstacles, f));
-    } catch (const std::exception& e) {
-      job->error = e.what();
-    }
-    job->done = true;
-  });
 }
 
 void EngineAdapter::poll() {
-  for (size_t i = 0; i < retired_.size();) {
-    if (retired_[i]->done) {
-      retired_[i]->thread.join();
-      retired_.erase(retired_.begin() + long(i));
-    } else {
-      ++i;
-    }
-  }
   if (pending_ && nowSeconds() - changed_at_ >= kDebounceSeconds) pushScene();
   takeSnapshot();
-  if (facets_ && facets_->done) {
-    facets_->thread.join();
-    if (facets_->mesh && cspace_ && cspace_->grid == facets_->grid) {
-      auto d = std::make_shared<CSpaceData>(*cspace_);
-      d->mesh = facets_->mesh;
-      d->facet_count = facets_->count;
-      cspace_ = d;
-      ++version_;
-    } else if (!facets_->error.empty()) {
-      error_ = "facets: " + facets_->error;
-    }
-    facets_.reset();
-  }
   // paced runs: one step at a time, at `speed` steps per second
   if (running_) {
     const SessionStatus st = snap_->status;
@@ -139,9 +96,9 @@ bool EngineAdapter::waitCSpace(double timeout_s) {
   if (pending_) pushScene();
   while (nowSeconds() < until) {
     poll();
-    if (!error_.empty() && !session_.busy()) return false;
+    if ((!error_.empty() || snap_->status == SessionStatus::Error) && !session_.busy()) return false;
     if (cspace_ && cspace_->mesh && !session_.busy()) return true;
-    if (!cspace_ && !session_.busy() && !facets_) session_.postBuildCSpace();
+    if ((!cspace_ || !cspace_->mesh) && !session_.busy()) postCSpace();
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   return false;
@@ -158,7 +115,7 @@ CSpaceStatus EngineAdapter::status() const {
     s.building = true;
     s.phase = "slices";
     s.progress = float(snap_->progress);
-  } else if (facets_) {
+  } else if (cspace_ && !cspace_->mesh && session_.busy()) {
     s.building = true;
     s.phase = "facets";
     s.progress = 1;

@@ -2,14 +2,13 @@
 // The studio's one door to the engine: a thin layer over lcnp::Session (core/session/). It keeps the
 // editor's scene, hands it to the Session a moment after the last edit, and reads the Session's
 // snapshots. Planning and runs are posted to the Session's worker, so the UI never waits on them.
-// The facet mesh for the 3-D view is not in the snapshot yet, so it is computed here in a
-// background thread from the snapshot's object and obstacles (view data only).
+// The facet mesh for the 3-D view is the Session's (the facets command, on the worker after the
+// C-space build; the snapshot carries it).
 #include "core/cspace/cspace.h"
 #include "core/plan/planner.h"
 #include "core/scene/scene.h"
 #include "core/session/session.h"
 
-#include <atomic>
 #include <memory>
 #include <string>
 #include <thread>
@@ -24,7 +23,7 @@ struct CSpaceStatus {
   std::string error;        // why the scene was refused or the last job failed
 };
 
-/// The C-space as the views need it: the Session's grid and the facet mesh computed here.
+/// The C-space as the views need it: the Session's grid and facet mesh.
 struct CSpaceData {
   std::shared_ptr<const OccupancyGrid> grid;
   double build_ms = 0;
@@ -93,8 +92,8 @@ class EngineAdapter {
   Session& session() { return session_; }
 
  private:
-  struct FacetJob;
   void pushScene();
+  void postCSpace();  // the C-space build, then its facets
   void takeSnapshot();
   Session session_;
   std::shared_ptr<const Snapshot> snap_;
@@ -108,8 +107,7 @@ class EngineAdapter {
   Polygon object_;
   std::vector<Polygon> obstacles_;
   uint64_t version_ = 0;
-  std::shared_ptr<FacetJob> facets_;
-  std::vector<std::shared_ptr<FacetJob>> retired_;
+  std::shared_ptr<const FacetMesh> mesh_seen_;
   bool running_ = false;
   double last_step_ = 0;
 };

@@ -130,6 +130,7 @@ Segment facetSegment(const Polygon& objectLocal, const std::vector<Polygon>& obs
 FacetMesh facetMesh(const Polygon& objectLocal, const std::vector<Polygon>& obstacles, const std::vector<Facet>& facets,
                     double max_step) {
   FacetMesh mesh;
+  mesh.facet_count = facets.size();
   if (!(max_step > 0)) max_step = 0.05;
   const Trace objBase = loopTraces(negated(objectLocal));
   std::vector<Trace> obT;

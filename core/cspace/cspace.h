@@ -20,6 +20,7 @@ std::vector<Segment> cobstacleBoundary(const Polygon& objectLocal, const Polygon
 struct FacetMesh {
   std::vector<std::array<double, 3>> vertices;  // x, y, θ (radians)
   std::vector<std::array<int, 3>> triangles;
+  size_t facet_count = 0;  // the facets (edge–vertex pairs) it was made from
 };
 
 /// One valid edge–vertex pair over the θ interval where it is valid: object_edge = true pairs edge

@@ -193,18 +193,23 @@ void addQueryCommands(std::vector<CommandSpec>& out) {
                  [](Session& s, const nlohmann::json&) -> nlohmann::json {
                    return {{"jsonl", toJsonLines(s.runLogSoFar())}};
                  }});
-  out.push_back({"facets", CommandDomain::Push, CommandLane::Queued, {},
+  out.push_back({"facets", CommandDomain::Push, CommandLane::Queued,
+                 {{"mesh", ArgType::Bool, false, "include the vertices and triangles (default true; the snapshot carries the mesh too)"}},
                  "the facet mesh of the C-space (θ in degrees), computed on first ask and cached with the grid",
-                 [](Session& s, const nlohmann::json&) -> nlohmann::json {
+                 [](Session& s, const nlohmann::json& c) -> nlohmann::json {
                    if (!s.st_->scene) throw NotReadyError("", "", "the session has no scene");
-                   std::shared_ptr<const FacetMesh> m = s.facets();
+                   std::shared_ptr<const FacetMesh> m = s.doFacets();
+                   const Box2 ws = s.st_->scene->workspace;
+                   nlohmann::json j = {{"object", s.st_->task.object}, {"workspace", {ws.xmin, ws.ymin, ws.xmax, ws.ymax}},
+                                       {"facet_count", m->facet_count}, {"vertex_count", m->vertices.size()},
+                                       {"triangle_count", m->triangles.size()}};
+                   if (!c.value("mesh", true)) return j;
                    nlohmann::json v = nlohmann::json::array(), t = nlohmann::json::array();
                    for (const auto& p : m->vertices) v.push_back({p[0], p[1], radToDeg(p[2])});
                    for (const auto& tr : m->triangles) t.push_back({tr[0], tr[1], tr[2]});
-                   const Box2 b = s.st_->scene->workspace;
-                   return {{"object", s.st_->task.object}, {"workspace", {b.xmin, b.ymin, b.xmax, b.ymax}},
-                           {"vertex_count", m->vertices.size()}, {"triangle_count", m->triangles.size()},
-                           {"vertices", v}, {"triangles", t}};
+                   j["vertices"] = v;
+                   j["triangles"] = t;
+                   return j;
                  }});
   out.push_back({"arm_preview", CommandDomain::Push, CommandLane::Immediate,
                  {{"start_x", ArgType::Number, false, "the push's start, metres (default: the run's last push)"},

@@ -210,6 +210,7 @@ void Session::publish(SessionStatus status, const std::string& message) {
     snap->occupied_cells = s.occupied;
     snap->cspace_ms = s.cspace_ms;
     snap->occupancy = s.grid;
+    snap->facets = s.facets;
   }
   snap->has_path = s.path && s.path->found;
   snap->path = s.path;
@@ -646,17 +647,19 @@ std::vector<LogRecord> Session::runLogSoFar() const {
 }
 
 std::shared_ptr<const FacetMesh> Session::facets() {
-  return callSync([this]() -> std::shared_ptr<const FacetMesh> {
-    doBuildCSpace();
-    State& s = *st_;
-    if (!s.facets) {
-      std::vector<Polygon> obstacles = obstaclePolygons(s.scene->obstacles);
-      s.facets = std::make_shared<const FacetMesh>(
-          facetMesh(s.object.polygon, obstacles, computeFacets(s.object.polygon, obstacles)));
-    }
-    publish(s.status == SessionStatus::Building ? SessionStatus::Idle : s.status);
-    return s.facets;
-  });
+  return callSync([this] { return doFacets(); });
+}
+
+std::shared_ptr<const FacetMesh> Session::doFacets() {
+  doBuildCSpace();
+  State& s = *st_;
+  if (!s.facets) {
+    std::vector<Polygon> obstacles = obstaclePolygons(s.scene->obstacles);
+    s.facets = std::make_shared<const FacetMesh>(
+        facetMesh(s.object.polygon, obstacles, computeFacets(s.object.polygon, obstacles)));
+  }
+  publish(s.status == SessionStatus::Building ? SessionStatus::Idle : s.status);
+  return s.facets;
 }
 
 void Session::dropLiveWorld() {

@@ -169,6 +169,7 @@ class Session {
   void doSetScene(Scene s);
   void doSelectTask(const std::string& id);
   void doBuildCSpace();
+  std::shared_ptr<const FacetMesh> doFacets();
   PlannedPath doPlan();
   LogRecord doStep();
   RunMetrics doRun();

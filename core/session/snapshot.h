@@ -2,6 +2,7 @@
 // What the GUI and the web client draw, as plain immutable data: produced by the Session after every
 // change, never mutated afterwards (shared_ptr<const Snapshot>).
 #include "core/car/car_run.h"
+#include "core/cspace/cspace.h"
 #include "core/exec/engine.h"
 #include "core/scene/scene.h"
 
@@ -50,6 +51,7 @@ struct Snapshot {
   size_t occupied_cells = 0;
   double cspace_ms = 0;
   std::shared_ptr<const OccupancyGrid> occupancy;  // for drawing slices (shared, immutable)
+  std::shared_ptr<const FacetMesh> facets;         // the C-space's facet mesh once the facets command made it
 
   // nominal path
   bool has_path = false;

@@ -119,6 +119,13 @@ TEST(Commands, QueriesAnswerPlainDataOrNotReady) {
   const json f = s.execute({{"cmd", "facets"}});
   EXPECT_GT(f["triangle_count"].get<size_t>(), 0u);
   EXPECT_EQ(f["triangles"].size(), f["triangle_count"].get<size_t>());
+  EXPECT_GT(f["facet_count"].get<size_t>(), 0u);
+  // the snapshot carries the mesh the command made (the studio's 3-D view reads it there)
+  ASSERT_TRUE(s.snapshot()->facets);
+  EXPECT_EQ(s.snapshot()->facets->triangles.size(), f["triangle_count"].get<size_t>());
+  const json brief = s.execute({{"cmd", "facets"}, {"mesh", false}});
+  EXPECT_FALSE(brief.contains("vertices"));
+  EXPECT_EQ(brief["facet_count"], f["facet_count"]);
   EXPECT_EQ(s.execute({{"cmd", "drawing"}})["domain"], "push");
 }
 

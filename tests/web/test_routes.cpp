@@ -13,6 +13,26 @@
 
 using nlohmann::json;
 
+namespace {
+// A server on an ephemeral loopback port and a client to it, stopped at the end of the test.
+struct RouteServer {
+  lcnp::web::Server server{options()};
+  webtest::HttpClient http{(server.start(), server.port())};
+  ~RouteServer() { server.stop(); }
+  static lcnp::web::ServerOptions options() {
+    lcnp::web::ServerOptions o;
+    o.port = 0;
+    return o;
+  }
+  // Creates a session on a library scene; its id.
+  std::string session(const std::string& scene) {
+    webtest::HttpResult c = http.request("POST", "/api/sessions", json{{"scene_id", scene}}.dump());
+    EXPECT_EQ(c.status, 201) << c.body;
+    return c.status == 201 ? json::parse(c.body)["id"].get<std::string>() : "";
+  }
+};
+} // namespace
+
 TEST(Routes, EveryCommandRouteNamesADeclaredCommand) {
   std::set<std::string> seen;
   for (const lcnp::web::Route& r : lcnp::web::Api::routes()) {
@@ -37,20 +57,16 @@ TEST(Routes, TheDocsListTheRoutesAsGenerated) {
 }
 
 TEST(Routes, CommandsAndDescribeServeTheTable) {
-  lcnp::web::ServerOptions o;
-  o.port = 0;
-  lcnp::web::Server server(o);
-  server.start();
-  webtest::HttpClient http(server.port());
+  RouteServer rs;
+  webtest::HttpClient& http = rs.http;
   webtest::HttpResult r = http.request("GET", "/api/commands");
   ASSERT_EQ(r.status, 200) << r.body;
   const json j = json::parse(r.body);
   EXPECT_EQ(j["commands"], lcnp::commandSpecsJson());
   EXPECT_EQ(j["routes"].size(), lcnp::web::Api::routes().size());
   // the describe command through a session answers the same table
-  webtest::HttpResult c = http.request("POST", "/api/sessions", R"({"scene_id": "gap"})");
-  ASSERT_EQ(c.status, 201) << c.body;
-  const std::string id = json::parse(c.body)["id"];
+  const std::string id = rs.session("gap");
+  ASSERT_FALSE(id.empty());
   webtest::HttpResult d = http.request("POST", "/api/sessions/" + id + "/command", R"({"cmd": "describe"})");
   ASSERT_EQ(d.status, 200) << d.body;
   EXPECT_EQ(json::parse(d.body)["commands"], j["commands"]);
@@ -58,21 +74,17 @@ TEST(Routes, CommandsAndDescribeServeTheTable) {
   EXPECT_EQ(http.request("GET", "/api/sessions/" + id + "/next_segment?x=0.1").status, 400);  // y is required
   EXPECT_EQ(http.request("POST", "/api/sessions/" + id + "/plan", R"({"colour": "red"})").status, 400);
   EXPECT_EQ(http.request("GET", "/api/sessions/" + id + "/slice?theta_deg=0").status, 409);  // no C-space yet
-  server.stop();
 }
 
 TEST(Routes, ArmPreviewIsAQueryRoute) {
-  lcnp::web::ServerOptions o;
-  o.port = 0;
-  lcnp::web::Server server(o);
-  server.start();
-  webtest::HttpClient http(server.port());
-  webtest::HttpResult c = http.request("POST", "/api/sessions", R"({"scene_id": "open-table"})");
-  ASSERT_EQ(c.status, 201) << c.body;
-  const std::string base = "/api/sessions/" + json::parse(c.body)["id"].get<std::string>() + "/arm_preview";
+  RouteServer rs;
+  webtest::HttpClient& http = rs.http;
+  const std::string id = rs.session("open-table");
+  ASSERT_FALSE(id.empty());
+  const std::string base = "/api/sessions/" + id + "/arm_preview";
   EXPECT_EQ(http.request("GET", base).status, 409);                 // no run: no push to preview
   EXPECT_EQ(http.request("GET", base + "?start_x=0.1").status, 400);  // a push is all four numbers or none
-  const json st = json::parse(http.request("GET", "/api/sessions/" + json::parse(c.body)["id"].get<std::string>() + "/state").body);
+  const json st = json::parse(http.request("GET", "/api/sessions/" + id + "/state").body);
   const double x = st["task"]["start"]["x"].get<double>(), y = st["task"]["start"]["y"].get<double>();
   webtest::HttpResult r = http.request("GET", base + "?start_x=" + std::to_string(x - 0.05) + "&start_y=" + std::to_string(y) +
                                                   "&dx=0.02&dy=0");
@@ -81,5 +93,4 @@ TEST(Routes, ArmPreviewIsAQueryRoute) {
   EXPECT_EQ(p["kind"], "preview");
   EXPECT_TRUE(p["ok"].get<bool>()) << r.body;
   EXPECT_EQ(p["arm"]["waypoints"].size(), 4u);
-  server.stop();
 }
