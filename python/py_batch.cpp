@@ -34,7 +34,7 @@ pyb::dict rowDict(const BatchRow& r) {
                    "shape"_a = c.shape, "method"_a = c.method, "seed"_a = c.seed, "success"_a = r.success,
                    "pushes"_a = r.pushes, "pusher_distance_m"_a = r.pusher_distance, "contexts"_a = r.contexts,
                    "controllers_built"_a = r.controllers_built, "replans"_a = r.replans, "stuck"_a = r.stuck,
-                   "limit_cycles"_a = r.limit_cycles, "position_error_m"_a = r.position_error,
+                   "limit_cycles"_a = r.limit_cycles, "idle_pushes"_a = r.idle_pushes, "position_error_m"_a = r.position_error,
                    "theta_error_deg"_a = radToDeg(r.theta_error), "wall_ms"_a = r.wall_ms, "failure"_a = r.failure);
 }
 
@@ -61,8 +61,10 @@ void registerBatch(pyb::module_& m) {
   m.def(
       "bench_tasks",
       [](const std::string& tasks, const std::string& shapes, int seeds, std::optional<std::vector<std::string>> methods,
-         std::optional<std::vector<std::string>> scenes, pyb::object params, int jobs, PyCancel* cancel) {
+         std::optional<std::vector<std::string>> scenes, pyb::object params, int jobs, PyCancel* cancel,
+         const std::string& profile) {
         BatchSpec spec;
+        spec.profile = profile;
         spec.tasks = tasks;
         spec.shapes = shapes;
         if (seeds < 1 || seeds > 100000) throw InputError("", "/seeds", "expects a count from 1 to 100000");
@@ -80,7 +82,7 @@ void registerBatch(pyb::module_& m) {
         return rowsList(res.rows);
       },
       "tasks"_a = "*", "shapes"_a = "*", "seeds"_a = 5, "methods"_a = pyb::none(), "scenes"_a = pyb::none(),
-      "params"_a = pyb::none(), "jobs"_a = 0, "cancel"_a = nullptr,
+      "params"_a = pyb::none(), "jobs"_a = 0, "cancel"_a = nullptr, "profile"_a = "default",
       "`lcnp bench tasks`: every (scene/task, seed, method) of the library (or `scenes`) matching the globs, on "
       "`jobs` threads (0 = all cores); one dict per run with the columns of results.csv. A cancelled batch "
       "(CancelToken, Ctrl-C) starts no new run and returns the finished rows.");
@@ -107,6 +109,7 @@ void registerBatch(pyb::module_& m) {
           r.replans = d["replans"].cast<int>();
           r.stuck = d["stuck"].cast<int>();
           r.limit_cycles = d["limit_cycles"].cast<int>();
+          if (d.contains("idle_pushes")) r.idle_pushes = d["idle_pushes"].cast<int>();
           r.wall_ms = d["wall_ms"].cast<double>();
           rs.push_back(r);
         }

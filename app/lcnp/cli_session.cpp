@@ -39,4 +39,26 @@ void applyParamsFlag(Session& s, const Args& a) {
   }
 }
 
+std::string profileFlag(const Args& a) {
+  const std::string name = a.str("--profile", kDefaultProfile);
+  if (!findProfile(name)) throw InputError("", "", "--profile: unknown profile '" + name + "' (profiles: " + profileNames() + ")");
+  return name;
+}
+
+void applyProfileFlag(Session& s, const Args& a) {
+  if (a.has("--profile")) s.setProfile(profileFlag(a));
+}
+
+nlohmann::json profileFields(const Session& s) {
+  auto snap = s.snapshot();
+  return {{"profile", snap->profile}, {"profile_changes", snap->profile_changes}};
+}
+
+std::string profileLine(const Session& s) {
+  auto snap = s.snapshot();
+  std::string l = "profile " + snap->profile;
+  if (!snap->profile_changes.empty()) l += " + " + snap->profile_changes.dump();
+  return l;
+}
+
 } // namespace lcnp::cli

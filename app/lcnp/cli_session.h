@@ -16,5 +16,13 @@ void setIntParamIfGiven(Session& s, const Args& a, const std::string& flag, cons
 nlohmann::json paramsFlag(const Args& a);
 /// Applies `--params JSON` to the Session, all or none.
 void applyParamsFlag(Session& s, const Args& a);
+/// Applies `--profile NAME` (core/session/profiles.h) when given; call before the other parameter flags.
+void applyProfileFlag(Session& s, const Args& a);
+/// `--profile NAME` checked ("default" when absent); the error names the flag and the known profiles.
+std::string profileFlag(const Args& a);
+/// {"profile": name, "profile_changes": {…}} of the Session, for JSON answers.
+nlohmann::json profileFields(const Session& s);
+/// "profile thesis" or "profile thesis + {"seed":2}", for text output.
+std::string profileLine(const Session& s);
 
 } // namespace lcnp::cli

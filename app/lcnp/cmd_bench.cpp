@@ -133,12 +133,12 @@ int info(const cli::Args& a) {
 
 void printSummary(const json& s) {
   for (const auto& [m, f] : s["methods"].items())
-    std::printf("%-10s %4d/%-4d succeeded (%.1f %%)  pushes mean %.1f median %.1f  pusher distance mean %.2f m  "
-                "contexts mean %.1f  wall mean %.0f ms\n",
+    std::printf("%-14s %4d/%-4d succeeded (%.1f %%)  pushes mean %.1f median %.1f  pusher distance mean %.2f m  "
+                "contexts mean %.1f  limit cycles %d  idle pushes %d  wall mean %.0f ms\n",
                 m.c_str(), f["successes"].get<int>(), f["runs"].get<int>(), 100 * f["success_rate"]["mean"].get<double>(),
                 f["pushes"]["mean"].get<double>(), f["pushes"]["median"].get<double>(),
                 f["pusher_distance_m"]["mean"].get<double>(), f["contexts"]["mean"].get<double>(),
-                f["wall_ms"]["mean"].get<double>());
+                f["limit_cycles"].get<int>(), f["idle_pushes"].get<int>(), f["wall_ms"]["mean"].get<double>());
 }
 
 int tasks(const cli::Args& a) {
@@ -151,6 +151,7 @@ int tasks(const cli::Args& a) {
   if (auto m = a.opt("--methods")) spec.methods = splitList(*m);
   if (auto sc = a.opt("--scenes")) spec.scenes = splitList(*sc);
   if (json p = cli::paramsFlag(a); !p.is_null()) spec.params = p;
+  spec.profile = cli::profileFlag(a);
   const long jobs = a.integer("--jobs", defaultJobs());
   if (jobs < 1 || jobs > 1024) throw InputError("", "", "--jobs expects a count from 1 to 1024");
   const std::string out = a.str("--out", "bench-results");
@@ -243,7 +244,13 @@ int tasks(const cli::Args& a) {
                 {"shapes_glob", spec.shapes},
                 {"planned_runs", combos.size()},
                 {"interrupted", interrupted},
-                {"params", spec.params}};
+                {"profile", spec.profile},
+                {"params", spec.params},
+                {"methods_params", [&] {
+                   json m = json::object();
+                   for (const std::string& x : spec.methods) m[x] = methodParams(x);
+                   return m;
+                 }()}};
   std::vector<std::string> files = writeBatchReport(out, gathered, extra);
   json summary = jsonread::parseFile(out + "/summary.json");
   if (a.json()) {
@@ -251,6 +258,7 @@ int tasks(const cli::Args& a) {
     cli::printJson(summary);
   } else {
     printSummary(summary);
+    std::printf("profile %s%s\n", spec.profile.c_str(), spec.params.empty() ? "" : (" + " + spec.params.dump()).c_str());
     std::printf("%zu of %zu runs in %.1f s (%ld threads x %d ranks)%s; results in %s/\n", gathered.size(), combos.size(),
                 seconds, jobs, world.size, interrupted ? ", INTERRUPTED" : "", out.c_str());
   }
@@ -266,12 +274,17 @@ int bench(const cli::Args& a) {
 
 cli::Register reg({"bench", "batch runs over the task library: LCNP vs the free-space controller",
                    "usage: lcnp bench tasks [--tasks GLOB] [--shapes GLOB] [--seeds N] [--jobs J] [--out DIR]\n"
-                   "                        [--methods lcnp,free_space] [--scenes A,B] [--params JSON] [--quiet] [--json]\n"
+                   "                        [--methods lcnp,free_space,lcnp_no_replan] [--scenes A,B]\n"
+                   "                        [--profile default|thesis|calibrated] [--params JSON] [--quiet] [--json]\n"
                    "       lcnp bench info [--json]\n\n"
                    "Runs every (task, seed, method) of the library scenes (assets/environments/) whose\n"
                    "\"scene/task\" or task id matches --tasks and whose object's shape matches --shapes, for seeds\n"
                    "1..N (default 5), with LCNP and with the free-space controller alone, on J threads (default:\n"
-                   "all cores). Writes DIR/results.csv (one row per run, written as runs finish), DIR/summary.json\n"
+                   "all cores). Methods: lcnp; free_space, the thesis's baseline (the single free-space table, no\n"
+                   "context switching, gray cells or limit-cycle replanning: a failed segment ends the run, limit\n"
+                   "cycles and idle pushes are counted); lcnp_no_replan (LCNP along the first path only).\n"
+                   "--profile starts every run from a parameter profile (default, thesis, calibrated), --params\n"
+                   "sets values on top; summary.json names both. Writes DIR/results.csv (one row per run, written as runs finish), DIR/summary.json\n"
                    "(mean and median per method, per scene and per task) and plots DIR/{success,pushes,distance}\n"
                    ".{png,svg}. Ctrl-C stops starting runs, writes what is done and exits 130. Failed runs are\n"
                    "the benchmark's figures, not errors: exit 0 once every run ran, 2 on bad input.\n\n"
@@ -282,7 +295,7 @@ cli::Register reg({"bench", "batch runs over the task library: LCNP vs the free-
                    "  mpirun -np 4 --hostfile hosts lcnp bench tasks --seeds 20 --out results\n"
                    "`lcnp bench info` tells whether this build has MPI support.",
                    {{"--tasks", 1}, {"--shapes", 1}, {"--seeds", 1}, {"--jobs", 1}, {"--out", 1}, {"--methods", 1},
-                    {"--scenes", 1}, {"--params", 1}, {"--quiet", 0}, {"--json", 0}},
+                    {"--scenes", 1}, {"--params", 1}, {"--profile", 1}, {"--quiet", 0}, {"--json", 0}},
                    bench});
 
 } // namespace

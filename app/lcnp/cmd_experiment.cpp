@@ -1,5 +1,6 @@
 // lcnp experiment: the thesis's experiments, reproduced (core/experiment/experiment.h).
 #include "app/lcnp/cli.h"
+#include "app/lcnp/cli_session.h"
 #include "core/experiment/experiment.h"
 #include "core/util/error.h"
 
@@ -42,6 +43,7 @@ int experiment(const cli::Args& a) {
   if (jobs < 0 || jobs > 1024) throw InputError("", "", "--jobs expects a count from 1 to 1024");
   o.jobs = int(jobs);
   o.quick = a.has("--quick");
+  o.profile = cli::profileFlag(a);
   if (!a.json() && !a.has("--quiet")) o.log = [](const std::string& line) { std::fprintf(stderr, "  %s\n", line.c_str()); };
   if (!a.json()) std::printf("%s — %s (%s)\n", e->name.c_str(), e->title.c_str(), e->thesis.c_str());
   auto t0 = std::chrono::steady_clock::now();
@@ -49,22 +51,24 @@ int experiment(const cli::Args& a) {
   const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (a.json()) {
     cli::printJson({{"name", r.name}, {"headline", r.headline}, {"figures", r.figures}, {"files", r.files},
-                    {"thesis", e->thesis}, {"claim", e->claim}, {"seconds", sec}});
+                    {"thesis", e->thesis}, {"claim", e->claim}, {"seconds", sec}, {"profile", o.profile}});
   } else {
-    std::printf("%s\nthesis: %s\n%.1f s; files in %s/\n", r.headline.c_str(), e->claim.c_str(), sec, o.out_dir.c_str());
+    std::printf("%s\nthesis: %s\nprofile %s; %.1f s; files in %s/\n", r.headline.c_str(), e->claim.c_str(),
+                o.profile.c_str(), sec, o.out_dir.c_str());
   }
   return 0;
 }
 
 cli::Register reg({"experiment", "run one of the thesis's experiments (plots and figures)",
-                   "usage: lcnp experiment NAME [--out DIR] [--seeds N] [--jobs J] [--quick] [--quiet] [--json]\n"
+                   "usage: lcnp experiment NAME [--out DIR] [--seeds N] [--jobs J] [--profile NAME] [--quick] [--quiet] [--json]\n"
                    "       lcnp experiment --list [--json]\n\n"
                    "Experiments: free-space (Fig. 4-14), sampling (Figs. 4-12, 4-13), lcnp-vs-free-space\n"
                    "(§4.2.5), new-contexts (Fig. 4-32), improve (Figs. 4-35, 4-36), peg-in-hole (Figs. 5-10,\n"
                    "5-11). Writes PNG and SVG plots and result.json into DIR (default experiment-NAME) and\n"
                    "prints the headline figure next to the thesis's claim. --seeds overrides the experiment's\n"
-                   "seed count, --quick runs the reduced version the tests use.",
-                   {{"--out", 1}, {"--seeds", 1}, {"--jobs", 1}, {"--quick", 0}, {"--quiet", 0}, {"--list", 0}, {"--json", 0}},
+                   "seed count, --quick runs the reduced version the tests use. --profile NAME runs it under a\n"
+                   "parameter profile (default, thesis, calibrated); result.json names it.",
+                   {{"--out", 1}, {"--seeds", 1}, {"--jobs", 1}, {"--quick", 0}, {"--profile", 1}, {"--quiet", 0}, {"--list", 0}, {"--json", 0}},
                    experiment});
 
 } // namespace

@@ -35,6 +35,7 @@ int improve(const cli::Args& a) {
   Session s;
   s.loadScene(cli::sceneArgument(a));
   if (auto t = a.opt("--task")) s.selectTask(*t);
+  cli::applyProfileFlag(s, a);
   cli::applyParamsFlag(s, a);
   cli::setIntParamIfGiven(s, a, "--seed", "seed");
   if (auto g = a.opt("--grid")) {
@@ -53,12 +54,13 @@ int improve(const cli::Args& a) {
   out["task"] = snap->task_id;
   out["mode"] = improveModeName(o.mode);
   out["seeds"] = o.seeds;
+  out.update(cli::profileFields(s));
   if (quiet) {
     cli::printJson(out);
     return 0;
   }
-  std::printf("%s / %s, mode %s, %d seeds per round\n", out["scene"].get<std::string>().c_str(),
-              snap->task_id.c_str(), improveModeName(o.mode), o.seeds);
+  std::printf("%s / %s, mode %s, %d seeds per round, %s\n", out["scene"].get<std::string>().c_str(),
+              snap->task_id.c_str(), improveModeName(o.mode), o.seeds, cli::profileLine(s).c_str());
   std::printf("%-5s %-8s %-9s %-7s %-8s %-6s %-6s %s\n", "round", "success", "pushes", "length", "segments", "gray",
               "pass", "trouble segments");
   for (const ImproveRound& x : r.rounds)
@@ -79,7 +81,7 @@ int improve(const cli::Args& a) {
 
 cli::Register reg({"improve", "improve a task's nominal path around trouble spots by verification in simulation",
                    "usage: lcnp improve SCENE [--task ID] [--rounds N] [--seeds N] [--mode avoid|wall|both]\n"
-                   "                    [--holdout N] [--seed S] [--grid NXxNYxNT] [--params JSON] [--json]\n\n"
+                   "                    [--holdout N] [--seed S] [--grid NXxNYxNT] [--profile NAME] [--params JSON] [--json]\n\n"
                    "Round 0 plans the task and verifies the path: the local controllers run along it in the\n"
                    "simulator under the error models for N seeds (default 8, seeds S … S+N−1), keeping per\n"
                    "segment the deviation from the path and the pushes it took. Tight segments (a seed failed\n"
@@ -95,6 +97,7 @@ cli::Register reg({"improve", "improve a task's nominal path around trouble spot
                    "best so far on the same seeds (more successes, or fewer pushes by more than one standard\n"
                    "error of the paired differences). --holdout N verifies the first and the final path again on\n"
                    "N fresh seeds (an unbiased before/after). Progress goes to stderr.\n"
+                   "--profile NAME starts the parameters from a profile (default, thesis, calibrated).\n"
                    "A report, not a run: exit 0 once the rounds ran (a path that stays troubled is a figure),\n"
                    "2 on bad input.\n",
                    {{"--task", 1},
@@ -105,6 +108,7 @@ cli::Register reg({"improve", "improve a task's nominal path around trouble spot
                     {"--seed", 1},
                     {"--grid", 1},
                     {"--params", 1},
+                    {"--profile", 1},
                     {"--json", 0}},
                    improve});
 

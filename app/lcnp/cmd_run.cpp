@@ -57,10 +57,11 @@ int batch(Session& s, const cli::Args& a, long seeds) {
   json out = {{"scene", snap->scene->name}, {"runs", b.runs}, {"successes", b.successes},
               {"success_rate", b.successRate()}, {"mean_steps", b.mean_steps},
               {"mean_pusher_distance", b.mean_pusher_distance}, {"mean_replans", b.mean_replans},
-              {"free_space_only", snap->params["free_space_only"]}, {"results", runs}};
+              {"free_space_only", snap->params["free_space_only"]}, {"profile", snap->profile},
+              {"profile_changes", s.snapshot()->profile_changes}, {"results", runs}};
   if (a.json()) cli::printJson(out);
-  else std::printf("%s: %d/%d runs succeeded (%.1f %%), mean %.1f pushes\n", snap->scene->name.c_str(), b.successes,
-                   b.runs, 100 * b.successRate(), b.mean_steps);
+  else std::printf("%s: %d/%d runs succeeded (%.1f %%), mean %.1f pushes (profile %s)\n", snap->scene->name.c_str(),
+                   b.successes, b.runs, 100 * b.successRate(), b.mean_steps, snap->profile.c_str());
   return code;
 }
 
@@ -68,6 +69,7 @@ int run(const cli::Args& a) {
   Session s;
   s.loadScene(cli::sceneArgument(a));
   if (auto t = a.opt("--task"); t && *t != "all") s.selectTask(*t);
+  cli::applyProfileFlag(s, a);
   cli::applyParamsFlag(s, a);
   cli::setIntParamIfGiven(s, a, "--seed", "seed");
   cli::setIntParamIfGiven(s, a, "--max-steps", "max_steps");
@@ -82,10 +84,12 @@ int run(const cli::Args& a) {
   if (seeds > 1 || a.str("--task") == "all") return batch(s, a, seeds);
   RunMetrics m = s.run();
   auto snap = s.snapshot();
-  if (auto log = a.opt("--log")) writeRunLog(*log, s.runLog());
+  if (auto log = a.opt("--log")) writeRunLog(*log, s.runLog(), {{"profile", snap->profile}, {"changes", snap->profile_changes}});
   json out = {{"scene", snap->scene ? snap->scene->name : ""},
               {"task", snap->task_id},
               {"seed", snap->params["seed"]},
+              {"profile", snap->profile},
+              {"profile_changes", snap->profile_changes},
               {"free_space_only", snap->params["free_space_only"]},
               {"success", m.success},
               {"declared_success", m.declared_success},
@@ -106,6 +110,7 @@ int run(const cli::Args& a) {
     std::printf("%s / %s (seed %d%s): %s after %d pushes, %.3f m of pusher travel\n",
                 out["scene"].get<std::string>().c_str(), snap->task_id.c_str(), snap->params["seed"].get<int>(),
                 m.success ? "" : "", m.success ? "SUCCESS" : "FAILED", m.steps, m.pusher_distance);
+    std::printf("%s\n", cli::profileLine(s).c_str());
     std::printf("contexts seen %zu, controllers built %d, replans %d, wall %.0f ms\n", m.contexts_seen.size(),
                 m.controllers_built, m.replans, m.wall_ms);
     // Only a simulation knows the true pose; on hardware the figure is the camera's estimate.
@@ -119,12 +124,16 @@ int run(const cli::Args& a) {
 
 cli::Register reg({"run", "run LCNP on a scene's task in the simulator with the thesis error models",
                    "usage: lcnp run SCENE [--task ID|all] [--seed S] [--seeds N] [--max-steps N] [--log FILE]\n"
-                   "                [--free-space-only] [--params JSON] [--backend sim|rig] [--rig HOST:PORT] [--json]\n\n"
+                   "                [--profile default|thesis|calibrated] [--free-space-only] [--params JSON]\n"
+                   "                [--backend sim|rig] [--rig HOST:PORT] [--json]\n\n"
                    "Plans the nominal path, learns context controllers on demand and pushes the object to the\n"
                    "goal under the error models (±10° push direction, 1 cm position ball, ±10° angle unless the\n"
                    "scene says otherwise). --free-space-only runs the free-space controller alone along the\n"
                    "same path (the thesis's baseline). --log writes one JSON record per cycle (JSON Lines).\n"
-                   "--params sets engine parameters, e.g. '{\"k\": 5, \"push_levels\": 1}'.\n"
+                   "--profile starts the parameters from a named set (thesis: the thesis's own protocol;\n"
+                   "calibrated: the simulator fitted to the real pushes; default: today's); --params sets\n"
+                   "engine parameters on top, e.g. '{\"k\": 5, \"push_levels\": 1}'. The answer and the\n"
+                   "log's first line name the profile and every parameter changed on top of it.\n"
                    "Success is judged on the TRUE pose against the task tolerance. --seeds N (or --task all)\n"
                    "runs seeds S … S+N-1 of each task and prints the success rate; controllers learned in one\n"
                    "run are kept for the next runs of the same object.\n"
@@ -137,7 +146,7 @@ cli::Register reg({"run", "run LCNP on a scene's task in the simulator with the 
                    "failed (no path, gave up, out of steps); 2 bad input; 3 a rig fault stopped a run (lost\n"
                    "link, stale camera, a refused or rejected push, e-stop); 4 an internal error.",
                    {{"--task", 1}, {"--seed", 1}, {"--seeds", 1}, {"--max-steps", 1}, {"--log", 1}, {"--free-space-only", 0},
-                    {"--params", 1}, {"--backend", 1}, {"--rig", 1}, {"--json", 0}},
+                    {"--params", 1}, {"--profile", 1}, {"--backend", 1}, {"--rig", 1}, {"--json", 0}},
                    run});
 
 } // namespace

@@ -168,7 +168,7 @@ void Engine::succeed(LogRecord& rec) {
   m_.final_sensed = rec.sensed;
   finalizeMetrics();
   auto truth = world_->truePose();
-  m_.success = truth ? withinTolerance(*truth, 1.0) : true;
+  m_.success = truth && !p_.thesis_goal ? withinTolerance(*truth, 1.0) : true;
   if (!m_.success) {
     char buf[200];
     std::snprintf(buf, sizeof buf,
@@ -288,9 +288,9 @@ const LogRecord& Engine::stepCycle() {
   for (;;) {
     Pose2 tgt = target();
     if (size_t(seg_ + 1) >= last) {
-      if (normDistance(z, tgt) <= 2 * p_.eps_g + task_.tolerance.position && p_.goal_samples > 1)
+      if (!p_.thesis_goal && normDistance(z, tgt) <= 2 * p_.eps_g + task_.tolerance.position && p_.goal_samples > 1)
         z = averagedSense(z, p_.goal_samples);
-      if (withinTolerance(z, p_.goal_margin)) {
+      if (p_.thesis_goal ? normDistance(z, tgt) <= p_.eps_g : withinTolerance(z, p_.goal_margin)) {
         rec.sensed = z;
         rec.segment = seg_;
         rec.plan = m_.replans;
@@ -339,9 +339,15 @@ const LogRecord& Engine::stepCycle() {
       std::sort(u.begin(), u.end());
       size_t distinct = size_t(std::unique(u.begin(), u.end()) - u.begin());
       if (distinct * 2 <= recent_cells_.size()) {
-        replan("limit cycle in segment " + std::to_string(seg_) + " (context " + std::to_string(ctx) + ")", rec);
-        log_.push_back(rec);
-        return last_ = rec, last_;
+        ++m_.limit_cycles;
+        if (p_.limit_cycle_replan) {
+          replan("limit cycle in segment " + std::to_string(seg_) + " (context " + std::to_string(ctx) + ")", rec);
+          log_.push_back(rec);
+          return last_ = rec, last_;
+        }
+        // Counted, not repaired (the thesis's baseline): a new window starts.
+        since_progress_ = 0;
+        recent_cells_.clear();
       }
     }
   }
@@ -358,9 +364,10 @@ const LogRecord& Engine::stepCycle() {
   // arm cannot do safely, is passed over for the next best (the world says why it refuses).
   SelectionFilter filter = p_.filter;
   const double standoff = lib_->params().actions.standoff;
-  filter.feasible = [&](const TableEntry& e) {
-    return !world_->refuses(toTableFrame(lib_->actions()[e.action], z, standoff));
-  };
+  if (p_.skip_refused)
+    filter.feasible = [&](const TableEntry& e) {
+      return !world_->refuses(toTableFrame(lib_->actions()[e.action], z, standoff));
+    };
   Selection sel = ctrl.table.select(desired, p_.metric, filter, p_.min_gain);
   rec.entry = sel.entry;
   if (sel.entry < 0) {
@@ -375,6 +382,9 @@ const LogRecord& Engine::stepCycle() {
   PushAction push = toTableFrame(prim, z, lib_->params().actions.standoff);
   rec.push = push;
   PushResult res = world_->act(push);
+  if (std::hypot(res.after.x - res.before.x, res.after.y - res.before.y) < 5e-4 &&
+      std::abs(wrapPi(res.after.theta - res.before.theta)) < degToRad(0.5))
+    ++m_.idle_pushes;
   ++m_.steps;
   ++segm_.steps;
   ++tries_;

@@ -25,12 +25,19 @@ struct EngineParams {
   int max_tries = 60;            // pushes per segment
   int max_replans = 20;
   int limit_cycle_window = 15;   // pushes without progress (and revisiting cells) that count as a limit cycle
+  bool limit_cycle_replan = true; // a detected limit cycle ends the segment and replans; false: counted only (the thesis)
   double limit_cycle_progress = 0.002;  // progress that resets the window, metres (normalized)
   int goal_samples = 16;         // readings averaged near the goal (1 = single readings, as in the thesis)
   double goal_margin = 0.6;      // the averaged estimate must lie within this fraction of the tolerance
+  // How the goal is judged. false (ours): the (averaged) estimate within goal_margin × the task tolerance,
+  // and success only when the TRUE pose is within the tolerance. true (the thesis, Fig. 3-8): the last
+  // segment terminates like the others, one reading within ε_g, and that Terminate is the run's SUCCESS
+  // (the true pose's error is still measured and reported).
+  bool thesis_goal = false;
   bool free_space_only = false;  // the baseline: the context-0 controller everywhere
   bool prebuild_contexts = true; // SingleRunSetup builds controllers for the expected contexts
   bool gray_on_failure = true;   // cells of a failed segment turn gray for the replan (§4.2.7)
+  bool skip_refused = true;      // selection passes over pushes the world refuses (pusher inside a wall, arm limits)
   SelectionFilter filter;        // per-entry success statistics used in selection
   double min_gain = 1e-3;        // an action must remove this fraction of the remaining error
   // Given plans (the path verifier, §4.2.7). When set, SingleRunSetup takes `nominal_path` instead of

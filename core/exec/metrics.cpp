@@ -31,6 +31,8 @@ nlohmann::json toJson(const RunMetrics& m) {
           {"pusher_distance", m.pusher_distance},
           {"contact_travel", m.contact_travel},
           {"replans", m.replans},
+          {"limit_cycles", m.limit_cycles},
+          {"idle_pushes", m.idle_pushes},
           {"controllers_built", m.controllers_built},
           {"contexts_seen", int(m.contexts_seen.size())},
           {"contexts", ctxList(m.contexts_seen)},

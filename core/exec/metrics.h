@@ -37,6 +37,8 @@ struct RunMetrics {
   double pusher_distance = 0;
   double contact_travel = 0;      // pusher travel while touching the object
   int replans = 0;
+  int limit_cycles = 0;           // limit cycles detected (replanned or, with limit_cycle_replan off, only counted)
+  int idle_pushes = 0;            // chatter: pushes after which the object moved < 0.5 mm and < 0.5° (§4.2.5 "stuck")
   int controllers_built = 0;      // during this run
   std::vector<uint8_t> contexts_seen;  // distinct, in order met
   double max_deviation = 0, sum_deviation = 0;

@@ -67,8 +67,9 @@ LogRecord logRecordFromJson(const nlohmann::json& j, const std::string& file, in
   }
 }
 
-std::string toJsonLines(const std::vector<LogRecord>& records) {
+std::string toJsonLines(const std::vector<LogRecord>& records, const nlohmann::json& header) {
   std::string out;
+  if (!header.is_null()) out += nlohmann::json{{"header", header}}.dump() + "\n";
   for (const LogRecord& r : records) out += toJson(r).dump() + "\n";
   return out;
 }
@@ -87,13 +88,25 @@ std::vector<LogRecord> parseJsonLines(const std::string& text, const std::string
     } catch (const InputError& e) {
       throw InputError(file, "line " + std::to_string(n) + e.json_path, "not JSON: " + e.reason);
     }
+    if (j.is_object() && j.contains("header") && !j.contains("cycle")) continue;  // the run's profile line
     out.push_back(logRecordFromJson(j, file, n));
   }
   return out;
 }
 
-void writeRunLog(const std::string& path, const std::vector<LogRecord>& records) {
-  writeFileAtomic(path, toJsonLines(records));
+nlohmann::json runLogHeader(const std::string& text) {
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+    return j.is_object() && j.contains("header") && !j.contains("cycle") ? j["header"] : nlohmann::json();
+  }
+  return nullptr;
+}
+
+void writeRunLog(const std::string& path, const std::vector<LogRecord>& records, const nlohmann::json& header) {
+  writeFileAtomic(path, toJsonLines(records, header));
 }
 
 std::vector<LogRecord> readRunLog(const std::string& path) {

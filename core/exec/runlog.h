@@ -35,10 +35,13 @@ struct LogRecord {
 nlohmann::json toJson(const LogRecord& r);
 /// Throws InputError(file, "line N", reason) on a malformed record.
 LogRecord logRecordFromJson(const nlohmann::json& j, const std::string& file = "", int line = 0);
-/// One JSON object per line.
-std::string toJsonLines(const std::vector<LogRecord>& records);
+/// One JSON object per line; a non-null `header` (e.g. {"profile": …, "changes": {…}}) is written first as
+/// {"header": …}, a line the readers skip.
+std::string toJsonLines(const std::vector<LogRecord>& records, const nlohmann::json& header = nullptr);
 std::vector<LogRecord> parseJsonLines(const std::string& text, const std::string& file = "");
-void writeRunLog(const std::string& path, const std::vector<LogRecord>& records);
+/// The {"header": …} line's value of a run log's text (null when it has none).
+nlohmann::json runLogHeader(const std::string& text);
+void writeRunLog(const std::string& path, const std::vector<LogRecord>& records, const nlohmann::json& header = nullptr);
 std::vector<LogRecord> readRunLog(const std::string& path);
 
 } // namespace lcnp

@@ -33,15 +33,30 @@ bool startsWith(const std::string& s, const char* p) { return s.rfind(p, 0) == 0
 
 } // namespace
 
+const std::vector<std::string>& batchMethods() {
+  static const std::vector<std::string> m = {kMethodLcnp, kMethodFreeSpace, kMethodLcnpNoReplan};
+  return m;
+}
+
+nlohmann::json methodParams(const std::string& method) {
+  if (method == kMethodFreeSpace)
+    return {{"free_space_only", true}, {"gray_on_failure", false}, {"limit_cycle_replan", false},
+            {"max_replans", 0},        {"skip_refused", false},     {"stats_min_uses", 0}};
+  if (method == kMethodLcnpNoReplan) return {{"free_space_only", false}, {"max_replans", 0}, {"gray_on_failure", false}};
+  if (method == kMethodLcnp) return {{"free_space_only", false}};
+  std::string list;
+  for (const std::string& m : batchMethods()) list += (list.empty() ? "" : ", ") + m;
+  throw InputError("", "", "unknown method '" + method + "' (methods: " + list + ")");
+}
+
 std::vector<BatchCombo> enumerateCombos(const BatchSpec& spec) {
   if (spec.seeds < 1 || spec.seeds > 100000) throw InputError("", "", "seeds must be from 1 to 100000");
   if (spec.methods.empty()) throw InputError("", "", "no method to run");
-  for (const std::string& m : spec.methods)
-    if (m != kMethodLcnp && m != kMethodFreeSpace)
-      throw InputError("", "", "unknown method '" + m + "' (methods: lcnp, free_space)");
+  for (const std::string& m : spec.methods) methodParams(m);  // throws for an unknown one
   {
     Params p;  // the parameters are checked once here, not in every thread
     try {
+      p = profileParams(spec.profile);
       p.fromJson(spec.params);
     } catch (const InputError& e) {
       throw InputError("", "", "parameters: at " + e.json_path + ": " + e.reason);
@@ -127,10 +142,10 @@ BatchRow rowOf(const BatchCombo& c, const RunMetrics& m) {
   r.contexts = int(m.contexts_seen.size());
   r.controllers_built = m.controllers_built;
   r.replans = m.replans;
-  for (const SegmentMetrics& s : m.segments) {
+  for (const SegmentMetrics& s : m.segments)
     if (startsWith(s.failure, "stuck")) ++r.stuck;
-    if (startsWith(s.failure, "limit cycle")) ++r.limit_cycles;
-  }
+  r.limit_cycles = m.limit_cycles;
+  r.idle_pushes = m.idle_pushes;
   r.position_error = m.final_position_error;
   r.theta_error = m.final_theta_error;
   r.wall_ms = m.wall_ms;
@@ -138,9 +153,12 @@ BatchRow rowOf(const BatchCombo& c, const RunMetrics& m) {
   return r;
 }
 
-BatchRow runCombo(Session& s, const BatchCombo& c) {
+BatchRow runCombo(Session& s, const BatchCombo& c, const nlohmann::json& base) {
   s.selectTask(c.task);
-  s.setParams({{"free_space_only", c.method == kMethodFreeSpace}, {"seed", c.seed}});
+  nlohmann::json p = base;
+  p.update(methodParams(c.method));
+  p["seed"] = c.seed;
+  s.setParams(p);
   s.reset();
   return rowOf(c, s.run());
 }
@@ -157,22 +175,26 @@ BatchResult runUnits(const std::vector<std::vector<BatchCombo>>& units, const Ba
   auto work = [&] {
     // One Session per scene on this thread: the scene and C-space are loaded once.
     std::map<std::string, std::unique_ptr<Session>> sessions;
+    std::map<std::string, nlohmann::json> bases;  // each scene's parameters before a method's
     try {
       for (size_t u = next++; u < units.size(); u = next++) {
         if (stopped()) break;
         const std::vector<BatchCombo>& unit = units[u];
         if (unit.empty()) continue;
         auto& sp = sessions[unit.front().scene];
+        auto& base = bases[unit.front().scene];
         if (!sp) {
           sp = std::make_unique<Session>();
           sp->loadScene(unit.front().scene);
+          sp->setProfile(spec.profile);
           sp->setParams(spec.params);
+          base = sp->params().toJson();
         }
         sp->selectTask(unit.front().task);
         sp->clearControllers();  // every unit learns from scratch: rows do not depend on the schedule
         for (const BatchCombo& c : unit) {
           if (stopped()) break;
-          BatchRow r = runCombo(*sp, c);
+          BatchRow r = runCombo(*sp, c, base);
           std::lock_guard<std::mutex> l(mu);
           rows.push_back(r);
           if (opt.on_row) opt.on_row(r);
@@ -201,7 +223,7 @@ namespace {
 
 const char* const kColumns[] = {"index", "scene", "task", "object", "shape", "method", "seed", "success", "pushes",
                                 "pusher_distance_m", "contexts", "controllers_built", "replans", "stuck",
-                                "limit_cycles", "position_error_m", "theta_error_deg", "wall_ms", "failure"};
+                                "limit_cycles", "idle_pushes", "position_error_m", "theta_error_deg", "wall_ms", "failure"};
 constexpr size_t kNumColumns = sizeof(kColumns) / sizeof(kColumns[0]);
 
 std::string quoted(const std::string& s) {
@@ -266,7 +288,7 @@ std::string csvLine(const BatchRow& r) {
                                 quoted(c.shape), c.method, std::to_string(c.seed), r.success ? "1" : "0",
                                 std::to_string(r.pushes), num(r.pusher_distance), std::to_string(r.contexts),
                                 std::to_string(r.controllers_built), std::to_string(r.replans), std::to_string(r.stuck),
-                                std::to_string(r.limit_cycles), num(r.position_error), num(radToDeg(r.theta_error)),
+                                std::to_string(r.limit_cycles), std::to_string(r.idle_pushes), num(r.position_error), num(radToDeg(r.theta_error)),
                                 num(r.wall_ms), quoted(r.failure)};
   std::string s;
   for (size_t i = 0; i < f.size(); ++i) s += (i ? "," : "") + f[i];
@@ -295,10 +317,11 @@ BatchRow parseCsvLine(const std::string& line) {
   r.replans = I(12);
   r.stuck = I(13);
   r.limit_cycles = I(14);
-  r.position_error = D(15);
-  r.theta_error = degToRad(D(16));
-  r.wall_ms = D(17);
-  r.failure = f[18];
+  r.idle_pushes = I(15);
+  r.position_error = D(16);
+  r.theta_error = degToRad(D(17));
+  r.wall_ms = D(18);
+  r.failure = f[19];
   return r;
 }
 
@@ -347,11 +370,12 @@ std::string taskKey(const BatchCombo& c) { return c.scene + "/" + c.task; }
 nlohmann::json figures(const std::vector<const BatchRow*>& rows) {
   std::vector<double> pushes, dist, ctx, built, replans, wall;
   std::map<std::string, std::pair<int, int>> per_task;  // successes, runs
-  int ok = 0, stuck = 0, cycles = 0;
+  int ok = 0, stuck = 0, cycles = 0, idle = 0;
   for (const BatchRow* r : rows) {
     ok += r->success;
     stuck += r->stuck;
     cycles += r->limit_cycles;
+    idle += r->idle_pushes;
     pushes.push_back(r->pushes);
     dist.push_back(r->pusher_distance);
     ctx.push_back(r->contexts);
@@ -375,7 +399,8 @@ nlohmann::json figures(const std::vector<const BatchRow*>& rows) {
           {"replans", statJson(replans)},
           {"wall_ms", statJson(wall)},
           {"stuck", stuck},
-          {"limit_cycles", cycles}};
+          {"limit_cycles", cycles},
+          {"idle_pushes", idle}};
 }
 
 nlohmann::json byMethod(const std::vector<const BatchRow*>& rows) {

@@ -18,9 +18,20 @@
 
 namespace lcnp {
 
-/// The two methods compared: LCNP (context controllers) and the free-space controller alone.
+/// The methods compared (issue #15: the thesis's baselines as the thesis ran them):
+///   lcnp             LCNP under the profile's rules
+///   free_space       the single free-space table, no context switching, no gray cells, no limit-cycle
+///                    replanning, no refused-push filter; a segment that fails (MaxTries, stuck) ends the
+///                    run, limit cycles and idle pushes (chatter) are counted, not repaired
+///   lcnp_no_replan   LCNP's context controllers along the first nominal path only: a failed segment ends
+///                    the run
 inline const char* const kMethodLcnp = "lcnp";
 inline const char* const kMethodFreeSpace = "free_space";
+inline const char* const kMethodLcnpNoReplan = "lcnp_no_replan";
+/// Every method, in the order above.
+const std::vector<std::string>& batchMethods();
+/// The parameters a method sets on top of the profile's (and the spec's) values.
+nlohmann::json methodParams(const std::string& method);
 
 struct BatchSpec {
   std::string tasks = "*";   // glob on "scene/task" or the task id
@@ -28,7 +39,8 @@ struct BatchSpec {
   int seeds = 5;             // seeds 1..seeds
   std::vector<std::string> methods = {kMethodLcnp, kMethodFreeSpace};
   std::vector<std::string> scenes;  // library names or paths; empty = every library environment
-  nlohmann::json params = nlohmann::json::object();  // Session parameters applied to every run
+  std::string profile = "default";                   // the parameter profile every run starts from
+  nlohmann::json params = nlohmann::json::object();  // Session parameters applied on top of the profile
 };
 
 struct BatchCombo {
@@ -46,7 +58,8 @@ struct BatchRow {
   int controllers_built = 0;   // during this run
   int replans = 0;
   int stuck = 0;               // segments ended because no action made progress (§4.2.5 failure 1)
-  int limit_cycles = 0;        // segments ended by limit-cycle detection (§4.2.5 failure 2)
+  int limit_cycles = 0;        // limit cycles detected, replanned or only counted (§4.2.5 failure 2)
+  int idle_pushes = 0;         // chatter: pushes that did not move the object (§4.2.5 failure 1)
   double position_error = 0;   // metres, true pose vs goal
   double theta_error = 0;      // radians
   double wall_ms = 0;
@@ -74,8 +87,9 @@ struct BatchResult {
 /// Runs the units on `jobs` threads, each with its own Sessions.
 BatchResult runUnits(const std::vector<std::vector<BatchCombo>>& units, const BatchSpec& spec,
                                const BatchRunOptions& opt = {});
-/// One combination on a Session that has its scene loaded (task, method and seed are set here).
-BatchRow runCombo(Session& s, const BatchCombo& c);
+/// One combination on a Session that has its scene loaded: `base` ({name: value}, the profile's and
+/// the spec's parameters) with the method's parameters and the seed on top.
+BatchRow runCombo(Session& s, const BatchCombo& c, const nlohmann::json& base);
 /// The figures of a finished run.
 BatchRow rowOf(const BatchCombo& c, const RunMetrics& m);
 

@@ -1,5 +1,6 @@
 // Experiment 1 (§4.2.2, Fig. 4-14): the free-space controller alone moves the L-shape from
 // (40, 40, 0.8) and (40, 40, 1.57) to (0, 0, 0), x and y in cm and θ in rad, on an open table.
+#include "core/experiment/batch.h"
 #include "core/experiment/exp_common.h"
 #include "core/scene/scene_io.h"
 #include "core/session/session.h"
@@ -39,7 +40,8 @@ ExperimentResult freeSpaceController(const ExperimentOptions& o) {
   const Scene scene = openTable();
   Session s;
   s.setScene(scene);
-  s.setParam("free_space_only", true);
+  s.setProfile(o.profile);
+  s.setParams(methodParams(kMethodFreeSpace));  // the free-space controller as the thesis ran it
   Plot trace;
   trace.title = "Free-space controller: L-shape to (0, 0, 0) (Fig. 4-14)";
   trace.x_label = "x (cm)";

@@ -44,6 +44,7 @@ ExperimentResult pathImprovement(const ExperimentOptions& o) {
     Session s;
     s.loadScene(scene_name);
     s.selectTask(task);
+    s.setProfile(o.profile);
     if (scene_name == "detour") s.setParams({{"grid_nx", 96}, {"grid_ny", 96}, {"grid_nt", 36}});
     ImproveReport rep = s.improve(io, [&](const ImproveRound& x) {
       char line[200];

@@ -12,6 +12,8 @@ ExperimentResult lcnpVsFreeSpace(const ExperimentOptions& o) {
   ExperimentResult r;
   BatchSpec spec;
   spec.seeds = seedsOr(o, 10, 1);
+  spec.profile = o.profile;
+  spec.methods = {kMethodLcnp, kMethodFreeSpace, kMethodLcnpNoReplan};
   for (const std::string& e : listEnvironments())
     if (e != "open-table") spec.scenes.push_back(e);  // the scenes with obstacles
   if (o.quick) spec.scenes = {"wall-sequence", "gap"};
@@ -30,16 +32,17 @@ ExperimentResult lcnpVsFreeSpace(const ExperimentOptions& o) {
   Plot modes;
   modes.title = "Segment failures on the obstacle tasks (sec. 4.2.5)";
   modes.y_label = "segments per run";
-  modes.categories = {"stuck", "limit cycle", "replans"};
+  modes.categories = {"stuck", "limit cycle", "replans", "idle pushes / 10"};
   nlohmann::json methods = nlohmann::json::object();
-  for (const char* m : {kMethodLcnp, kMethodFreeSpace}) {
+  for (const std::string& m : spec.methods) {
     const nlohmann::json& f = sum["methods"][m];
     const double runs = std::max(1, f["runs"].get<int>());
     PlotSeries s;
     s.name = m;
     s.style = SeriesStyle::Bars;
-    s.x = {0, 1, 2};
-    s.y = {f["stuck"].get<int>() / runs, f["limit_cycles"].get<int>() / runs, f["replans"]["mean"].get<double>()};
+    s.x = {0, 1, 2, 3};
+    s.y = {f["stuck"].get<int>() / runs, f["limit_cycles"].get<int>() / runs, f["replans"]["mean"].get<double>(),
+           f["idle_pushes"].get<int>() / runs / 10};
     modes.series.push_back(s);
     methods[m] = {{"runs", f["runs"]},
                   {"successes", f["successes"]},
@@ -49,19 +52,26 @@ ExperimentResult lcnpVsFreeSpace(const ExperimentOptions& o) {
                   {"mean_pusher_distance_m", f["pusher_distance_m"]["mean"]},
                   {"stuck", f["stuck"]},
                   {"limit_cycles", f["limit_cycles"]},
+                  {"idle_pushes", f["idle_pushes"]},
                   {"mean_replans", f["replans"]["mean"]}};
   }
   savePlot(o, modes, "failure_modes", r.files);
   r.figures = {{"methods", methods}, {"scenes", spec.scenes}, {"seeds", spec.seeds}, {"summary", sum["scenes"]}};
-  const nlohmann::json &a = methods[kMethodLcnp], &b = methods[kMethodFreeSpace];
-  char h[300];
-  std::snprintf(h, sizeof h,
-                "LCNP %d/%d (%.1f pushes, %d stuck, %d limit cycles) vs free-space %d/%d (%.1f pushes, %d stuck, %d "
-                "limit cycles)",
-                a["successes"].get<int>(), a["runs"].get<int>(), a["mean_pushes"].get<double>(), a["stuck"].get<int>(),
-                a["limit_cycles"].get<int>(), b["successes"].get<int>(), b["runs"].get<int>(),
-                b["mean_pushes"].get<double>(), b["stuck"].get<int>(), b["limit_cycles"].get<int>());
-  r.headline = h;
+  auto text = [&](const char* label, const nlohmann::json& f) {
+    char b[200];
+    std::snprintf(b, sizeof b, "%s %d/%d (%.1f pushes, %d stuck, %d limit cycles, %d idle pushes)", label,
+                  f["successes"].get<int>(), f["runs"].get<int>(), f["mean_pushes"].get<double>(), f["stuck"].get<int>(),
+                  f["limit_cycles"].get<int>(), f["idle_pushes"].get<int>());
+    return std::string(b);
+  };
+  const std::string lc = text("LCNP", methods[kMethodLcnp]), fs = text("free space", methods[kMethodFreeSpace]),
+                    nr = text("LCNP without replanning", methods[kMethodLcnpNoReplan]);
+  r.headline = lc + " vs " + fs + "; " + nr;
+  const std::string claim = "only LCNP solves the tasks without significant limit cycling and chatter";
+  r.rows.push_back({"§4.2.5", "obstacle tasks solved, LCNP", claim, lc, spec.seeds, ""});
+  r.rows.push_back({"§4.2.5", "obstacle tasks solved, free-space controller alone",
+                    "gets stuck and limit-cycles near obstacles", fs, spec.seeds, ""});
+  r.rows.push_back({"§4.2.5", "obstacle tasks solved, LCNP without replanning", "(not reported)", nr, spec.seeds, ""});
   return r;
 }
 

@@ -72,6 +72,7 @@ ExperimentResult newContexts(const ExperimentOptions& o) {
   const Scene scene = wallSequenceScene(walls);
   Session s;
   s.setScene(scene);
+  s.setProfile(o.profile);
   std::vector<double> mean_new(size_t(walls), 0.0);
   std::vector<int> first_cumulative;
   nlohmann::json per_trial = nlohmann::json::array();

@@ -16,6 +16,7 @@ ExperimentResult pegInHole(const ExperimentOptions& o) {
   spec.tasks = "insert";
   spec.seeds = seedsOr(o, 20, 4);
   spec.methods = {kMethodLcnp};
+  spec.profile = o.profile;
   BatchRunOptions ro;
   ro.jobs = o.jobs;
   std::vector<BatchRow> rows = runUnits(batchUnits(enumerateCombos(spec)), spec, ro).rows;
@@ -28,6 +29,7 @@ ExperimentResult pegInHole(const ExperimentOptions& o) {
   Session s;
   s.loadScene("peg-in-hole");
   s.selectTask("insert");
+  s.setProfile(o.profile);
   s.setParam("seed", 1);
   RunMetrics m = s.run();
   auto snap = s.snapshot();

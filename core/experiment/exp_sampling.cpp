@@ -26,6 +26,7 @@ ExperimentResult samplingParameters(const ExperimentOptions& o) {
   spec.tasks = o.quick ? "l-rotate" : "l-*";
   spec.seeds = seeds;
   spec.methods = {kMethodLcnp};
+  spec.profile = o.profile;
   const Polygon L = loadShape("l-shape");
   struct Cell {
     int k, l, table;

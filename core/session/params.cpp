@@ -1,5 +1,6 @@
 #include "core/session/params.h"
 
+#include "core/push/replay.h"
 #include "core/util/error.h"
 
 #include <cmath>
@@ -83,10 +84,18 @@ std::vector<ParamSpec> declaredSpecs() {
       I("max_replans", "Max replans", eng.max_replans, 0, 1000, "engine", "Replans before a run gives up."),
       I("limit_cycle_window", "Limit-cycle window", eng.limit_cycle_window, 2, 1000, "engine",
         "Pushes without progress, revisiting cells, that count as a limit cycle."),
+      B("limit_cycle_replan", "Replan on a limit cycle", eng.limit_cycle_replan, "engine",
+        "A detected limit cycle ends the segment and replans; off: limit cycles are only counted (the thesis)."),
+      B("skip_refused", "Skip refused pushes", eng.skip_refused, "engine",
+        "Selection passes over pushes the world refuses (the pusher would start inside a wall, arm limits)."),
       I("goal_samples", "Readings near the goal", eng.goal_samples, 1, 256, "engine",
         "Sensor readings averaged when close to the goal (1 = single readings)."),
       D("goal_margin", "Goal margin", eng.goal_margin, 0.1, 1.0, "", "engine",
         "The averaged estimate must be within this fraction of the task tolerance."),
+      C("goal_rule", "Goal test", eng.thesis_goal ? "thesis" : "tolerance", {"tolerance", "thesis"}, "engine",
+        "tolerance: the (averaged) estimate within the goal margin of the task tolerance, and success only when "
+        "the true pose is within the tolerance; thesis: the last segment ends like the others (one reading "
+        "within ε_g, Fig. 3-8) and that is the run's success (the true error is still reported)."),
       B("prebuild_contexts", "Build expected contexts", eng.prebuild_contexts, "engine",
         "Build the controllers of the contexts in the tube before the run (else only on demand)."),
       B("gray_on_failure", "Gray cells on failure", eng.gray_on_failure, "engine",
@@ -96,8 +105,9 @@ std::vector<ParamSpec> declaredSpecs() {
       I("seed", "Seed", int(world.seed), 0, 2147483647, "engine", "Seed of the error models and of random supports."),
       D("mu_c", "Pusher friction μ_c", push.mu_contact, 0, 2, "", "simulator", "Pusher–object friction coefficient."),
       D("mu_support", "Support friction μ", push.mu_support, 0.01, 2, "", "simulator", "Object–table friction."),
-      C("support", "Support model", supportName(push.support.kind), {"hull", "random3"}, "simulator",
-        "Support forces at the hull vertices or three random points per push."),
+      C("support", "Support model", supportName(push.support.kind), {"hull", "random3", "triangle"}, "simulator",
+        "Support forces at the hull vertices, three random points per push (eq. 4.2), or three fixed points at "
+        "1.1 × the radius of gyration (the model fitted to the real pushes by replay-push --calibrate)."),
       C("response", "Contact response", responseName(push.response), {"sequential", "penalty"}, "simulator",
         "Collision response at obstacle contacts (§4.2.3)."),
       D("sim_step", "Integration step", push.step, 0.00005, 0.005, "m", "simulator",
@@ -266,6 +276,9 @@ EngineParams engineParamsOf(const Params& p) {
   e.goal_margin = p.num("goal_margin");
   e.prebuild_contexts = p.flag("prebuild_contexts");
   e.gray_on_failure = p.flag("gray_on_failure");
+  e.limit_cycle_replan = p.flag("limit_cycle_replan");
+  e.thesis_goal = p.choice("goal_rule") == "thesis";
+  e.skip_refused = p.flag("skip_refused");
   e.free_space_only = p.flag("free_space_only");
   e.filter.min_uses = p.integer("stats_min_uses");
   e.filter.min_success = p.num("stats_min_success");
@@ -304,9 +317,18 @@ PushParams pushParamsOf(const Params& p, const Object* object) {
   q.mu_contact = p.num("mu_c");
   q.mu_support = p.num("mu_support");
   q.step = p.num("sim_step");
-  q.support.kind = p.choice("support") == "random3" ? SupportKind::Random3 : SupportKind::Hull;
+  const std::string support = p.choice("support");
+  q.support.kind = support == "random3" ? SupportKind::Random3 : SupportKind::Hull;
   q.response = p.choice("response") == "penalty" ? ContactResponse::Penalty : ContactResponse::Sequential;
   if (object) {
+    if (support == "triangle") {
+      // The calibrated model of replay-push: three equal points at k × the radius of gyration.
+      ReplayOptions ro;
+      SupportSet t = replaySupport(object->polygon.outer, ro);
+      q.support.kind = SupportKind::Points;
+      q.support.points = t.points;
+      q.support.weights = t.weights;
+    }
     if (object->support) q.support = *object->support;
     if (object->mu_contact) q.mu_contact = *object->mu_contact;
   }

@@ -82,6 +82,7 @@ const char* const kControllerKeys[] = {"k",    "l",          "push_length", "pus
 } // namespace
 
 Session::Session() : st_(std::make_unique<State>()) {
+  st_->profile_base = st_->params.toJson();
   auto first = std::make_shared<Snapshot>();
   first->params = st_->params.toJson();
   snap_ = first;
@@ -205,6 +206,8 @@ void Session::publish(const std::string& status, const std::string& message) {
   snap->d_max = s.scene ? maxRadius(s.object.polygon) : 0;
   snap->backend = s.backend;
   snap->params = s.params.toJson();
+  snap->profile = s.profile;
+  snap->profile_changes = paramChanges(snap->params, s.profile_base);
   if (s.grid) {
     snap->has_cspace = true;
     snap->grid = s.grid->spec;
@@ -304,8 +307,14 @@ void Session::doSetScene(Scene sc) {
                                 std::to_string(sc.grid.ny) + "x" + std::to_string(sc.grid.nt) + "|" +
                                 std::to_string(sc.errors.push_direction) + "|" + std::to_string(sc.errors.position) +
                                 "|" + std::to_string(sc.errors.theta);
-  if (adopt_key != s.adopted_key) p.adoptScene(sc);
+  if (adopt_key != s.adopted_key) {
+    p.adoptScene(sc);
+    // A profile that fixes the error models (thesis) wins over the scene's own.
+    const Profile* pr = findProfile(s.profile);
+    if (pr && pr->overrides_scene_errors) p.fromJson(pr->values);
+  }
   s.adopted_key = adopt_key;
+  s.profile_base = profileParams(s.profile, &sc).toJson();
   s.scene = std::make_shared<Scene>(std::move(sc));
   s.scene_view = std::make_shared<const Scene>(*s.scene);
   s.params = p;
@@ -571,6 +580,22 @@ void Session::setParams(const nlohmann::json& values) {
   });
 }
 
+void Session::setProfile(const std::string& name) {
+  callSync([&] {
+    State& s = *st_;
+    Params p = profileParams(name, s.scene.get());  // throws, listing the profiles, for an unknown name
+    bool gridChanged = p.get("grid_nx") != s.params.get("grid_nx") || p.get("grid_ny") != s.params.get("grid_ny") ||
+                       p.get("grid_nt") != s.params.get("grid_nt");
+    s.params = p;
+    s.profile = name;
+    s.profile_base = p.toJson();
+    invalidate(gridChanged, false);
+    publish(s.scene ? "idle" : "empty");
+  });
+}
+
+std::string Session::profile() const { return snapshot()->profile; }
+
 Params Session::params() const {
   // From the latest snapshot, so it never waits for a running job.
   Params p;
@@ -833,7 +858,13 @@ nlohmann::json Session::doExecute(const nlohmann::json& c) {
   if (cmd == "clear_controllers") { clearControllers(); return {{"ok", true}}; }
   if (cmd == "pause") { pause(); return {{"ok", true}}; }
   if (cmd == "cancel") { cancel(); return {{"ok", true}}; }
-  if (cmd == "params") return {{"ok", true}, {"specs", paramSpecsJson()}, {"values", st_->params.toJson()}};
+  if (cmd == "params")
+    return {{"ok", true},         {"specs", paramSpecsJson()}, {"values", st_->params.toJson()},
+            {"profiles", profilesJson()}, {"profile", st_->profile}};
+  if (cmd == "profile") {  // {"cmd": "profile", "name": "thesis"}: the profile's values on the scene
+    setProfile(str("name"));
+    return {{"ok", true}, {"profile", st_->profile}, {"values", st_->params.toJson()}};
+  }
   if (cmd == "snapshot") return toJson(*snapshot(), c.value("scene", true));
   throw InputError("", "/cmd", "unknown command '" + cmd + "'");
 }

@@ -9,6 +9,7 @@
 #include "core/exec/improve.h"
 #include "core/session/camera_view.h"
 #include "core/session/params.h"
+#include "core/session/profiles.h"
 #include "core/session/snapshot.h"
 
 #include <nlohmann/json.hpp>
@@ -74,6 +75,11 @@ class Session {
   void setParam(const std::string& name, const nlohmann::json& value);
   /// Sets several parameters ({name: value}), all or none.
   void setParams(const nlohmann::json& values);
+  /// Starts the parameters again from a profile (core/session/profiles.h) on the current scene: the
+  /// defaults, the scene's own settings, the profile's values. InputError (listing the profiles) for an
+  /// unknown name. Snapshots name the profile and every parameter set on top of it afterwards.
+  void setProfile(const std::string& name);
+  std::string profile() const;
   /// The current values (read from the latest snapshot: never waits for running work).
   Params params() const;
   /// Chooses the World backend ("sim", "rig"; others once registered) with its options
@@ -131,7 +137,7 @@ class Session {
 
   /// Executes one JSON command, e.g. {"cmd": "set_param", "name": "k", "value": 5}; returns a result
   /// object. Commands: load, select_task, set_start, set_goal, add_obstacle, move_obstacle,
-  /// remove_obstacle, set_param, set_params, set_backend, build_cspace, plan, step, run, reset,
+  /// remove_obstacle, set_param, set_params, profile, set_backend, build_cspace, plan, step, run, reset,
   /// clear_controllers, pause, cancel, estop, backend_status, snapshot, params, improve. Bad commands throw InputError.
   nlohmann::json execute(const nlohmann::json& cmd);
 

@@ -15,6 +15,8 @@ struct Session::State {
   Object object;
   Params params;
   std::string adopted_key;  // the scene whose grid and error models the parameters took last
+  std::string profile = "default";  // the profile the parameters started from (core/session/profiles.h)
+  nlohmann::json profile_base;      // what the profile sets on this scene, to name the changes on top
   std::string backend = "sim";
   nlohmann::json backend_options = nlohmann::json::object();  // e.g. {"address": "HOST:PORT"} for the rig
 

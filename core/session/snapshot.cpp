@@ -29,6 +29,8 @@ nlohmann::json toJson(const Snapshot& s, bool with_scene) {
   j["backend"] = s.backend;
   j["hardware"] = s.hardware;
   j["params"] = s.params;
+  j["profile"] = s.profile;
+  j["profile_changes"] = s.profile_changes;
   j["cspace"] = s.has_cspace ? nlohmann::json{{"grid", {s.grid.nx, s.grid.ny, s.grid.nt}},
                                               {"occupied", s.occupied_cells}, {"ms", s.cspace_ms}}
                              : nlohmann::json();

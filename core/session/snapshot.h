@@ -29,6 +29,8 @@ struct Snapshot {
   std::string backend = "sim";
   nlohmann::json hardware = nlohmann::json::object();  // World::status() of the live world ({} for sim)
   nlohmann::json params;         // {name: value}
+  std::string profile = "default";  // the parameter profile (core/session/profiles.h)
+  nlohmann::json profile_changes = nlohmann::json::object();  // {name: value} set on top of it
 
   // C-space
   bool has_cspace = false;

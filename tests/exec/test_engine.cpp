@@ -244,3 +244,49 @@ TEST(Engine, LimitCycleIsDetectedAndTheFailedCellsTurnGray) {
   EXPECT_LT(m.steps, 3 * (p.limit_cycle_window + 3));
   EXPECT_GT(std::count(e.marks().begin(), e.marks().end(), uint8_t(kMarkGray)), 0);
 }
+
+TEST(RunLog, AHeaderLineNamesTheProfileAndReadersSkipIt) {
+  Rig r = makeRig(3, true);
+  Engine e(r.grid, r.lib, r.world, r.task, EngineParams{});
+  for (int i = 0; i < 3; ++i) e.step();
+  const nlohmann::json header = {{"profile", "thesis"}, {"changes", {{"k", 5}}}};
+  const std::string text = toJsonLines(e.log(), header);
+  EXPECT_EQ(text.rfind("{\"header\":", 0), 0u) << "the header is the first line";
+  EXPECT_EQ(runLogHeader(text), header);
+  EXPECT_EQ(parseJsonLines(text).size(), e.log().size());
+  EXPECT_TRUE(runLogHeader(toJsonLines(e.log())).is_null());
+}
+
+TEST(Engine, LimitCyclesAreCountedNotRepairedWhenReplanningIsOff) {
+  // A world where pushes do nothing (a jammed object): the estimate stays in one cell without progress,
+  // which the limit-cycle window sees. With replanning the run replans for it; without (the thesis's
+  // baseline) it only counts it, and the run ends at MaxTries instead.
+  auto stuckWorld = [](Rig& r) {
+    PushSimulator none = [](const Pose2& pose, const PushAction&) {
+      PushResult x;
+      x.before = x.after = pose;
+      return x;
+    };
+    r.world = std::make_shared<SimWorld>(none, r.task.start, SimWorldConfig{});
+  };
+  EngineParams p;
+  p.limit_cycle_window = 5;
+  p.max_tries = 30;
+  p.max_replans = 0;
+  p.min_gain = -1;  // keep choosing the table's best even though nothing moves
+  Rig a = makeRig(1, false);
+  stuckWorld(a);
+  Engine on(a.grid, a.lib, a.world, a.task, p);
+  const RunMetrics& m1 = on.run();
+  EXPECT_EQ(m1.limit_cycles, 1);
+  EXPECT_NE(m1.failure.find("limit cycle"), std::string::npos) << m1.failure;
+  p.limit_cycle_replan = false;
+  Rig b = makeRig(1, false);
+  stuckWorld(b);
+  Engine off(b.grid, b.lib, b.world, b.task, p);
+  const RunMetrics& m2 = off.run();
+  EXPECT_GE(m2.limit_cycles, 2) << m2.failure << " after " << m2.steps;
+  EXPECT_EQ(m2.failure.find("limit cycle"), std::string::npos) << m2.failure;
+  EXPECT_NE(m2.failure.find("not done after 30 tries"), std::string::npos) << m2.failure;
+  EXPECT_EQ(m2.idle_pushes, m2.steps) << "every push left the object where it was";
+}

@@ -223,3 +223,43 @@ TEST(BatchStats, MeanAndMedian) {
   EXPECT_DOUBLE_EQ(s.median, 2.5);
   EXPECT_DOUBLE_EQ(statOf({5, 1, 3}).median, 3.0);
 }
+
+TEST(BatchMethods, TheBaselinesAreTheThesissOwn) {
+  EXPECT_EQ(batchMethods(), (std::vector<std::string>{kMethodLcnp, kMethodFreeSpace, kMethodLcnpNoReplan}));
+  const nlohmann::json f = methodParams(kMethodFreeSpace);
+  EXPECT_EQ(f["free_space_only"], true);   // the single free-space table, no context switching
+  EXPECT_EQ(f["gray_on_failure"], false);  // no gray cells
+  EXPECT_EQ(f["limit_cycle_replan"], false);
+  EXPECT_EQ(f["max_replans"], 0);          // a failed segment ends the run (MaxTries)
+  EXPECT_EQ(f["skip_refused"], false);
+  EXPECT_EQ(methodParams(kMethodLcnpNoReplan)["max_replans"], 0);
+  EXPECT_EQ(methodParams(kMethodLcnpNoReplan)["free_space_only"], false);
+  try {
+    methodParams("hand-coded");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(e.reason.find("lcnp_no_replan"), std::string::npos) << e.reason;
+  }
+  BatchSpec s;
+  s.profile = "nope";
+  EXPECT_THROW(enumerateCombos(s), InputError);
+}
+
+TEST(BatchRun, UnderTheThesisProfileTheFreeSpaceBaselineNeverReplans) {
+  BatchSpec spec;
+  spec.scenes = {"wall-sequence"};
+  spec.tasks = "wall-1";
+  spec.seeds = 2;
+  spec.profile = "thesis";
+  spec.methods = {kMethodFreeSpace, kMethodLcnp};
+  BatchRunOptions o;
+  o.jobs = 2;
+  const std::vector<BatchRow> rows = runUnits(batchUnits(enumerateCombos(spec)), spec, o).rows;
+  ASSERT_EQ(rows.size(), 4u);
+  for (const BatchRow& r : rows) {
+    if (r.combo.method != kMethodFreeSpace) continue;
+    EXPECT_EQ(r.replans, 0) << csvLine(r);
+    EXPECT_EQ(r.contexts, 1) << "context 0 only: " << csvLine(r);
+    EXPECT_EQ(r.failure.find("limit cycle in segment"), std::string::npos) << csvLine(r);
+  }
+}

@@ -17,13 +17,14 @@ std::string tempDir(const std::string& name) {
   std::filesystem::remove_all(p);
   return p.string();
 }
-ExperimentResult runQuick(const std::string& name) {
+ExperimentResult runQuick(const std::string& name, const std::string& profile = "default") {
   const Experiment* e = findExperiment(name);
   EXPECT_NE(e, nullptr) << name;
   if (!e) return {};
   ExperimentOptions o;
   o.quick = true;
-  o.out_dir = tempDir(name);
+  o.profile = profile;
+  o.out_dir = tempDir(name + "-" + profile);
   ExperimentResult r = runExperiment(*e, o);
   std::printf("[%s] %s\n", name.c_str(), r.headline.c_str());
   EXPECT_EQ(r.name, name);
@@ -38,6 +39,7 @@ ExperimentResult runQuick(const std::string& name) {
   json saved = json::parse(std::ifstream(o.out_dir + "/result.json"));
   EXPECT_EQ(saved["name"], name);
   EXPECT_EQ(saved["figures"], r.figures);
+  EXPECT_EQ(saved["profile"], profile);
   return r;
 }
 } // namespace
@@ -89,6 +91,20 @@ TEST(Experiment, LcnpBeatsTheFreeSpaceControllerNearObstacles) {
   EXPECT_GE(a["success_rate"].get<double>(), b["success_rate"].get<double>());
   EXPECT_LT(a["mean_pushes"].get<double>(), b["mean_pushes"].get<double>());
   EXPECT_LE(a["stuck"].get<int>() + a["limit_cycles"].get<int>(), b["stuck"].get<int>() + b["limit_cycles"].get<int>());
+}
+
+// §4.2.5 under the thesis's own protocol: the free-space controller alone fails obstacle tasks that
+// LCNP solves, and chatters (pushes that do not move the object) far more.
+TEST(Experiment, UnderTheThesisProtocolOnlyLcnpSolvesTheObstacleTasks) {
+  ExperimentResult r = runQuick("lcnp-vs-free-space", "thesis");
+  const json& a = r.figures["methods"]["lcnp"];
+  const json& b = r.figures["methods"]["free_space"];
+  EXPECT_EQ(a["runs"], b["runs"]);
+  EXPECT_GT(a["successes"].get<int>(), b["successes"].get<int>());
+  EXPECT_GE(a["success_rate"].get<double>(), 0.85);
+  EXPECT_LT(a["idle_pushes"].get<int>() * 3, b["idle_pushes"].get<int>() * 2) << "free space chatters more";
+  EXPECT_EQ(r.rows.size(), 3u);
+  for (const ThesisRow& row : r.rows) EXPECT_FALSE(row.ours.empty() || row.thesis.empty());
 }
 
 TEST(Experiment, NewContextsFlattenAfterAFewWalls) {
