@@ -5,6 +5,7 @@
 #include "core/util/error.h"
 #include "core/util/files.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -98,6 +99,13 @@ int run(const cli::Args& a) {
   summary["mu_contact"] = opt.mu_contact;
   summary["support"] = opt.support == ReplaySupport::Triangle ? "triangle" : (opt.support == ReplaySupport::Hull ? "hull" : "points");
   summary["support_radius_factor"] = opt.support_radius_factor;
+  int resolved = 0;
+  double deepest = 0;
+  for (const ReplayResult& r : results)
+    if (r.overlap_resolved_mm > 0) ++resolved, deepest = std::max(deepest, r.overlap_resolved_mm);
+  summary["overlaps_resolved"] = resolved;
+  summary["max_overlap_resolved_mm"] = deepest;
+  summary["overlap_tolerance_mm"] = 1e3 * opt.max_start_overlap;
   if (a.json()) {
     json pushes = json::array();
     for (const ReplayResult& r : results) pushes.push_back(replayResultJson(r));
@@ -111,6 +119,9 @@ int run(const cli::Args& a) {
   };
   for (const auto& [shape, rs] : by_shape) line(shape, errorStats(rs));
   line("all", errorStats(results));
+  if (resolved)
+    std::printf("%d of %zu probes started overlapping the object (up to %.3f mm) and were moved out along the contact "
+                "normal\n", resolved, results.size(), deepest);
   return 0;
 }
 
@@ -123,7 +134,9 @@ cli::Register reg({"replay-push",
                    "path with the measured one (files in the MIT push dataset's JSON form, see\n"
                    "shared/data/mit-push/train/README.md). Defaults: the calibrated mu_contact and support\n"
                    "(three points on a triangle at the radius of gyration). --calibrate grid-searches both on the\n"
-                   "given files first. For a DIR, --json gives one object per file under \"pushes\" and a\n"
+                   "given files first. A probe that still starts overlapping the outline (tracking noise, a\n"
+                   "concave corner) is moved out along the contact normal, by up to 1 mm (reported as\n"
+                   "overlap_resolved_mm); a deeper overlap is refused with its depth. For a DIR, --json gives one object per file under \"pushes\" and a\n"
                    "\"summary\" (median and 90th percentile per shape).",
                    {{"--json", 0}, {"--mu-contact", 1}, {"--support", 1}, {"--support-radius-factor", 1},
                     {"--pusher-radius", 1}, {"--calibrate", 0}},

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace lcnp {
 
@@ -92,6 +93,39 @@ ReplayResult replayPush(const PushRecord& rec, const ReplayOptions& opt) {
     }
   }
 
+  // Resolve an initial overlap of the probe disc with the outline: out along the contact normal of the
+  // nearest outline point, a few times for a concave corner where two edges overlap it.
+  {
+    double moved = 0, pen = 0;
+    for (int it = 0; it < 8; ++it) {
+      const Vec2 rho = inverseTransformPoint(start, path.front());
+      double d;
+      bool inside;
+      const Vec2 q = nearestOnOutline(rec.outline, rho, &d, &inside);
+      pen = r - (inside ? -d : d);  // how deep the disc reaches into the outline
+      if (pen <= 1e-9) break;
+      const Vec2 away = inside ? q - rho : rho - q;
+      const Vec2 nout = d > 1e-12 ? (1.0 / d) * away : normalized(q);  // on the outline: away from the centroid
+      const Vec2 shift = rotate((pen + 1e-9) * nout, start.theta);
+      for (Vec2& p : path) p += shift;
+      moved += pen + 1e-9;
+      if (moved > opt.max_start_overlap) break;
+    }
+    char why[240];
+    if (moved > opt.max_start_overlap) {
+      std::snprintf(why, sizeof why,
+                    "the probe starts inside the object: resolving the overlap needs %.2f mm or more, beyond the "
+                    "%.2f mm tolerance for tracking noise",
+                    1e3 * moved, 1e3 * opt.max_start_overlap);
+      throw InputError(rec.file, "/tip", why);
+    }
+    if (pen > 1e-9) {
+      std::snprintf(why, sizeof why, "the probe starts inside the object: %.3f mm of overlap remain after moving it out %.3f mm", 1e3 * pen, 1e3 * moved);
+      throw InputError(rec.file, "/tip", why);
+    }
+    out.overlap_resolved_mm = 1e3 * moved;
+  }
+
   const PushModel model = makePushModel(rec.outline, replaySupport(rec.outline, opt), opt.mu_contact, r);
   FreePushOptions fo;
   fo.step = opt.step;
@@ -176,6 +210,7 @@ nlohmann::json replayResultJson(const ReplayResult& r) {
           {"max_position_error_mm", r.max_position_error_mm},
           {"mean_angle_error_deg", r.mean_angle_error_deg},
           {"tip_shift_mm", r.tip_shift_mm},
+          {"overlap_resolved_mm", r.overlap_resolved_mm},
           {"simulated_mode", r.mode},
           {"simulated_slipped_off", r.slipped_off},
           {"follow_tip_position_error_mm", r.follow_tip_position_error_mm}};

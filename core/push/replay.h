@@ -33,6 +33,10 @@ struct ReplayOptions {
   double step = 0.0005;        // integration step, metres of pusher travel
   double resample = 0.0005;    // the tip path is thinned to points this far apart (noise, repeats)
   bool shift_to_touch = true;  // shift the tip path along the initial contact normal so the disc starts touching
+  // A probe disc that starts overlapping the outline (sub-millimetre tracking noise, or a shift to touch
+  // one edge of a concave outline that leaves it in another) is moved out along the contact normal by up
+  // to this much; a deeper overlap is refused with the depth and this tolerance in the message.
+  double max_start_overlap = 0.001;  // metres
 };
 
 struct ReplayResult {
@@ -45,6 +49,7 @@ struct ReplayResult {
   double mean_position_error_mm = 0, max_position_error_mm = 0;  // along the way (at the tip samples used)
   double mean_angle_error_deg = 0;
   double tip_shift_mm = 0;     // how far the tip path was shifted to start touching
+  double overlap_resolved_mm = 0;  // how far the probe was moved out of an initial overlap (0: none)
   bool slipped_off = false;    // in the simulation
   std::string mode;
   // The null model "the object follows the tip without turning".

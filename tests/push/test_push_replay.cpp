@@ -125,3 +125,49 @@ TEST(PushReplay, CalibrationCarriesToAShapeLeftOut) {
     EXPECT_LT(s.median_angle_deg, 4.0) << held;
   }
 }
+
+// A recording whose probe disc starts overlapping the object (tracking noise): a small overlap is
+// resolved by moving the probe out along the contact normal and reported; a deep one is refused with
+// the depth and the tolerance.
+TEST(PushReplay, ASmallInitialOverlapIsResolvedAndReportedADeepOneRefused) {
+  auto recordWithTipAt = [](double y0) {
+    std::string text = kGood;
+    const std::string from = "[0.0, 0.0, -0.06], [1.0, 0.0, -0.03]";
+    char tip[80];
+    std::snprintf(tip, sizeof tip, "[0.0, 0.0, %.6f], [1.0, 0.0, %.6f]", y0, y0 + 0.03);
+    text.replace(text.find(from), from.size(), tip);
+    return parsePushRecord(text, "overlap.json");
+  };
+  ReplayOptions o;
+  o.shift_to_touch = false;  // the recorded tip as it is
+  // the disc (radius 5 mm) reaches 0.3 mm into the edge y = -0.05
+  const ReplayResult r = replayPush(recordWithTipAt(-0.0547), o);
+  EXPECT_NEAR(r.overlap_resolved_mm, 0.3, 1e-3);
+  EXPECT_GT(r.predicted_final.y, 0.01) << "the push then happens: the object moves";
+  EXPECT_NEAR(replayResultJson(r)["overlap_resolved_mm"].get<double>(), 0.3, 1e-3);
+  // a disc that does not touch is left alone
+  EXPECT_EQ(replayPush(recordWithTipAt(-0.06), o).overlap_resolved_mm, 0.0);
+  // 3 mm in: beyond the 1 mm tolerance
+  try {
+    replayPush(recordWithTipAt(-0.052), o);
+    FAIL() << "no refusal";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file, "overlap.json");
+    EXPECT_EQ(e.json_path, "/tip");
+    EXPECT_NE(e.reason.find("probe starts inside the object"), std::string::npos) << e.reason;
+    EXPECT_NE(e.reason.find("1.00 mm tolerance"), std::string::npos) << e.reason;
+  }
+  o.max_start_overlap = 0.005;  // a looser stated tolerance takes it
+  EXPECT_NEAR(replayPush(recordWithTipAt(-0.052), o).overlap_resolved_mm, 3.0, 1e-3);
+}
+
+TEST(PushReplay, AShiftToTouchIntoAConcaveCornerIsResolvedToo) {
+  // An L outline: touching the edge nearest the probe leaves the disc 0.5 mm into the other edge of
+  // the inner corner; it is moved out along that edge's normal.
+  const char* text = R"({"shape": "L", "pusher_radius_m": 0.005,
+    "outline_object_frame_m": [[0, 0], [0.1, 0], [0.1, 0.03], [0.03, 0.03], [0.03, 0.1], [0, 0.1]],
+    "tip": [[0.0, 0.0345, 0.0335], [1.0, 0.0345, 0.0635]], "object": [[0.0, 0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0]]})";
+  const ReplayResult r = replayPush(parsePushRecord(text, "l.json"));
+  EXPECT_NEAR(r.tip_shift_mm, 1.5, 1e-6);
+  EXPECT_NEAR(r.overlap_resolved_mm, 0.5, 1e-3);
+}
