@@ -278,6 +278,29 @@ void Studio::paramsPanel() {
   std::vector<std::string> groups;
   for (const ParamSpec& p : paramSpecs())
     if (std::find(groups.begin(), groups.end(), p.group) == groups.end()) groups.push_back(p.group);
+  // The profile the values start from (core/session/profiles.h), and what is set on top of it.
+  ImGui::SetNextItemWidth(140.0f);
+  if (ImGui::BeginCombo("Profile", snap->profile.c_str())) {
+    for (const Profile& pr : profiles()) {
+      if (ImGui::Selectable(pr.name.c_str(), pr.name == snap->profile)) {
+        engine_.session().post({{"cmd", "profile"}, {"name", pr.name}});  // posted: a running job never blocks the UI
+        status_ = "profile " + pr.name;
+      }
+      if (ImGui::IsItemHovered()) {
+        ImGui::BeginTooltip();
+        ImGui::PushTextWrapPos(420);
+        ImGui::TextUnformatted(pr.help.c_str());
+        ImGui::PopTextWrapPos();
+        ImGui::EndTooltip();
+      }
+    }
+    ImGui::EndCombo();
+  }
+  if (!snap->profile_changes.empty()) {
+    ImGui::SameLine();
+    ImGui::TextDisabled("+ %zu changed", snap->profile_changes.size());
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", snap->profile_changes.dump(1).c_str());
+  }
   ImGui::TextDisabled("Enter applies a typed value; hover for help");
   if (car_mode_) {  // a car scene: its group first and open, the pushing groups closed (own ids)
     auto car = std::find(groups.begin(), groups.end(), "car");

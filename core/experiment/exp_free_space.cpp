@@ -104,6 +104,10 @@ ExperimentResult freeSpaceController(const ExperimentOptions& o) {
   std::snprintf(h, sizeof h, "free-space controller: %d/%d runs reach (0, 0, 0), mean %.1f pushes", ok, total,
                 total ? pushes / total : 0.0);
   r.headline = h;
+  char ours[120];
+  std::snprintf(ours, sizeof ours, "%d/%d runs, mean %.1f pushes", ok, total, total ? pushes / total : 0.0);
+  r.rows.push_back({"§4.2.2, Fig. 4-14", "free-space controller moves the L from (40, 40, 0.8) and (40, 40, 1.57) to (0, 0, 0)",
+                    "both trails reach the goal", ours, seeds, ""});
   return r;
 }
 

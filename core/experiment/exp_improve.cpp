@@ -123,6 +123,12 @@ ExperimentResult pathImprovement(const ExperimentOptions& o) {
                   f["trouble_segments"].get<int>(), f["success_rate"].get<double>(), f["mean_pushes"].get<double>(),
                   t["stop_reason"].get<std::string>().c_str());
     h += b;
+    char ours[160];
+    std::snprintf(ours, sizeof ours, "trouble segments %d -> %d, success %.2f -> %.2f (%s)", rs[0]["trouble_segments"].get<int>(),
+                  f["trouble_segments"].get<int>(), rs[0]["success_rate"].get<double>(), f["success_rate"].get<double>(),
+                  t["stop_reason"].get<std::string>().c_str());
+    r.rows.push_back({"§4.2.7, Figs. 4-35, 4-36", "path improvement on " + t["scene"].get<std::string>() + "/" + t["task"].get<std::string>(),
+                      "the path changes near the trouble spot; not always convergent in tight places", ours, io.seeds, ""});
   }
   r.headline = h;
   return r;

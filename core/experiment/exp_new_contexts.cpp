@@ -129,6 +129,15 @@ ExperimentResult newContexts(const ExperimentOptions& o) {
                 mean_new[0], walls > 1 ? mean_new[1] : 0.0, walls > 2 ? mean_new[2] : 0.0, after3, walls,
                 first_cumulative.back(), walls);
   r.headline = h;
+  // The wall after which a wall meets, on average, under half a new context.
+  int flat = walls;
+  for (int i = walls - 1; i >= 0 && mean_new[size_t(i)] < 0.5; --i) flat = i;
+  char a[80], b[80];
+  std::snprintf(a, sizeof a, "%d", flat);
+  std::snprintf(b, sizeof b, "%d", first_cumulative.back());
+  r.rows.push_back({"§4.2.6, Fig. 4-32", "walls after which no new contexts are met (mean < 0.5 per wall)", "about 3", a, trials, ""});
+  r.rows.push_back({"§4.2.6, Fig. 4-32", "controllers built over the wall sequence (trial 1)",
+                    "38 (f0 to f37)", std::string(b) + " after " + std::to_string(walls) + " walls", 1, ""});
   return r;
 }
 

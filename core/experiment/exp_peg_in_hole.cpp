@@ -95,6 +95,9 @@ ExperimentResult pegInHole(const ExperimentOptions& o) {
   std::snprintf(h, sizeof h, "peg-in-hole: %d/%zu seeds succeed, pushes mean %.1f median %.1f, pusher distance mean %.2f m",
                 ok, rows.size(), p.mean, p.median, d.mean);
   r.headline = h;
+  char ours[120];
+  std::snprintf(ours, sizeof ours, "%d/%zu seeds, median %.0f pushes", ok, rows.size(), p.median);
+  r.rows.push_back({"§5.4, Figs. 5-10, 5-11", "planar peg-in-hole by pushing", "the peg goes in (one run shown)", ours, spec.seeds, ""});
   return r;
 }
 

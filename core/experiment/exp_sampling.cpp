@@ -96,6 +96,13 @@ ExperimentResult samplingParameters(const ExperimentOptions& o) {
   } else {
     r.headline = "no setting met the rule";
   }
+  char ours[120] = "none met the rule";
+  if (chosen) std::snprintf(ours, sizeof ours, "k = %d, l = %d (%d actions)", chosen->k, chosen->l, chosen->table);
+  r.rows.push_back({"§4.2.2, Figs. 4-12, 4-13", "k and l the performance metrics choose (one push length)",
+                    "k = 4, l = 5 (120 actions)", ours, seeds, ""});
+  // The action set the profile runs with (k, l and the push lengths all count).
+  const size_t actions = makeActionSet(L, controllerParamsOf(profileParams(o.profile)).actions).size();
+  r.rows.push_back({"§4.2.2", "actions in the L-shape's table under the profile", "120", std::to_string(actions), 0, ""});
   return r;
 }
 
