@@ -18,7 +18,7 @@ std::string outDir(const std::string& name) {
   return d;
 }
 
-// The data rows of a results.csv with the wall_ms column (the 18th) blanked.
+// The data rows of a results.csv with the wall_ms column (the 19th) blanked.
 std::vector<std::string> rowsWithoutWallTime(const std::string& csv) {
   std::vector<std::string> rows;
   std::istringstream in(slurp(csv));
@@ -27,7 +27,7 @@ std::vector<std::string> rowsWithoutWallTime(const std::string& csv) {
   while (std::getline(in, line)) {
     if (line.empty()) continue;
     size_t p = 0;
-    for (int i = 0; i < 17 && p != std::string::npos; ++i) p = line.find(',', p + 1);
+    for (int i = 0; i < 18 && p != std::string::npos; ++i) p = line.find(',', p + 1);  // wall_ms is column 19
     size_t q = p == std::string::npos ? p : line.find(',', p + 1);
     rows.push_back(p == std::string::npos || q == std::string::npos ? line : line.substr(0, p + 1) + line.substr(q));
   }
@@ -123,4 +123,27 @@ TEST(CliExperiment, ListsRunsAndRejectsUnknownNames) {
   EXPECT_TRUE(std::filesystem::exists(d + "/result.json"));
   EXPECT_TRUE(std::filesystem::exists(d + "/free_space_trace.png"));
   EXPECT_TRUE(std::filesystem::exists(d + "/free_space_trace.svg"));
+}
+
+TEST(CliProfile, RunBenchAndExperimentNameTheProfileAndRefuseAnUnknownOne) {
+  Result r = runLcnp("run wall-sequence --task wall-1 --profile thesis --params '{\"k\": 5}' --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["profile"], "thesis");
+  EXPECT_EQ(j["profile_changes"], nlohmann::json({{"k", 5}}));
+  Result bad = runLcnp("run wall-sequence --profile bogus");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--profile: unknown profile 'bogus' (profiles: default, thesis, calibrated)"), std::string::npos)
+      << bad.err;
+  const std::string d = outDir("bench-profile");
+  Result b = runLcnp("bench tasks --tasks 'wall-sequence/wall-1' --seeds 1 --jobs 1 --methods free_space,lcnp_no_replan "
+                     "--profile thesis --quiet --out " + quote(d));
+  ASSERT_EQ(b.code, 0) << b.err;
+  nlohmann::json s = nlohmann::json::parse(std::ifstream(d + "/summary.json"));
+  EXPECT_EQ(s["profile"], "thesis");
+  EXPECT_EQ(s["methods_params"]["free_space"]["max_replans"], 0);
+  EXPECT_TRUE(s["methods"].contains("lcnp_no_replan"));
+  EXPECT_EQ(runLcnp("bench tasks --profile bogus --quiet --out " + quote(d)).code, 2);
+  EXPECT_EQ(runLcnp("bench tasks --methods hand --quiet --out " + quote(d)).code, 2);
+  EXPECT_EQ(runLcnp("experiment free-space --profile bogus").code, 2);
 }

@@ -51,9 +51,13 @@ TEST(CliRun, PegInHoleRunSucceedsWritesItsLogAndRepeatsForASeed) {
   EXPECT_GT(j["pusher_distance"].get<double>(), 0.0);
   EXPECT_GE(j["controllers_built"].get<int>(), 1);
 
-  // One JSON record per cycle with the fields a replay needs.
+  // A header naming the profile, then one JSON record per cycle with the fields a replay needs.
   std::istringstream lines(slurp(log));
   std::string line;
+  ASSERT_TRUE(std::getline(lines, line));
+  EXPECT_EQ(json::parse(line)["header"], json({{"profile", "default"}, {"changes", {{"seed", 3}}}})) << line;
+  EXPECT_EQ(j["profile"], "default");
+  EXPECT_EQ(j["profile_changes"], json({{"seed", 3}}));
   int records = 0;
   while (std::getline(lines, line)) {
     if (line.empty()) continue;
