@@ -29,7 +29,9 @@ def test_runlog_example_reads_a_cli_log(tmp_path):
     assert code == 0, err
     png = tmp_path / "runlog.png"
     out = run_example("runlog.py", str(log), str(png))
-    n = sum(1 for line in open(log) if line.strip())
+    lines = [line for line in open(log) if line.strip()]
+    assert lines[0].startswith('{"header":')  # the run's profile, skipped by the reader
+    n = len(lines) - 1
     assert out.startswith(f"{n} cycles; outcomes:")
     assert "'success': 1" in out
     assert png.stat().st_size > 10000
