@@ -7,7 +7,7 @@ namespace lcnp {
 
 ControllerLibrary::ControllerLibrary(const Polygon& objectLocal, const ControllerParams& params,
                                      PushSimulator with_obstacles, PushSimulator free_space)
-    : params_(params), d_max_(maxRadius(objectLocal)), actions_(makeActionSet(objectLocal, params.actions)),
+    : params_(params), object_(objectLocal), d_max_(maxRadius(objectLocal)), actions_(makeActionSet(objectLocal, params.actions)),
       with_obstacles_(std::move(with_obstacles)), free_space_(std::move(free_space)) {}
 
 LocalController ControllerLibrary::build(uint8_t context, const Pose2& at, const PushSimulator& sim) const {

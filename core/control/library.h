@@ -47,6 +47,8 @@ class ControllerLibrary {
 
   const std::vector<PushPrimitive>& actions() const { return actions_; }
   const ControllerParams& params() const { return params_; }
+  /// The pushed object's outline (object frame).
+  const Polygon& object() const { return object_; }
   double dMax() const { return d_max_; }
   size_t builtCount() const { return order_.size(); }
   /// Contexts in the order their controllers were built.
@@ -54,6 +56,7 @@ class ControllerLibrary {
 
  private:
   ControllerParams params_;
+  Polygon object_;
   double d_max_;
   std::vector<PushPrimitive> actions_;
   PushSimulator with_obstacles_, free_space_;

@@ -1,5 +1,7 @@
 #include "core/exec/engine.h"
 
+#include "core/control/geometric_rule.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -352,6 +354,19 @@ const LogRecord& Engine::stepCycle() {
     }
   }
 
+  if (p_.geometric_rule) {
+    // The thesis's geometric rule (Fig. 4-11) instead of a table: no controllers, no contexts used.
+    GeometricRuleParams gp;
+    gp.d = lib_->params().actions.d;
+    gp.standoff = lib_->params().actions.standoff;
+    std::optional<PushAction> g = geometricRulePush(lib_->object(), z, rec.target, gp);
+    if (!g) {
+      replan("stuck: the geometric rule finds no push toward the waypoint", rec);
+      log_.push_back(rec);
+      return last_ = rec, last_;
+    }
+    return act(*g, rec, outcome, d, -1, nullptr);
+  }
   LocalController& ctrl = controllerFor(ctx, *cell, z);
   rec.controller = ctrl.id;
   if (ctrl.table.size() == 0) {
@@ -379,7 +394,11 @@ const LogRecord& Engine::stepCycle() {
   }
   const PushPrimitive& prim = lib_->actions()[ctrl.table.entries()[sel.entry].action];
   rec.action = prim.id;
-  PushAction push = toTableFrame(prim, z, lib_->params().actions.standoff);
+  return act(toTableFrame(prim, z, lib_->params().actions.standoff), rec, outcome, d, sel.entry, &ctrl);
+}
+
+const LogRecord& Engine::act(const PushAction& push, LogRecord& rec, const std::string& outcome, double d, int entry,
+                             LocalController* ctrl) {
   rec.push = push;
   PushResult res = world_->act(push);
   if (std::hypot(res.after.x - res.before.x, res.after.y - res.before.y) < 5e-4 &&
@@ -398,8 +417,8 @@ const LogRecord& Engine::stepCycle() {
   segm_.sum_deviation += dev;
   m_.max_deviation = std::max(m_.max_deviation, dev);
   m_.sum_deviation += dev;
-  last_entry_ = sel.entry;
-  last_ctrl_ = &ctrl;
+  last_entry_ = entry;
+  last_ctrl_ = ctrl;
   last_dist_ = d;
   rec.outcome = outcome.empty() ? "push" : "segment+push";
 

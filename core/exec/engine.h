@@ -35,6 +35,7 @@ struct EngineParams {
   // (the true pose's error is still measured and reported).
   bool thesis_goal = false;
   bool free_space_only = false;  // the baseline: the context-0 controller everywhere
+  bool geometric_rule = false;   // the baseline of Fig. 4-11: a geometric rule instead of any table
   bool prebuild_contexts = true; // SingleRunSetup builds controllers for the expected contexts
   bool gray_on_failure = true;   // cells of a failed segment turn gray for the replan (§4.2.7)
   bool skip_refused = true;      // selection passes over pushes the world refuses (pusher inside a wall, arm limits)
@@ -82,6 +83,9 @@ class Engine {
 
  private:
   const LogRecord& stepCycle();
+  /// Executes the chosen push and does the bookkeeping (entry −1 / ctrl null: not from a table).
+  const LogRecord& act(const PushAction& push, LogRecord& rec, const std::string& outcome, double d, int entry,
+                       LocalController* ctrl);
   bool plan(const Pose2& from, bool replanning);
   void replan(const std::string& why, LogRecord& rec);
   void fail(const std::string& why, LogRecord& rec);

@@ -28,6 +28,8 @@ namespace lcnp {
 inline const char* const kMethodLcnp = "lcnp";
 inline const char* const kMethodFreeSpace = "free_space";
 inline const char* const kMethodLcnpNoReplan = "lcnp_no_replan";
+/// The geometric rule of §4.2.2 (Fig. 4-11) instead of any table, run like free_space.
+inline const char* const kMethodGeometric = "geometric";
 /// Every method, in the order above.
 const std::vector<std::string>& batchMethods();
 /// The parameters a method sets on top of the profile's (and the spec's) values.

@@ -102,6 +102,8 @@ std::vector<ParamSpec> declaredSpecs() {
         "Cells of a failed segment turn gray for the replan (§4.2.7)."),
       B("free_space_only", "Free-space controller only", eng.free_space_only, "engine",
         "Baseline: the context-0 controller everywhere."),
+      B("geometric_rule", "Geometric rule (Fig. 4-11)", eng.geometric_rule, "engine",
+        "Baseline: the thesis's geometric control rule instead of the learned tables (§4.2.2)."),
       I("seed", "Seed", int(world.seed), 0, 2147483647, "engine", "Seed of the error models and of random supports."),
       D("mu_c", "Pusher friction μ_c", push.mu_contact, 0, 2, "", "simulator", "Pusher–object friction coefficient."),
       D("mu_support", "Support friction μ", push.mu_support, 0.01, 2, "", "simulator", "Object–table friction."),
@@ -280,6 +282,7 @@ EngineParams engineParamsOf(const Params& p) {
   e.thesis_goal = p.choice("goal_rule") == "thesis";
   e.skip_refused = p.flag("skip_refused");
   e.free_space_only = p.flag("free_space_only");
+  e.geometric_rule = p.flag("geometric_rule");
   e.filter.min_uses = p.integer("stats_min_uses");
   e.filter.min_success = p.num("stats_min_success");
   return e;

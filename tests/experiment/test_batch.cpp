@@ -225,7 +225,9 @@ TEST(BatchStats, MeanAndMedian) {
 }
 
 TEST(BatchMethods, TheBaselinesAreTheThesissOwn) {
-  EXPECT_EQ(batchMethods(), (std::vector<std::string>{kMethodLcnp, kMethodFreeSpace, kMethodLcnpNoReplan}));
+  EXPECT_EQ(batchMethods(), (std::vector<std::string>{kMethodLcnp, kMethodFreeSpace, kMethodLcnpNoReplan, kMethodGeometric}));
+  EXPECT_EQ(methodParams(kMethodGeometric)["geometric_rule"], true);
+  EXPECT_EQ(methodParams(kMethodLcnp)["geometric_rule"], false);
   const nlohmann::json f = methodParams(kMethodFreeSpace);
   EXPECT_EQ(f["free_space_only"], true);   // the single free-space table, no context switching
   EXPECT_EQ(f["gray_on_failure"], false);  // no gray cells

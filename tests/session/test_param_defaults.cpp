@@ -67,6 +67,7 @@ const std::map<std::string, std::function<json(const Built&)>>& readers() {
       {"prebuild_contexts", [](const Built& b) { return b.eng.prebuild_contexts; }},
       {"gray_on_failure", [](const Built& b) { return b.eng.gray_on_failure; }},
       {"free_space_only", [](const Built& b) { return b.eng.free_space_only; }},
+      {"geometric_rule", [](const Built& b) { return b.eng.geometric_rule; }},
       {"seed", [](const Built& b) { return b.world.seed; }},
       {"mu_c", [](const Built& b) { return b.push.mu_contact; }},
       {"mu_support", [](const Built& b) { return b.push.mu_support; }},
