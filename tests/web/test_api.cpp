@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -167,6 +168,32 @@ TEST_F(Api, CommandRouteRunsSessionCommands) {
   EXPECT_EQ(post(base + "/command", R"({"cmd": "load", "path": "/etc/passwd"})").status, 404);
   EXPECT_EQ(post(base + "/command", R"({"cmd": "load", "path": "gap"})").status, 200);
   EXPECT_EQ(body(get(base + "/scene"))["scene"]["name"], librarySceneJson("gap")["name"]);
+}
+
+// The profile contract with the browser client: params lists the profiles and names the current one,
+// {"cmd": "profile"} applies one (400 naming the known ones otherwise), the state names it.
+TEST_F(Api, ProfilesAreListedAppliedAndNamed) {
+  const std::string id = createNamed();
+  const std::string base = "/api/sessions/" + id;
+  HttpResult p = post(base + "/command", R"({"cmd": "params"})");
+  ASSERT_EQ(p.status, 200) << p.body;
+  json pj = body(p);
+  EXPECT_EQ(pj["profile"], "default");
+  ASSERT_TRUE(pj["profiles"].is_array());
+  std::set<std::string> names;
+  for (const json& x : pj["profiles"]) {
+    names.insert(x["name"].get<std::string>());
+    EXPECT_TRUE(x["help"].is_string() && x["values"].is_object()) << x;
+  }
+  EXPECT_EQ(names, (std::set<std::string>{"default", "thesis", "calibrated"}));
+  HttpResult ok = post(base + "/command", R"({"cmd": "profile", "name": "thesis"})");
+  ASSERT_EQ(ok.status, 200) << ok.body;
+  EXPECT_EQ(body(get(base + "/state"))["profile"], "thesis");
+  EXPECT_EQ(body(get(base + "/state"))["params"]["push_levels"], 1);
+  HttpResult bad = post(base + "/command", R"({"cmd": "profile", "name": "bogus"})");
+  EXPECT_EQ(bad.status, 400);
+  EXPECT_NE(bad.body.find("default, thesis, calibrated"), std::string::npos) << bad.body;
+  EXPECT_EQ(body(get(base + "/state"))["profile"], "thesis");
 }
 
 TEST_F(Api, RunIsAsynchronousAndFinishes) {
