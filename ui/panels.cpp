@@ -272,6 +272,16 @@ bool Studio::applyParam(const std::string& name, const nlohmann::json& value) {
   return true;
 }
 
+bool Studio::applyProfile(const std::string& name) {
+  if (!findProfile(name)) {
+    status_ = "unknown profile '" + name + "' (profiles: " + profileNames() + ")";
+    return false;
+  }
+  engine_.session().post({{"cmd", "profile"}, {"name", name}});  // posted: a running job never blocks the UI
+  status_ = "profile " + name;
+  return true;
+}
+
 void Studio::paramsPanel() {
   auto snap = engine_.snapshot();
   const nlohmann::json& values = snap->params;
@@ -282,10 +292,7 @@ void Studio::paramsPanel() {
   ImGui::SetNextItemWidth(140.0f);
   if (ImGui::BeginCombo("Profile", snap->profile.c_str())) {
     for (const Profile& pr : profiles()) {
-      if (ImGui::Selectable(pr.name.c_str(), pr.name == snap->profile)) {
-        engine_.session().post({{"cmd", "profile"}, {"name", pr.name}});  // posted: a running job never blocks the UI
-        status_ = "profile " + pr.name;
-      }
+      if (ImGui::Selectable(pr.name.c_str(), pr.name == snap->profile)) applyProfile(pr.name);
       if (ImGui::IsItemHovered()) {
         ImGui::BeginTooltip();
         ImGui::PushTextWrapPos(420);

@@ -83,6 +83,7 @@ const std::map<std::string, Spec>& specs() {
       {"panel", {{{"tab", T::Str, true}}, "side panel tab: scene, run, params, backend, car"}},
       {"param", {{{"name", T::Str, true}, {"value", T::Value, true}, {"expect_error", T::Bool, false}},
                  "set a parameter as its control in the Parameters tab does"}},
+      {"profile", {{{"name", T::Str, true}}, "start the parameters from a profile, as the Parameters tab's Profile combo does"}},
       {"backend", {{{"name", T::Str, true}, {"address", T::Str, false}},
                    "switch the World backend (sim, rig with HOST:PORT) as the Backend tab does; errors show there"}},
       {"estop", {{}, "press E-STOP"}},
@@ -372,6 +373,9 @@ bool ScriptPlayer::beforeFrame(Studio& st) {
       const bool ok = st.applyParam(j["name"], j["value"]);
       const bool expect_error = j.value("expect_error", false);
       if (ok == expect_error) return fail(ok ? "the value was accepted" : st.engine().snapshot()->message);
+      st.engine().waitIdle(30);
+    } else if (n == "profile") {
+      if (!st.applyProfile(j["name"])) return fail("unknown profile " + j["name"].dump());
       st.engine().waitIdle(30);
     } else if (n == "backend") {
       st.applyBackend(j["name"], j.value("address", std::string("127.0.0.1:7650")));

@@ -919,6 +919,8 @@ nlohmann::json Studio::viewGeometry() const {
   j["panel_tab"] = tab_ == PanelTab::Run ? "run" : tab_ == PanelTab::Params ? "params" : tab_ == PanelTab::Backend ? "backend"
                   : tab_ == PanelTab::Car ? "car" : "scene";
   j["params"] = snap->params;
+  j["profile"] = snap->profile;
+  j["profile_changes"] = snap->profile_changes;
   {
     nlohmann::json e = nlohmann::json::object();
     for (const auto& [k, v] : param_errors_) e[k] = v;

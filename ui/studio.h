@@ -149,6 +149,8 @@ class Studio {
   /// Checks a value against the declared list and posts it to the Session; false with the message
   /// (also shown beside the control).
   bool applyParam(const std::string& name, const nlohmann::json& value);
+  /// Starts the parameters again from a profile (the Profile combo); false with the status for an unknown one.
+  bool applyProfile(const std::string& name);
   /// Posts the backend switch; false with the message when the name or options are refused.
   bool applyBackend(const std::string& name, const std::string& address);
   void emergencyStop();

@@ -237,6 +237,28 @@ TEST(StudioParams, PanelValuesReachTheSessionAndBadOnesShowTheMessage) {
   EXPECT_NE(bad.out.find("param"), std::string::npos) << bad.out;
 }
 
+TEST(StudioParams, TheProfileComboAppliesAProfileAndNamesTheChangesOnTop) {
+  if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed";
+  fs::path d = outDir();
+  nlohmann::json script = nlohmann::json::array({
+      {{"action", "wait_cspace"}},
+      {{"action", "panel"}, {"tab", "params"}},
+      {{"action", "profile"}, {"name", "thesis"}},
+      {{"action", "param"}, {"name", "k"}, {"value", 6}},
+      {{"action", "wait_idle"}},
+      {{"action", "screenshot"}, {"file", (d / "profile.png").string()}},
+  });
+  RunResult r = run(kScene + " --frames 1 --script " + writeScript("profile.json", script));
+  ASSERT_EQ(r.code, 0) << r.out;
+  nlohmann::json g = loadJson((d / "profile.png.json").string());
+  EXPECT_EQ(g["profile"], "thesis");
+  EXPECT_EQ(g["params"]["push_levels"], 1);
+  EXPECT_EQ(g["profile_changes"], nlohmann::json({{"k", 6}}));
+  RunResult bad = run(kScene + " --frames 1 --script " +
+                      writeScript("profile-bad.json", nlohmann::json::array({{{"action", "profile"}, {"name", "nope"}}})));
+  EXPECT_EQ(bad.code, 2) << bad.out;
+}
+
 TEST(StudioBackend, SwitchIsShownAndItsErrorsReported) {
   if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed";
   fs::path d = outDir();
