@@ -110,7 +110,7 @@ TEST(CliExperiment, ListsRunsAndRejectsUnknownNames) {
   Result r = runLcnp("experiment --list --json");
   ASSERT_EQ(r.code, 0) << r.err;
   nlohmann::json j = nlohmann::json::parse(r.out);
-  ASSERT_EQ(j["experiments"].size(), 6u);
+  ASSERT_GE(j["experiments"].size(), 6u);  // issue #5's six and the mechanisms of #16
   EXPECT_EQ(j["experiments"][0]["name"], "free-space");
   r = runLcnp("experiment no-such-experiment");
   EXPECT_EQ(r.code, 2);
