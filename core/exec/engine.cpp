@@ -1,5 +1,7 @@
 #include "core/exec/engine.h"
 
+#include "core/control/geometric_rule.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -169,7 +171,7 @@ void Engine::succeed(LogRecord& rec) {
   m_.final_sensed = rec.sensed;
   finalizeMetrics();
   auto truth = world_->truePose();
-  m_.success = truth ? withinTolerance(*truth, 1.0) : true;
+  m_.success = truth && !p_.thesis_goal ? withinTolerance(*truth, 1.0) : true;
   if (!m_.success) {
     char buf[200];
     std::snprintf(buf, sizeof buf,
@@ -298,9 +300,9 @@ const LogRecord& Engine::stepCycle() {
   for (;;) {
     Pose2 tgt = target();
     if (size_t(seg_ + 1) >= last) {
-      if (normDistance(z, tgt) <= 2 * p_.eps_g + task_.tolerance.position && p_.goal_samples > 1)
+      if (!p_.thesis_goal && normDistance(z, tgt) <= 2 * p_.eps_g + task_.tolerance.position && p_.goal_samples > 1)
         z = averagedSense(z, p_.goal_samples);
-      if (withinTolerance(z, p_.goal_margin)) {
+      if (p_.thesis_goal ? normDistance(z, tgt) <= p_.eps_g : withinTolerance(z, p_.goal_margin)) {
         rec.sensed = z;
         rec.segment = seg_;
         rec.plan = m_.replans;
@@ -367,13 +369,32 @@ const LogRecord& Engine::stepCycle() {
       std::sort(u.begin(), u.end());
       size_t distinct = size_t(std::unique(u.begin(), u.end()) - u.begin());
       if (distinct * 2 <= recent_cells_.size()) {
-        replan("limit cycle in segment " + std::to_string(seg_) + " (context " + std::to_string(ctx) + ")", rec);
-        log_.push_back(rec);
-        return last_ = rec, last_;
+        ++m_.limit_cycles;
+        if (p_.limit_cycle_replan) {
+          replan("limit cycle in segment " + std::to_string(seg_) + " (context " + std::to_string(ctx) + ")", rec);
+          log_.push_back(rec);
+          return last_ = rec, last_;
+        }
+        // Counted, not repaired (the thesis's baseline): a new window starts.
+        since_progress_ = 0;
+        recent_cells_.clear();
       }
     }
   }
 
+  if (p_.geometric_rule) {
+    // The thesis's geometric rule (Fig. 4-11) instead of a table: no controllers, no contexts used.
+    GeometricRuleParams gp;
+    gp.d = lib_->params().actions.d;
+    gp.standoff = lib_->params().actions.standoff;
+    std::optional<PushAction> g = geometricRulePush(lib_->object(), z, rec.target, gp);
+    if (!g) {
+      replan("stuck: the geometric rule finds no push toward the waypoint", rec);
+      log_.push_back(rec);
+      return last_ = rec, last_;
+    }
+    return act(*g, z, rec, outcome, d, -1, nullptr);
+  }
   LocalController& ctrl = controllerFor(ctx, ctx_cell, z);
   rec.controller = ctrl.id;
   if (ctrl.table.size() == 0) {
@@ -386,9 +407,10 @@ const LogRecord& Engine::stepCycle() {
   // arm cannot do safely, is passed over for the next best (the world says why it refuses).
   SelectionFilter filter = p_.filter;
   const double standoff = lib_->params().actions.standoff;
-  filter.feasible = [&](const TableEntry& e) {
-    return !world_->refuses(toTableFrame(lib_->actions()[e.action], z, standoff));
-  };
+  if (p_.skip_refused)
+    filter.feasible = [&](const TableEntry& e) {
+      return !world_->refuses(toTableFrame(lib_->actions()[e.action], z, standoff));
+    };
   Selection sel = ctrl.table.select(desired, p_.metric, filter, p_.min_gain);
   rec.entry = sel.entry;
   if (sel.entry < 0) {
@@ -400,11 +422,19 @@ const LogRecord& Engine::stepCycle() {
   }
   const PushPrimitive& prim = lib_->actions()[ctrl.table.entries()[sel.entry].action];
   rec.action = prim.id;
-  PushAction push = toTableFrame(prim, z, lib_->params().actions.standoff);
+  return act(toTableFrame(prim, z, lib_->params().actions.standoff), z, rec, outcome, d, sel.entry, &ctrl);
+}
+
+const LogRecord& Engine::act(const PushAction& push, const Pose2& z, LogRecord& rec, const std::string& outcome,
+                             double d, int entry, LocalController* ctrl) {
   rec.push = push;
   PushResult res = world_->act(push);
-  if (p_.estimator == Estimator::KnowledgeSet) {  // eq. 6.7: ForwardProject(u, f, K) with the table's prediction
-    const Pose2 moved = compose(z, ctrl.table.entries()[sel.entry].delta);
+  if (std::hypot(res.after.x - res.before.x, res.after.y - res.before.y) < 5e-4 &&
+      std::abs(wrapPi(res.after.theta - res.before.theta)) < degToRad(0.5))
+    ++m_.idle_pushes;
+  // eq. 6.7: ForwardProject(u, f, K) with the table's prediction (a geometric-rule push has none)
+  if (p_.estimator == Estimator::KnowledgeSet && ctrl && entry >= 0) {
+    const Pose2 moved = compose(z, ctrl->table.entries()[size_t(entry)].delta);
     knowledge_.project({moved.x - z.x, moved.y - z.y, wrapPi(moved.theta - z.theta)}, p_.sensing, p_.knowledge_slack);
   }
   ++m_.steps;
@@ -420,8 +450,8 @@ const LogRecord& Engine::stepCycle() {
   segm_.sum_deviation += dev;
   m_.max_deviation = std::max(m_.max_deviation, dev);
   m_.sum_deviation += dev;
-  last_entry_ = sel.entry;
-  last_ctrl_ = &ctrl;
+  last_entry_ = entry;
+  last_ctrl_ = ctrl;
   last_dist_ = d;
   rec.outcome = outcome.empty() ? "push" : "segment+push";
 

@@ -1,5 +1,6 @@
 // Experiment 1 (§4.2.2, Fig. 4-14): the free-space controller alone moves the L-shape from
 // (40, 40, 0.8) and (40, 40, 1.57) to (0, 0, 0), x and y in cm and θ in rad, on an open table.
+#include "core/experiment/batch.h"
 #include "core/experiment/exp_common.h"
 #include "core/scene/scene_io.h"
 #include "core/session/session.h"
@@ -39,7 +40,8 @@ ExperimentResult freeSpaceController(const ExperimentOptions& o) {
   const Scene scene = openTable();
   Session s;
   s.setScene(scene);
-  s.setParam("free_space_only", true);
+  s.setProfile(o.profile);
+  s.setParams(methodParams(kMethodFreeSpace));  // the free-space controller as the thesis ran it
   Plot trace;
   trace.title = "Free-space controller: L-shape to (0, 0, 0) (Fig. 4-14)";
   trace.x_label = "x (cm)";
@@ -102,6 +104,10 @@ ExperimentResult freeSpaceController(const ExperimentOptions& o) {
   std::snprintf(h, sizeof h, "free-space controller: %d/%d runs reach (0, 0, 0), mean %.1f pushes", ok, total,
                 total ? pushes / total : 0.0);
   r.headline = h;
+  char ours[120];
+  std::snprintf(ours, sizeof ours, "%d/%d runs, mean %.1f pushes", ok, total, total ? pushes / total : 0.0);
+  r.rows.push_back({"§4.2.2, Fig. 4-14", "free-space controller moves the L from (40, 40, 0.8) and (40, 40, 1.57) to (0, 0, 0)",
+                    "both trails reach the goal", ours, seeds, ""});
   return r;
 }
 

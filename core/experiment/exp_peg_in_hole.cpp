@@ -16,6 +16,7 @@ ExperimentResult pegInHole(const ExperimentOptions& o) {
   spec.tasks = "insert";
   spec.seeds = seedsOr(o, 20, 4);
   spec.methods = {kMethodLcnp};
+  spec.profile = o.profile;
   BatchRunOptions ro;
   ro.jobs = o.jobs;
   std::vector<BatchRow> rows = runUnits(batchUnits(enumerateCombos(spec)), spec, ro).rows;
@@ -28,6 +29,7 @@ ExperimentResult pegInHole(const ExperimentOptions& o) {
   Session s;
   s.loadScene("peg-in-hole");
   s.selectTask("insert");
+  s.setProfile(o.profile);
   s.setParam("seed", 1);
   RunMetrics m = s.run();
   auto snap = s.snapshot();
@@ -93,6 +95,9 @@ ExperimentResult pegInHole(const ExperimentOptions& o) {
   std::snprintf(h, sizeof h, "peg-in-hole: %d/%zu seeds succeed, pushes mean %.1f median %.1f, pusher distance mean %.2f m",
                 ok, rows.size(), p.mean, p.median, d.mean);
   r.headline = h;
+  char ours[120];
+  std::snprintf(ours, sizeof ours, "%d/%zu seeds, median %.0f pushes", ok, rows.size(), p.median);
+  r.rows.push_back({"§5.4, Figs. 5-10, 5-11", "planar peg-in-hole by pushing", "the peg goes in (one run shown)", ours, spec.seeds, ""});
   return r;
 }
 

@@ -96,9 +96,15 @@ void addQueryCommands(std::vector<CommandSpec>& out) {
                    j["backend_status"] = s.backendStatus();
                    return j;
                  }});
-  out.push_back({"params", CommandDomain::Any, CommandLane::Immediate, {}, "the parameter specs and their values",
+  out.push_back({"params", CommandDomain::Any, CommandLane::Immediate, {},
+                 "the parameter specs and their values, the profiles and the current profile",
                  [](Session& s, const nlohmann::json&) -> nlohmann::json {
-                   return {{"ok", true}, {"specs", paramSpecsJson()}, {"values", s.snapshot()->params}};
+                   auto snap = s.snapshot();
+                   return {{"ok", true},
+                           {"specs", paramSpecsJson()},
+                           {"values", snap->params},
+                           {"profiles", profilesJson()},
+                           {"profile", snap->profile}};
                  }});
   out.push_back({"describe", CommandDomain::Any, CommandLane::Immediate, {},
                  "this table: every command with its domain, lane, arguments and help",

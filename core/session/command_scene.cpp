@@ -114,6 +114,14 @@ void addSceneCommands(std::vector<CommandSpec>& out) {
                    s.setParams(c["values"]);
                    return {{"ok", true}};
                  }});
+  out.push_back({"profile", CommandDomain::Any, CommandLane::Queued,
+                 {{"name", ArgType::String, true, "a profile: default, thesis or calibrated (params lists them)"}},
+                 "starts the parameters again from a profile on the scene (core/session/profiles.h)",
+                 [](Session& s, const nlohmann::json& c) -> nlohmann::json {
+                   s.setProfile(c["name"].get<std::string>());
+                   auto snap = s.snapshot();
+                   return {{"ok", true}, {"profile", snap->profile}, {"values", snap->params}};
+                 }});
   out.push_back({"set_backend", CommandDomain::Any, CommandLane::Queued,
                  {{"name", ArgType::String, true, "sim, rig, or another registered backend"},
                   {"options", ArgType::Object, false, "the backend's options, e.g. {\"address\": \"HOST:PORT\"}"}},

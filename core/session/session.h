@@ -10,6 +10,7 @@
 #include "core/session/camera_view.h"
 #include "core/session/command.h"
 #include "core/session/params.h"
+#include "core/session/profiles.h"
 #include "core/session/snapshot.h"
 
 #include <nlohmann/json.hpp>
@@ -75,6 +76,11 @@ class Session {
   void setParam(const std::string& name, const nlohmann::json& value);
   /// Sets several parameters ({name: value}), all or none.
   void setParams(const nlohmann::json& values);
+  /// Starts the parameters again from a profile (core/session/profiles.h) on the current scene: the
+  /// defaults, the scene's own settings, the profile's values. InputError (listing the profiles) for an
+  /// unknown name. Snapshots name the profile and every parameter set on top of it afterwards.
+  void setProfile(const std::string& name);
+  std::string profile() const;
   /// The current values (read from the latest snapshot: never waits for running work).
   Params params() const;
   /// Chooses the World backend ("sim", "rig"; others once registered) with its options
