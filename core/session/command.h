@@ -46,6 +46,7 @@ struct CommandSpec {
   std::function<nlohmann::json(Session&, const nlohmann::json& args)> run;
   bool resumes = false;      // clears a pause when asked for (queued), not when it starts: "run"
   bool edits_scene = false;  // changes the scene (the studio's editor applies edits itself)
+  bool needs_free_poses = false;  // plan, step, run: refused while a start or goal is blocked (pose_check.h)
 };
 
 /// The command is for the other domain (a pushing command in a car session or the reverse).
@@ -59,6 +60,12 @@ struct BusyError : InputError {
 /// What the command reads does not exist yet (no C-space for a slice, no path for next_segment).
 struct NotReadyError : InputError {
   using InputError::InputError;
+};
+
+/// The start or goal is inside an obstacle and not accepted: plan, step and run wait for accept_snap
+/// or a move (a NotReadyError, so the web answers 409).
+struct BlockedPoseError : NotReadyError {
+  using NotReadyError::NotReadyError;
 };
 
 /// Every command, in name order.

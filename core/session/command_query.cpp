@@ -6,6 +6,7 @@
 #include "core/exec/runlog.h"
 #include "core/render/slice_png.h"
 #include "core/scene/scene_io.h"
+#include "core/session/pose_check.h"
 #include "core/view/view_json.h"
 
 #include <cerrno>
@@ -93,6 +94,21 @@ nlohmann::json carDrawing(const Snapshot& snap) {
 } // namespace
 
 void addQueryCommands(std::vector<CommandSpec>& out) {
+  out.push_back({"pose_check", CommandDomain::Push, CommandLane::Immediate, {},
+                 "is the start / goal free: the obstacles the object overlaps there and the pose the planner would "
+                 "snap it to (null until the C-space is built); plan, step and run are refused while one is blocked",
+                 [](Session& s, const nlohmann::json&) -> nlohmann::json {
+                   auto snap = s.snapshot();
+                   if (!snap->scene) throw NotReadyError("", "", "no scene loaded");
+                   nlohmann::json poses = nlohmann::json::array();
+                   bool blocked = false;
+                   for (const PoseCheck& c :
+                        checkPoses(*snap->scene, snap->object, snap->task, snap->occupancy.get(), snap->accepted)) {
+                     blocked = blocked || c.blocked();
+                     poses.push_back(toJson(c));
+                   }
+                   return {{"ok", true}, {"blocked", blocked}, {"has_cspace", snap->has_cspace}, {"poses", poses}};
+                 }});
   out.push_back({"snapshot", CommandDomain::Any, CommandLane::Immediate,
                  {{"scene", ArgType::Bool, false, "include the scene documents (default true)"}},
                  "the latest snapshot (docs/web-api.md, state) with the backend status",

@@ -65,6 +65,12 @@ void addRunCommands(std::vector<CommandSpec>& out) {
                    r["ok"] = true;
                    return r;
                  }});
+  CommandSpec accept{"accept_snap", CommandDomain::Push, CommandLane::Long, {},
+                      "moves a start or goal inside an obstacle to the pose the planner would snap it to (builds the "
+                      "C-space first) and accepts it; moving the pose again clears that",
+                      [](Session& s, const nlohmann::json&) { return s.doAcceptSnap(); }};
+  accept.edits_scene = true;  // the studio moves its own task (ui/script.cpp accept_snap)
+  out.push_back(accept);
   out.push_back({"reset", CommandDomain::Push, CommandLane::Queued, {},
                  "drops the run (keeps the C-space, path and controllers); the next step starts from the start",
                  [](Session& s, const nlohmann::json&) { return s.reset(), ok(); }});
@@ -83,6 +89,8 @@ void addRunCommands(std::vector<CommandSpec>& out) {
                    s.emergencyStop();
                    return {{"ok", true}, {"live", live}, {"status", s.backendStatus()}};
                  }});
+  for (CommandSpec& c : out)
+    if (c.name == "plan" || c.name == "step" || c.name == "run") c.needs_free_poses = true;
 }
 
 } // namespace lcnp

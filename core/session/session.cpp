@@ -1,4 +1,5 @@
 #include "core/session/session.h"
+#include "core/session/pose_check.h"
 #include "core/session/session_state.h"
 
 #include "core/cspace/cspace.h"
@@ -200,6 +201,8 @@ void Session::publish(SessionStatus status, const std::string& message) {
   snap->scene = s.scene_view;
   snap->task_id = s.task_id;
   snap->task = s.task;
+  snap->accepted[0] = s.accepted[0];
+  snap->accepted[1] = s.accepted[1];
   snap->object = s.object.polygon;
   snap->d_max = s.scene ? maxRadius(s.object.polygon) : 0;
   snap->backend = s.backend;
@@ -330,6 +333,8 @@ void Session::doSelectTask(const std::string& id) {
   if (!o) throw InputError(s.scene->source_file, "/tasks", "task '" + t->id + "' names unknown object '" + t->object + "'");
   bool objectChanged = o->id != s.object.id || s.task_id.empty();
   s.task_id = t->id;
+  s.accepted[0].reset();
+  s.accepted[1].reset();
   s.task = *t;
   s.object = *o;
   invalidate(objectChanged, objectChanged);
@@ -367,6 +372,7 @@ void Session::doBuildCSpace() {
 }
 
 PlannedPath Session::doPlan() {
+  refuseBlockedPose("plan");
   doBuildCSpace();
   State& s = *st_;
   PlanOptions o;
@@ -380,10 +386,11 @@ PlannedPath Session::doPlan() {
   return p;
 }
 
-void Session::ensureEngine() {
+void Session::ensureEngine(const char* what) {
   requirePushDomain("running the engine");
   State& s = *st_;
   if (s.engine) return;
+  refuseBlockedPose(what);
   doBuildCSpace();
   nlohmann::json key = nlohmann::json::object();
   for (const char* k : kControllerKeys) key[k] = s.params.get(k);
@@ -415,7 +422,7 @@ void Session::ensureEngine() {
 }
 
 LogRecord Session::doStep() {
-  ensureEngine();
+  ensureEngine("step");
   State& s = *st_;
   Engine& e = *s.engine;
   if (e.finished()) {
@@ -432,7 +439,7 @@ LogRecord Session::doStep() {
 }
 
 RunMetrics Session::doRun() {
-  ensureEngine();
+  ensureEngine("run");
   State& s = *st_;
   Engine& e = *s.engine;
   while (!e.finished() && !cancel_.cancelled() && !pause_.load()) {
@@ -759,6 +766,9 @@ nlohmann::json Session::submit(const nlohmann::json& cmd) {
   checkCommand(spec, cmd, snap->domain);
   if (spec.lane == CommandLane::Immediate) return spec.run(*this, cmd);
   if (spec.lane == CommandLane::Long && isWorking(snap->status)) throw busyError(snap->status);
+  // a queued run is refused now, not later on the worker, when a pose is blocked (the worker checks again)
+  if (spec.needs_free_poses && snap->scene && !snap->has_run)
+    refuseBlocked(checkPoses(*snap->scene, snap->object, snap->task, snap->occupancy.get(), snap->accepted), spec.name);
   post(cmd);
   return {{"ok", true}, {"queued", true}};
 }

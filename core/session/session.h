@@ -176,7 +176,11 @@ class Session {
   void doSetCarScene(CarScene s);                                                       // session_car.cpp
   CarRunResult doRunCar();                                                              // session_car.cpp
   void requirePushDomain(const char* what) const;                                       // session_car.cpp
-  void ensureEngine();
+  void ensureEngine(const char* what);  // what: "step" or "run" (named when a pose refuses it)
+  /// BlockedPoseError when the start or goal is not free and not accepted (session_poses.cpp).
+  void refuseBlockedPose(const char* what) const;
+  /// Moves each blocked pose to its snapped one and accepts it; the answer's "moved" names them.
+  nlohmann::json doAcceptSnap();                                                     // session_poses.cpp
   void invalidate(bool cspace, bool controllers);
   void publish(SessionStatus status, const std::string& message = "");
   /// After a command failed on the worker: a status left at building/planning/running (which

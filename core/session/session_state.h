@@ -12,6 +12,7 @@ struct Session::State {
   uint64_t scene_rev = 0;
   std::string task_id;
   Task task;
+  std::optional<Pose2> accepted[2];  // the start and goal poses accept_snap settled on (pose_check.h)
   Object object;
   Params params;
   std::string adopted_key;  // the scene whose grid and error models the parameters took last

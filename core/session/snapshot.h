@@ -38,6 +38,7 @@ struct Snapshot {
   std::shared_ptr<const Scene> scene;
   std::string task_id;
   Task task;                     // with the edited start/goal
+  std::optional<Pose2> accepted[2];  // the start and goal poses accept_snap settled on (pose_check.h)
   Polygon object;                // object frame
   double d_max = 0;
   std::string backend = "sim";

@@ -1,6 +1,8 @@
 // The Session's command table (core/session/command.h): each command declared once, looked up by
 // execute / submit, with the argument, domain and busy guards run from the declaration.
 #include "core/session/session.h"
+#include "core/geom/polygon.h"
+#include "core/plan/planner.h"
 #include "core/util/error.h"
 
 #include <gtest/gtest.h>
@@ -120,4 +122,75 @@ TEST(Commands, QueriesAnswerPlainDataOrNotReady) {
   EXPECT_GT(f["triangle_count"].get<size_t>(), 0u);
   EXPECT_EQ(f["triangles"].size(), f["triangle_count"].get<size_t>());
   EXPECT_EQ(s.execute({{"cmd", "drawing"}})["domain"], "push");
+}
+
+// Issue #17: a goal inside an obstacle is reported by pose_check with the planner's snapped pose,
+// and plan / step / run are refused (naming the pose and the obstacle) until accept_snap or a move.
+TEST(Commands, AGoalInsideAnObstacleRefusesTheRunUntilTheSnapIsAccepted) {
+  Session s;
+  s.execute({{"cmd", "load"}, {"path", "peg-in-hole"}});
+  s.execute({{"cmd", "set_params"}, {"values", kQuick}});
+  const Scene& sc = *s.snapshot()->scene;
+  const Obstacle* middle = nullptr;
+  for (const Obstacle& o : sc.obstacles)
+    if (o.id == "block-middle") middle = &o;
+  ASSERT_NE(middle, nullptr);
+  const Vec2 inside = areaCentroid(middle->polygon);
+  EXPECT_FALSE(s.execute({{"cmd", "pose_check"}})["blocked"]) << "the library's task is free";
+  s.execute({{"cmd", "set_goal"}, {"x", inside.x}, {"y", inside.y}, {"theta_deg", 0}});
+
+  json c = s.execute({{"cmd", "pose_check"}});
+  EXPECT_TRUE(c["blocked"]);
+  EXPECT_TRUE(c["poses"][0]["free"]) << c.dump();
+  const json goal = c["poses"][1];
+  EXPECT_EQ(goal["which"], "goal");
+  EXPECT_FALSE(goal["free"]);
+  EXPECT_EQ(goal["obstacles"], json::array({"block-middle"}));
+  EXPECT_TRUE(goal["snapped"].is_null()) << "no C-space yet, no snap";
+
+  for (const char* what : {"step", "plan", "run"}) {
+    try {
+      s.execute({{"cmd", what}});
+      ADD_FAILURE() << what << " was not refused";
+    } catch (const BlockedPoseError& e) {
+      EXPECT_EQ(e.json_path, "/task/goal");
+      EXPECT_NE(e.reason.find(std::string(what) + " refused: the goal pose"), std::string::npos) << e.reason;
+      EXPECT_NE(e.reason.find("block-middle"), std::string::npos) << e.reason;
+    }
+  }
+  EXPECT_FALSE(s.snapshot()->has_run);
+
+  s.execute({{"cmd", "build_cspace"}});
+  c = s.execute({{"cmd", "pose_check"}});
+  const json snapped = c["poses"][1]["snapped"];
+  ASSERT_TRUE(snapped.is_object()) << c.dump();
+  // the planner's own snap: planPath ends its search at the same cell
+  auto snap = s.snapshot();
+  const PlannedPath p = planPath(*snap->occupancy, snap->task.start, snap->task.goal);
+  ASSERT_TRUE(p.goal_snapped);
+  const Pose2 centre = snap->occupancy->spec.cellCentre(p.goal_cell);
+  EXPECT_DOUBLE_EQ(snapped["x"].get<double>(), centre.x);
+  EXPECT_DOUBLE_EQ(snapped["y"].get<double>(), centre.y);
+  try {
+    s.execute({{"cmd", "step"}});
+    ADD_FAILURE() << "step was not refused";
+  } catch (const BlockedPoseError& e) {
+    EXPECT_NE(e.reason.find("snap it to"), std::string::npos) << e.reason;
+    EXPECT_NE(e.reason.find("accept_snap"), std::string::npos) << e.reason;
+  }
+
+  const json a = s.execute({{"cmd", "accept_snap"}});
+  ASSERT_EQ(a["moved"].size(), 1u) << a.dump();
+  EXPECT_EQ(a["moved"][0]["which"], "goal");
+  EXPECT_DOUBLE_EQ(s.snapshot()->task.goal.x, centre.x);
+  EXPECT_DOUBLE_EQ(s.snapshot()->task.goal.y, centre.y);
+  EXPECT_FALSE(s.execute({{"cmd", "pose_check"}})["blocked"]);
+  const json st = s.execute({{"cmd", "step"}});
+  EXPECT_EQ(st["steps"], 1);
+  EXPECT_TRUE(s.snapshot()->has_run);
+
+  // moving the goal into the block again undoes the acceptance
+  s.execute({{"cmd", "set_goal"}, {"x", inside.x}, {"y", inside.y}, {"theta_deg", 0}});
+  EXPECT_TRUE(s.execute({{"cmd", "pose_check"}})["blocked"]);
+  EXPECT_THROW(s.execute({{"cmd", "step"}}), BlockedPoseError);
 }

@@ -421,3 +421,39 @@ TEST(SessionRegistry, IdleSessionsExpireAndTheCapHolds) {
   EXPECT_NE(reg.get(a), nullptr);
   EXPECT_FALSE(reg.add(std::make_unique<lcnp::Session>()).empty());
 }
+
+// Issue #17: a raw client cannot step or run a task whose goal is inside an obstacle: 409 with the
+// reason naming the pose and the obstacle, until accept_snap.
+TEST_F(Api, AGoalInsideAnObstacleIsRefusedWithTheReasonUntilAccepted) {
+  const std::string id = createNamed();
+  const std::string base = "/api/sessions/" + id;
+  json mid;
+  const json doc = librarySceneJson("peg-in-hole");
+  for (const json& o : doc["obstacles"])
+    if (o["id"] == "block-middle") mid = o;
+  ASSERT_FALSE(mid.is_null());
+  double cx = 0, cy = 0;  // the block is a rectangle: its vertex mean is inside
+  const json& outer = mid["polygon"]["outer"];
+  for (const json& p : outer) cx += p[0].get<double>() / double(outer.size()), cy += p[1].get<double>() / double(outer.size());
+  ASSERT_EQ(post(base + "/command", json{{"cmd", "set_goal"}, {"x", cx}, {"y", cy}, {"theta_deg", 0}}.dump()).status, 200);
+
+  HttpResult check = post(base + "/command", R"({"cmd": "pose_check"})");
+  ASSERT_EQ(check.status, 200) << check.body;
+  EXPECT_TRUE(body(check)["blocked"]);
+  EXPECT_EQ(body(check)["poses"][1]["obstacles"][0], "block-middle");
+
+  for (const char* route : {"/step", "/plan", "/run"}) {
+    HttpResult r = post(base + route, "{}");
+    EXPECT_EQ(r.status, 409) << route << " " << r.body;
+    const std::string reason = body(r).value("reason", "");
+    EXPECT_NE(reason.find("the goal pose"), std::string::npos) << route << " " << r.body;
+    EXPECT_NE(reason.find("block-middle"), std::string::npos) << route << " " << r.body;
+  }
+  EXPECT_TRUE(body(get(base + "/state"))["run"].is_null());
+
+  HttpResult a = post(base + "/command", R"({"cmd": "accept_snap"})");
+  ASSERT_EQ(a.status, 200) << a.body;
+  HttpResult st = post(base + "/step", "{}");
+  EXPECT_EQ(st.status, 200) << st.body;
+  EXPECT_FALSE(body(get(base + "/state"))["run"].is_null());
+}
