@@ -16,7 +16,6 @@ import { age, count, deg, degDelta, metres, ms } from './format.js';
 import { SLICE_LEGEND, TABLE_LEGEND, cssColour, fillLegend } from './legend.js';
 import { drawPlot, runSeries } from './plot.js';
 import { describeRecord, parseRunLog, recordedContext, replayState } from './replay.js';
-import { blockedPose } from './poses.js';
 import { drawSlice } from './slice.js';
 
 const $ = (id) => document.getElementById(id);
@@ -29,7 +28,7 @@ let replay = null;  // {records, index, source, context} while a recorded run is
 let playTimer = null, cameraKey = '', lastCameraAt = 0;
 const cellGeometry = new Map();  // "i,j,k" → GET …/context?cell= (for replayed cells)
 let labels = [], carLegend = [];
-let blocked = null, blockedKey = '';  // a start or goal inside an obstacle (poses.js), found when the C-space is there
+let blocked = null, blockedKey = '';  // a start or goal inside an obstacle (the session's pose_check), snapped once the C-space is there
 let lastRunLog = null;  // the log of the run an edit ended (kept for replay)
 let pacer = null;  // the paced run: one step every 1/pace s, so a person can watch it  // the table's label boxes (canvas px)
 let selectorBackend = null;  // the session backend the selector last showed
@@ -378,9 +377,7 @@ async function onState(s) {
     const bk = s.task ? [s.cspace ? s.cspace.ms : '', JSON.stringify(s.task.start), JSON.stringify(s.task.goal), sceneKey].join('|') : '';
     if (bk !== blockedKey) {
       blockedKey = bk;
-      blocked = bk && s.object && scene && scene.drawing
-        ? await blockedPose(s.task, s.cspace ? s.cspace.grid : null, (k, th) => call('GET', `/api/sessions/${sessionId}/slice?theta_deg=${th}&format=json`),
-                            scene.drawing.shapes, s.object) : null;
+      blocked = bk && s.domain !== 'car' ? blockedOf(await call('POST', `/api/sessions/${sessionId}/command`, { cmd: 'pose_check' })) : null;
       showBlocked();
     }
     await buildParams();
@@ -495,8 +492,14 @@ async function showSessions(why) {
   $('sessions-panel').hidden = false;
 }
 
+// The first blocked pose of the session's pose_check answer (core/session/pose_check.h), or null.
+function blockedOf(check) {
+  const b = check.poses.find((p) => p.blocked);
+  return b ? { which: b.which, pose: b.pose, obstacles: b.obstacles, snapped: b.snapped, noGrid: !check.has_cspace } : null;
+}
+
 // A start or goal inside an obstacle: said at once with the pose the planner would snap it to;
-// Plan, Step and Run are refused until that pose is accepted or the pose is moved.
+// the session refuses Plan, Step and Run until that pose is accepted or the pose is moved.
 function showBlocked() {
   const box = $('pose-warning');
   box.textContent = '';
@@ -517,7 +520,7 @@ function showBlocked() {
     use.textContent = `Use the snapped ${b.which}`;
     use.onclick = async () => {
       try {
-        await call('POST', `/api/sessions/${sessionId}/command`, { cmd: b.which === 'goal' ? 'set_goal' : 'set_start', ...q });
+        await call('POST', `/api/sessions/${sessionId}/command`, { cmd: 'accept_snap' });
         poll();
       } catch (e) { showError(e); }
     };
@@ -526,8 +529,9 @@ function showBlocked() {
   fitBar();
 }
 
+// The paced run's steps would each be refused (409): say so once instead.
 function refused(what) {
-  if (!blocked || !['plan', 'step', 'run'].includes(what)) return false;
+  if (!blocked || what !== 'run') return false;
   showError(new Error(`${what} refused: the ${blocked.which} pose is not free (see the warning under the table)`));
   return true;
 }
@@ -563,7 +567,7 @@ async function runAtPace() {
 
 function action(path, bodyFn) {
   return async () => {
-    if (!sessionId || refused(path)) return;
+    if (!sessionId) return;  // a blocked pose: the session refuses plan / step / run with the reason
     try {
       await call('POST', `/api/sessions/${sessionId}/${path}`, bodyFn ? bodyFn() : {});
       if (!ws || ws.readyState !== WebSocket.OPEN) poll();

@@ -91,7 +91,7 @@ export function livePose(run) {
 }
 
 /**
- * A start or goal that is not free (poses.js): the object at that pose outlined in red, at the pose
+ * A start or goal that is not free (the session's pose_check): the object at that pose outlined in red, at the pose
  * the planner would snap it to outlined in its ghost colour, a line between and a "snapped" label.
  */
 export function drawBlocked(canvas, scene, object, blocked) {
