@@ -1,6 +1,7 @@
 // Each thesis experiment in its reduced (quick) mode: it runs, writes its plots, and its figures show
 // the thesis's qualitative claim.
 #include "core/experiment/experiment.h"
+#include "tests/experiment/quick_run.h"
 
 #include <gtest/gtest.h>
 
@@ -12,35 +13,8 @@ using namespace lcnp;
 using nlohmann::json;
 
 namespace {
-std::string tempDir(const std::string& name) {
-  auto p = std::filesystem::temp_directory_path() / ("lcnp-expt-" + name + "-" + std::to_string(::getpid()));
-  std::filesystem::remove_all(p);
-  return p.string();
-}
 ExperimentResult runQuick(const std::string& name, const std::string& profile = "default") {
-  const Experiment* e = findExperiment(name);
-  EXPECT_NE(e, nullptr) << name;
-  if (!e) return {};
-  ExperimentOptions o;
-  o.quick = true;
-  o.profile = profile;
-  o.out_dir = tempDir(name + "-" + profile);
-  ExperimentResult r = runExperiment(*e, o);
-  std::printf("[%s] %s\n", name.c_str(), r.headline.c_str());
-  EXPECT_EQ(r.name, name);
-  EXPECT_FALSE(r.headline.empty());
-  bool png = false, svg = false;
-  for (const std::string& f : r.files) {
-    EXPECT_TRUE(std::filesystem::exists(f)) << f;
-    png |= f.size() > 4 && f.substr(f.size() - 4) == ".png";
-    svg |= f.size() > 4 && f.substr(f.size() - 4) == ".svg";
-  }
-  EXPECT_TRUE(png && svg) << "a plot in both formats";
-  json saved = json::parse(std::ifstream(o.out_dir + "/result.json"));
-  EXPECT_EQ(saved["name"], name);
-  EXPECT_EQ(saved["figures"], r.figures);
-  EXPECT_EQ(saved["profile"], profile);
-  return r;
+  return lcnp::testing::runQuickChecked(name, profile);
 }
 } // namespace
 

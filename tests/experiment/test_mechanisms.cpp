@@ -1,6 +1,7 @@
 // The experiments of issue #16's mechanisms in their quick mode: each runs, writes its plots and
 // result.json with its thesis rows, and its figures show what the experiment claims.
 #include "core/experiment/experiment.h"
+#include "tests/experiment/quick_run.h"
 
 #include <gtest/gtest.h>
 
@@ -12,27 +13,8 @@ using nlohmann::json;
 
 namespace {
 ExperimentResult runQuickMechanism(const std::string& name) {
-  const Experiment* e = findExperiment(name);
-  EXPECT_NE(e, nullptr) << name;
-  if (!e) return {};
-  ExperimentOptions o;
-  o.quick = true;
-  auto dir = std::filesystem::temp_directory_path() / ("lcnp-mech-" + name + "-" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  o.out_dir = dir.string();
-  ExperimentResult r = runExperiment(*e, o);
-  std::printf("[%s] %s\n", name.c_str(), r.headline.c_str());
-  bool png = false, svg = false;
-  for (const std::string& f : r.files) {
-    EXPECT_TRUE(std::filesystem::exists(f)) << f;
-    png |= f.size() > 4 && f.substr(f.size() - 4) == ".png";
-    svg |= f.size() > 4 && f.substr(f.size() - 4) == ".svg";
-  }
-  EXPECT_TRUE(png && svg) << "a plot in both formats";
-  json saved = json::parse(std::ifstream(o.out_dir + "/result.json"));
-  EXPECT_EQ(saved["figures"], r.figures);
+  ExperimentResult r = lcnp::testing::runQuickChecked(name);
   EXPECT_FALSE(r.rows.empty()) << "a thesis-results row";
-  EXPECT_EQ(saved["rows"].size(), r.rows.size());
   for (size_t i = 0; i < r.rows.size(); ++i)  // each row says its own number
     for (size_t j = i + 1; j < r.rows.size(); ++j) EXPECT_NE(r.rows[i].ours, r.rows[j].ours) << r.rows[i].quantity;
   for (const ThesisRow& row : r.rows) {
@@ -40,7 +22,6 @@ ExperimentResult runQuickMechanism(const std::string& name) {
     EXPECT_FALSE(row.thesis.empty());
     EXPECT_FALSE(row.ours.empty());
   }
-  std::filesystem::remove_all(dir);
   return r;
 }
 } // namespace

@@ -262,14 +262,21 @@ async function buildCarParams() {
   carSpecs = r.specs.filter((p) => p.group === 'car' || p.name === 'seed');
   const box = $('car-params');
   box.textContent = '';
-  for (const p of carSpecs) {
-    const label = document.createElement('label');
-    label.textContent = p.label.replace(/^Car: /, '');
-    label.title = p.help;
-    const input = document.createElement('input');
-    input.id = 'param-' + p.name;
-    input.dataset.name = p.name;
-    input.title = p.help;
+  for (const p of carSpecs) box.append(...paramControl(p, 'param-', p.label.replace(/^Car: /, '')));
+}
+
+// One labelled control for a declared parameter (spec from paramSpecsJson): a select for a choice,
+// a checkbox for a bool, a number field with the declared range otherwise.
+function paramControl(p, idPrefix, text) {
+  const label = document.createElement('label');
+  label.textContent = text;
+  label.title = [p.help, p.unit ? 'unit: ' + p.unit : '', p.min !== undefined ? `range ${p.min} … ${p.max}` : ''].filter(Boolean).join('\n');
+  let input;
+  if (p.kind === 'choice' && Array.isArray(p.choices)) {
+    input = document.createElement('select');
+    for (const c of p.choices) input.add(new Option(c, c));
+  } else {
+    input = document.createElement('input');
     if (p.kind === 'bool') input.type = 'checkbox';
     else {
       input.type = 'number';
@@ -277,9 +284,13 @@ async function buildCarParams() {
       if (p.max !== undefined) input.max = p.max;
       input.step = p.kind === 'int' ? '1' : 'any';
     }
-    label.htmlFor = input.id;
-    box.append(label, input);
   }
+  input.id = idPrefix + p.name;
+  input.dataset.name = p.name;
+  input.dataset.kind = p.kind;
+  input.title = label.title;
+  label.htmlFor = input.id;
+  return [label, input];
 }
 
 function fillCarParams(values) {
@@ -596,29 +607,7 @@ async function buildParams() {
   for (const p of paramSpecs) {
     if (p.group === 'car') continue;  // the car form has them
     if (p.group !== group) { group = p.group; const h = document.createElement('h3'); h.textContent = group; box.append(h); }
-    const label = document.createElement('label');
-    label.textContent = p.label || p.name;
-    label.title = [p.help, p.unit ? 'unit: ' + p.unit : '', p.min !== undefined ? `range ${p.min} … ${p.max}` : ''].filter(Boolean).join('\n');
-    let input;
-    if (p.kind === 'choice' && Array.isArray(p.choices)) {
-      input = document.createElement('select');
-      for (const c of p.choices) input.add(new Option(c, c));
-    } else {
-      input = document.createElement('input');
-      if (p.kind === 'bool') input.type = 'checkbox';
-      else {
-        input.type = 'number';
-        if (p.min !== undefined) input.min = p.min;
-        if (p.max !== undefined) input.max = p.max;
-        input.step = p.kind === 'int' ? '1' : 'any';
-      }
-    }
-    input.id = 'pp-' + p.name;
-    input.dataset.name = p.name;
-    input.dataset.kind = p.kind;
-    input.title = label.title;
-    label.htmlFor = input.id;
-    box.append(label, input);
+    box.append(...paramControl(p, 'pp-', p.label || p.name));
   }
 }
 
