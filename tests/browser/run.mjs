@@ -657,6 +657,11 @@ async function clipped(page) {
     .filter((e) => e.offsetParent !== null && e.clientWidth > 0 && e.scrollWidth > e.clientWidth + 1)
     .map((e) => `${e.tagName.toLowerCase()}#${e.id || ''}: "${e.textContent.slice(0, 40)}" ${e.scrollWidth}>${e.clientWidth}`));
 }
+// The status text shows all its lines (the bar grows to fit; nothing cut off at its bottom).
+const statusFits = (page) => page.evaluate(() => {
+  const e = document.getElementById('status');
+  return { fits: e.scrollHeight <= e.clientHeight + 1 && e.scrollWidth <= e.clientWidth + 1, sh: e.scrollHeight, ch: e.clientHeight, text: e.textContent };
+});
 const noSideScroll = (page) => page.evaluate(() => ({ scroll: document.documentElement.scrollWidth, width: window.innerWidth }));
 async function inViewport(page, sel) {
   const b = await page.locator(sel).boundingBox();
@@ -794,6 +799,8 @@ async function layoutSection(browser) {
   check(pa.colours.truth.n > 30, 'the run is plotted in its colour', JSON.stringify(pa.colours.truth));
   const st = await page.textContent('#status');
   check(/paused after \d+ push/.test(st) && !/−0\.0°|θ=360/.test(st), 'the status reads what is happening', st);
+  let sf = await statusFits(page);
+  check(sf.fits, 'the status text is not clipped at 1280×800 (scrollHeight <= clientHeight)', JSON.stringify(sf));
   await shot(page, '24-desktop');
 
   // an edit ends the run, but its log is kept for replay
@@ -815,33 +822,32 @@ async function layoutSection(browser) {
         `${await page.evaluate(() => window.lcnp.replay.count)} records, trail ${trailLen}`);
   await page.click('#live');
 
-  // the parameter profiles (the params answer's "profiles", the "profile" command; faked here: the
-  // server's profiles come with the prof branch): a selector in the Parameters panel
+  // the parameter profiles (the params answer's "profiles", the "profile" command, the state's
+  // "profile"): a selector in the Parameters panel, against the real server
   {
     const pp = await browser.newPage({ viewport: { width: 1280, height: 800 } });
-    const asked = [];
-    await pp.route(/\/api\/sessions\/[^/]+\/command$/, async (route) => {
-      const body = JSON.parse(route.request().postData() || '{}');
-      if (body.cmd === 'params') {
-        const resp = await route.fetch();
-        const j = await resp.json();
-        j.profiles = [{ name: 'thesis', help: 'the thesis settings', values: { k: 3 } }, { name: 'fast', help: 'quick', values: { k: 2 } }];
-        j.profile = '';
-        return route.fulfill({ response: resp, json: j });
-      }
-      if (body.cmd === 'profile') { asked.push(body.name); return route.fulfill({ json: { ok: true, profile: body.name } }); }
-      return route.continue();
-    });
+    const serverProfile = async () => (await api('GET', `/api/sessions/${own}/state`)).profile;
     await pp.goto(pageUrl('session=' + own));
     await until(() => pp.evaluate(() => window.lcnp && window.lcnp.state && document.querySelectorAll('#profile option').length > 1), 'the profile selector');
     await pp.click('#params-panel summary');
     check(await pp.isVisible('#profile'), 'the Parameters panel shows a profile selector when the server has profiles');
+    const names = await pp.evaluate(() => [...document.querySelectorAll('#profile option')].map((o) => o.value));
+    check(names.includes('thesis') && names.includes('default'), 'the selector lists the server\'s profiles', JSON.stringify(names));
     await pp.selectOption('#profile', 'thesis');
-    await until(() => asked.length > 0, 'the profile command');
-    check(asked[0] === 'thesis', 'choosing a profile sends {"cmd": "profile", "name"}', JSON.stringify(asked));
+    await until(async () => (await serverProfile()) === 'thesis', 'the server in profile thesis');
+    check(true, 'choosing thesis in the selector puts the server\'s session in profile thesis');
+    await until(async () => (await pp.textContent('#profile-badge')) === 'profile: thesis' && await pp.isVisible('#profile-badge'), 'the badge naming thesis')
+      .catch(async (e) => { throw new Error(e.message + ': ' + await pp.textContent('#profile-badge')); });
+    check(await inViewport(pp, '#profile-badge'), 'the status bar\'s badge names profile thesis');
+    check(await pp.inputValue('#profile') === 'thesis', 'the selector shows thesis');
     const nParams = await pp.locator('#params [data-name]').count();
     check(nParams >= 10, 'the Parameters panel lists the declared parameters', String(nParams));
     await shot(pp, '29-params-profile');
+    await pp.selectOption('#profile', 'default');
+    await until(async () => (await serverProfile()) === 'default', 'the server back in profile default');
+    await until(async () => (await pp.textContent('#profile-badge')) === 'profile: default', 'the badge naming default');
+    check(true, 'and back to default (the server and the badge)');
+    await api('POST', `/api/sessions/${own}/command`, { cmd: 'set_params', values: QUICK });
     await pp.close();
   }
 
@@ -923,6 +929,9 @@ async function layoutSection(browser) {
   const dt = Date.now() - t0;
   check(dt > 250, 'the default pace can be watched (3 steps not at once)', `${dt} ms`);
   check(/running at \d+ steps\/s/.test(await phone.textContent('#status')), 'the status says the run goes at its pace', await phone.textContent('#status'));
+  sf = await statusFits(phone);
+  check(sf.fits && sf.ch > 0, 'the status text is not clipped at 390×844 (scrollHeight <= clientHeight)', JSON.stringify(sf));
+  check(await inViewport(phone, '#status'), 'and all of it is in the phone\'s viewport');
   await phone.tap('#pause');
   await until(() => phone.evaluate(() => !window.lcnp.pacing && window.lcnp.state.status !== 'running'), 'paused on the phone');
   const n1 = await phone.evaluate(() => window.lcnp.state.run.trail.length);
