@@ -3,6 +3,7 @@
 #include "core/scene/scene_io.h"
 #include "core/util/error.h"
 #include "core/util/files.h"
+#include "ui/clipped_text.h"
 #include "ui/gl.h"
 #include "ui/script.h"
 #include "ui/studio.h"
@@ -300,7 +301,9 @@ int main(int argc, char** argv) {
           if (scripted) {  // the geometry of the frame in the picture, before the status changes
             std::printf("lcnp-studio: wrote %s (%dx%d)\n", shot.c_str(), fw, fh);
             try {
-              writeFileAtomic(shot + ".json", studio->viewGeometry().dump(2) + "\n");
+              nlohmann::json g = studio->viewGeometry();
+              g["clipped_text"] = clippedText(ImGui::GetDrawData());
+              writeFileAtomic(shot + ".json", g.dump(2) + "\n");
             } catch (const std::exception& e) {
               std::fprintf(stderr, "lcnp-studio: %s\n", e.what());
             }

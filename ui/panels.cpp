@@ -850,9 +850,12 @@ void Studio::cameraView() {
     char label[128];
     std::snprintf(label, sizeof label, "%s θ %.0f° score %.2f%s", d.value("model", std::string("?")).c_str(), d.value("theta_deg", 0.0),
                   d.value("score", 0.0), amb ? " AMBIGUOUS" : "");
-    dl->AddRectFilled({r.x + 8, r.y + 6}, {r.x + 12 + ImGui::CalcTextSize(label).x, r.y + 8 + ImGui::GetTextLineHeight()},
-                      IM_COL32(0, 0, 0, 170));
-    dl->AddText({r.x + 10, r.y + 7}, c, label);
+    // beside the reference point, but kept whole inside the frame (a part near its edge would cut it)
+    const ImVec2 ts = ImGui::CalcTextSize(label);
+    const float lx = std::max(o.x + 2, std::min(r.x + 10, o.x + f.width * s - ts.x - 4));
+    const float ly = std::max(o.y + 2, std::min(r.y + 7, o.y + f.height * s - ts.y - 3));
+    dl->AddRectFilled({lx - 2, ly - 1}, {lx + ts.x + 2, ly + 1 + ImGui::GetTextLineHeight()}, IM_COL32(0, 0, 0, 170));
+    dl->AddText({lx, ly}, c, label);
   }
   if (camera_click_px_) {
     ImVec2 q = toScreen(camera_click_px_->x, camera_click_px_->y);

@@ -702,7 +702,12 @@ void Studio::facetView() {
   dl->PushClipRect(origin, {origin.x + size.x, origin.y + size.y}, true);
   auto label = [&](P3 p, const char* text) {
     float x, y;
-    if (facets_.project(p, x, y)) dl->AddText({origin.x + x, origin.y + y}, IM_COL32(230, 230, 230, 255), text);
+    if (!facets_.project(p, x, y)) return;
+    // kept whole inside the view: a corner projected near the edge would cut its label (the "0")
+    const ImVec2 ts = ImGui::CalcTextSize(text);
+    x = std::clamp(x, 2.0f, std::max(2.0f, size.x - ts.x - 2));
+    y = std::clamp(y, 2.0f, std::max(2.0f, size.y - ts.y - 2));
+    dl->AddText({origin.x + x, origin.y + y}, IM_COL32(230, 230, 230, 255), text);
   };
   label({1.05f, -0.02f, 0}, "x");
   label({-0.02f, 1.05f, 0}, "y");

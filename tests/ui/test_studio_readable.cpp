@@ -235,3 +235,39 @@ TEST(StudioReadable, AnEditAfterARunKeepsItsLogForReplay) {
   nlohmann::json g = loadJson((d / "readable-edit-kept.png.json").string());
   EXPECT_GE(g["last_run_records"].get<int>(), 5) << "the edit dropped the run and its log";
 }
+
+// No text cut at a panel's edge at 1280×800: every panel tab (with a long rig error in Backend), each
+// layout (the 3-D view's axis labels, the camera's labels). The studio's sidecar lists each glyph run
+// drawn past its clip rectangle (ui/clipped_text.cpp); every screenshot's list must be empty.
+TEST(StudioReadable, NoTextIsClippedAtAPanelEdge) {
+  if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed";
+  fs::path d = outDir();
+  nlohmann::json script = nlohmann::json::array({{{"action", "wait_cspace"}}, {{"action", "plan"}}, {{"action", "step"}, {"n", 4}}});
+  std::vector<std::string> shots;
+  auto shot = [&](const std::string& name) {
+    shots.push_back(name);
+    script.push_back({{"action", "screenshot"}, {"file", (d / ("clip-" + name + ".png")).string()}});
+  };
+  for (const char* tab : {"scene", "run", "params", "backend"}) {
+    script.push_back({{"action", "panel"}, {"tab", tab}});
+    shot(std::string("tab-") + tab);
+  }
+  script.push_back({{"action", "backend"}, {"name", "rig"}, {"address", "nonsense-a-rig-address-far-too-long-to-be-one"}});
+  script.push_back({{"action", "panel"}, {"tab", "backend"}});
+  shot("backend-error");
+  script.push_back({{"action", "backend"}, {"name", "sim"}});
+  script.push_back({{"action", "panel"}, {"tab", "scene"}});
+  for (const char* view : {"tiled", "table", "slice", "facets", "free", "hardware"}) {
+    script.push_back({{"action", "select_view"}, {"view", view}});
+    shot(std::string("view-") + view);
+  }
+  RunResult r = run(kScene + " --frames 1 --script " + writeScript("readable-clip.json", script));
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const std::string& s : shots) {
+    nlohmann::json g = loadJson((d / ("clip-" + s + ".png.json")).string());
+    ASSERT_TRUE(g.contains("clipped_text")) << s;
+    EXPECT_TRUE(g["clipped_text"].empty()) << s << ": text cut at its panel's edge: " << g["clipped_text"].dump();
+  }
+  nlohmann::json g = loadJson((d / "clip-backend-error.png.json").string());
+  EXPECT_FALSE(g["backend"]["error"].get<std::string>().empty()) << "the bad rig address is reported: " << g["backend"];
+}
