@@ -25,6 +25,16 @@ bool isGlyphUv(ImFontAtlas* atlas, ImVec2 uv) {
   return true;
 }
 
+// A glyph quad cut by a widget's own clip rectangle (a button, combo or input too narrow for its
+// text: ImGui trims the quad and its UVs on the CPU) covers less of the atlas than its glyph does.
+bool trimmedGlyph(const ImFont* font, const ImDrawVert& a, const ImDrawVert& c) {
+  constexpr float e = 1e-5f;
+  for (const ImFontGlyph& g : font->Glyphs)
+    if (a.uv.x >= g.U0 - e && c.uv.x <= g.U1 + e && a.uv.y >= g.V0 - e && c.uv.y <= g.V1 + e)
+      return a.uv.x > g.U0 + e || c.uv.x < g.U1 - e || a.uv.y > g.V0 + e || c.uv.y < g.V1 - e;
+  return false;
+}
+
 ImGuiWindow* ownerOf(const ImDrawList* list) {
   for (ImGuiWindow* w : GImGui->Windows)
     if (w->DrawList == list) return w;
@@ -56,6 +66,17 @@ nlohmann::json clippedText(const ImDrawData* data) {
         if (out_x || (out_y && !scrolls)) {
           cut = true;
           x0 = std::min(x0, v.pos.x), y0 = std::min(y0, v.pos.y), x1 = std::max(x1, v.pos.x), y1 = std::max(y1, v.pos.y);
+        }
+      }
+      // the quads of PrimRectUV: 4 vertices, 6 indices (0 1 2, 0 2 3); vertex 0 top-left, 2 bottom-right
+      for (unsigned i = 0; !cut && i + 5 < cmd.ElemCount; i += 6) {
+        const ImDrawIdx* idx = &list->IdxBuffer[cmd.IdxOffset + i];
+        const ImDrawVert& a = list->VtxBuffer[cmd.VtxOffset + idx[0]];
+        const ImDrawVert& c2 = list->VtxBuffer[cmd.VtxOffset + idx[2]];
+        if (idx[3] != idx[0] || idx[4] != idx[2] || !isGlyphUv(atlas, a.uv)) continue;
+        if (trimmedGlyph(ImGui::GetFont(), a, c2)) {
+          cut = true;
+          x0 = a.pos.x, y0 = a.pos.y, x1 = c2.pos.x, y1 = c2.pos.y;
         }
       }
       if (cut) out.push_back({{"window", w ? w->Name : (list->_OwnerName ? list->_OwnerName : "")}, {"rect", {x0, y0, x1, y1}}, {"clip", {c.x, c.y, c.z, c.w}}});

@@ -519,8 +519,9 @@ void Studio::backendPanel() {
     ImGui::EndCombo();
   }
   if (backend_choice_ != "sim") {
-    ImGui::SetNextItemWidth(-70);
-    ImGui::InputText("address", address_buf_, sizeof address_buf_);
+    ImGui::TextUnformatted("rig address (HOST:PORT)");  // above the field: the whole width for the address
+    ImGui::SetNextItemWidth(-1);
+    ImGui::InputText("##address", address_buf_, sizeof address_buf_);
   }
   if (ImGui::Button("Use this backend", {-1, 0})) applyBackend(backend_choice_, address_buf_);
   ImGui::PushTextWrapPos(0.0f);  // long errors and hints wrap at the panel's edge instead of being cut

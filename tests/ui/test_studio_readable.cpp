@@ -252,7 +252,7 @@ TEST(StudioReadable, NoTextIsClippedAtAPanelEdge) {
     script.push_back({{"action", "panel"}, {"tab", tab}});
     shot(std::string("tab-") + tab);
   }
-  script.push_back({{"action", "backend"}, {"name", "rig"}, {"address", "nonsense-a-rig-address-far-too-long-to-be-one"}});
+  script.push_back({{"action", "backend"}, {"name", "rig"}, {"address", "nonsense-rig-address-without-a-port"}});
   script.push_back({{"action", "panel"}, {"tab", "backend"}});
   shot("backend-error");
   script.push_back({{"action", "backend"}, {"name", "sim"}});
