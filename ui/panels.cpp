@@ -849,8 +849,8 @@ void Studio::cameraView() {
     dl->AddCircleFilled(r, 4, c);
     dl->AddLine(r, {r.x + 22 * float(std::cos(th)), r.y + 22 * float(std::sin(th))}, c, 2.0f);
     char label[128];
-    std::snprintf(label, sizeof label, "%s θ %.0f° score %.2f%s", d.value("model", std::string("?")).c_str(), d.value("theta_deg", 0.0),
-                  d.value("score", 0.0), amb ? " AMBIGUOUS" : "");
+    std::snprintf(label, sizeof label, "%s θ %s score %.2f%s", d.value("model", std::string("?")).c_str(),
+                  degText(d.value("theta_deg", 0.0), 0).c_str(), d.value("score", 0.0), amb ? " AMBIGUOUS" : "");
     // beside the reference point, but kept whole inside the frame (a part near its edge would cut it)
     const ImVec2 ts = ImGui::CalcTextSize(label);
     const float lx = std::max(o.x + 2, std::min(r.x + 10, o.x + f.width * s - ts.x - 4));
