@@ -42,11 +42,12 @@ Child spawn(std::vector<std::string> args) {
   return c;
 }
 
-// Reads until `needle` appears or the time is up.
-std::string readUntil(int fd, const std::string& needle, double timeout_s) {
+// Reads until `done(got)` holds, the stream ends or the time is up.
+template <class Done>
+std::string readWhileNot(int fd, Done done, double timeout_s) {
   std::string got;
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  while (got.find(needle) == std::string::npos && std::chrono::steady_clock::now() < end) {
+  while (!done(got) && std::chrono::steady_clock::now() < end) {
     pollfd pf{fd, POLLIN, 0};
     if (::poll(&pf, 1, 100) <= 0) continue;
     char buf[512];
@@ -55,6 +56,11 @@ std::string readUntil(int fd, const std::string& needle, double timeout_s) {
     got.append(buf, size_t(n));
   }
   return got;
+}
+
+// Reads until `needle` appears or the time is up.
+std::string readUntil(int fd, const std::string& needle, double timeout_s) {
+  return readWhileNot(fd, [&](const std::string& got) { return got.find(needle) != std::string::npos; }, timeout_s);
 }
 
 int waitExit(pid_t pid, double timeout_s) {
@@ -77,21 +83,11 @@ struct Printed {
 
 // Reads until the URL line is complete (or the time is up).
 std::string readUrlLine(int fd, double timeout_s) {
-  std::string got;
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  auto complete = [&] {
+  auto complete = [](const std::string& got) {
     const size_t at = got.find("LCNP Studio web client: ");
     return at != std::string::npos && got.find('\n', at) != std::string::npos;
   };
-  while (!complete() && std::chrono::steady_clock::now() < end) {
-    pollfd pf{fd, POLLIN, 0};
-    if (::poll(&pf, 1, 100) <= 0) continue;
-    char buf[512];
-    const ssize_t n = ::read(fd, buf, sizeof buf);
-    if (n <= 0) break;
-    got.append(buf, size_t(n));
-  }
-  return got;
+  return readWhileNot(fd, complete, timeout_s);
 }
 
 Printed parseUrl(const std::string& out) {
