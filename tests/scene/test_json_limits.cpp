@@ -10,7 +10,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
-#include <chrono>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 
@@ -31,10 +31,14 @@ InputError refusal(const std::string& text, const std::string& file = "f.json") 
   return InputError("", "", "");
 }
 
+// CPU seconds of this thread: "refused at once" is about the work the parser does, and wall time on a
+// shared 2-core machine under a parallel build measures the neighbours too.
 double seconds(const std::function<void()>& f) {
-  auto t0 = std::chrono::steady_clock::now();
+  timespec t0{}, t1{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t0);
   f();
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t1);
+  return double(t1.tv_sec - t0.tv_sec) + 1e-9 * double(t1.tv_nsec - t0.tv_nsec);
 }
 
 long maxRssMb() {
