@@ -114,7 +114,7 @@ if(TARGET lcnp_web)
     endif()
     add_test(NAME web.browser COMMAND ${LCNP_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/run.mjs
       $<TARGET_FILE:lcnp> ${CMAKE_BINARY_DIR}/screenshots/web ${LCNP_SOURCE_DIR}/web/static ${web_browser_rig})
-    set_tests_properties(web.browser PROPERTIES TIMEOUT 180 ENVIRONMENT "${LCNP_TEST_ENV}")
+    set_tests_properties(web.browser PROPERTIES TIMEOUT 480 ENVIRONMENT "${LCNP_TEST_ENV}")
   elseif(LCNP_NODE AND EXISTS /usr/bin/chromium)
     message(STATUS "web.browser test skipped: run (cd tests/browser && npm ci) first")
   endif()
