@@ -78,7 +78,12 @@ int run(const cli::Args& a) {
   const std::string backend = a.str("--backend", a.has("--rig") ? "rig" : "sim");
   if (backend != "sim" && backend != "rig") throw InputError("", "", "--backend expects sim or rig, got '" + backend + "'");
   if (a.has("--rig") && backend != "rig") throw InputError("", "", "--rig HOST:PORT goes with --backend rig");
-  if (backend == "rig") s.setBackend("rig", {{"address", a.str("--rig", rigDefaultAddress())}});
+  if (a.has("--camera-pixel-mm") && backend != "rig") throw InputError("", "", "--camera-pixel-mm goes with --backend rig");
+  if (backend == "rig") {
+    json opts = {{"address", a.str("--rig", rigDefaultAddress())}};
+    if (a.has("--camera-pixel-mm")) opts["camera_pixel_mm"] = a.num("--camera-pixel-mm", 5.0);
+    s.setBackend("rig", opts);
+  }
   const long seeds = a.integer("--seeds", 1);
   if (seeds < 1 || seeds > 100000) throw InputError("", "", "--seeds expects a count from 1 to 100000");
   if (seeds > 1 || a.str("--task") == "all") return batch(s, a, seeds);
@@ -125,7 +130,7 @@ int run(const cli::Args& a) {
 cli::Register reg({"run", "run LCNP on a scene's task in the simulator with the thesis error models",
                    "usage: lcnp run SCENE [--task ID|all] [--seed S] [--seeds N] [--max-steps N] [--log FILE]\n"
                    "                [--profile default|thesis|calibrated] [--free-space-only] [--params JSON]\n"
-                   "                [--backend sim|rig] [--rig HOST:PORT] [--json]\n\n"
+                   "                [--backend sim|rig] [--rig HOST:PORT] [--camera-pixel-mm X] [--json]\n\n"
                    "Plans the nominal path, learns context controllers on demand and pushes the object to the\n"
                    "goal under the error models (±10° push direction, 1 cm position ball, ±10° angle unless the\n"
                    "scene says otherwise). --free-space-only runs the free-space controller alone along the\n"
@@ -141,12 +146,14 @@ cli::Register reg({"run", "run LCNP on a scene's task in the simulator with the 
                        ") senses through the rig's camera and\n"
                    "pushes with its Puma (see lcnp-rig and docs/rig-protocol.md); success is then judged on the\n"
                    "camera's estimate, as the true pose is not known; a rig fault stops the run and its\n"
-                   "message says what the arm did (stopped, at rest, or stopped by the rig on a lost link).\n\n"
+                   "message says what the arm did (stopped, at rest, or stopped by the rig on a lost link).\n"
+                   "--camera-pixel-mm X: the rig's camera has X mm pixels (lcnp-rig --camera-pixel-mm X; §5.4: 5);\n"
+                   "the recognizer derives its parameters from that pixel size.\n\n"
                    "Exit codes: 0 the task succeeded (with --seeds/--task all: every run did); 1 the task\n"
                    "failed (no path, gave up, out of steps); 2 bad input; 3 a rig fault stopped a run (lost\n"
                    "link, stale camera, a refused or rejected push, e-stop); 4 an internal error.",
                    {{"--task", 1}, {"--seed", 1}, {"--seeds", 1}, {"--max-steps", 1}, {"--log", 1}, {"--free-space-only", 0},
-                    {"--params", 1}, {"--profile", 1}, {"--backend", 1}, {"--rig", 1}, {"--json", 0}},
+                    {"--params", 1}, {"--profile", 1}, {"--backend", 1}, {"--rig", 1}, {"--camera-pixel-mm", 1}, {"--json", 0}},
                    run});
 
 } // namespace

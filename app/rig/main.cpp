@@ -23,7 +23,7 @@ namespace {
 
 const std::string kUsage = std::string() +
     "usage: lcnp-rig [--port P] [--bind ADDR] [--scene SCENE] [--task ID] [--seed S] [--time-scale X]\n"
-    "                [--quantize M] [--fault KIND=N]...\n"
+    "                [--quantize M] [--camera-pixel-mm X] [--fault KIND=N]...\n"
     "\n"
     "A virtual Puma rig speaking the rig protocol (line-delimited JSON over TCP, docs/rig-protocol.md):\n"
     "joint trajectories are played at 35 Hz, the pusher tip pushes the task's object in the rig's own\n"
@@ -37,6 +37,9 @@ const std::string kUsage = std::string() +
     "  --seed S          seed of the camera noise and the simulator's support draws (default 1)\n"
     "  --time-scale X    simulated time runs X times faster than wall time (default 1; for tests)\n"
     "  --quantize M      camera pixels averaged over M-metre squares of the table (§5.4: 0.005)\n"
+    "  --camera-pixel-mm X  a camera whose pixels are X mm squares of the table (§5.4: 5), the frame the\n"
+    "                    workspace plus 4 pixels; the engine side takes the same camera with\n"
+    "                    lcnp run --backend rig --camera-pixel-mm X\n"
     "  --fault KIND=N    inject a fault (repeatable):\n"
     "                      drop-link-after-pushes=N  cut the link in the middle of push N+1\n"
     "                      delay-ms=N                every line leaves N ms late (N > 1000: the link times out)\n"
@@ -48,6 +51,7 @@ const std::string kUsage = std::string() +
     "                                                closed for restart-ms, the arm stopped where it is; the rig's\n"
     "                                                clock, frame and command counters start again\n"
     "                      restart-ms=N              how long a restart keeps the port closed (default 500)\n"
+    "                      hide-object-every=N       every N-th frame shows the table without the object\n"
     "\n"
     "Exit code 2 on bad input.";
 
@@ -74,7 +78,7 @@ int run(int argc, char** argv) {
   std::string scene = "open-table", task, bind = "127.0.0.1";
   int port = kRigDefaultPort;
   long seed = 1;
-  double scale = 1.0, quantize = 0.0;
+  double scale = 1.0, quantize = 0.0, pixel_mm = 0.0;
   RigFaults faults;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -90,12 +94,16 @@ int run(int argc, char** argv) {
     else if (a == "--time-scale") scale = toDouble(a, value());
     else if (a == "--fault") parseRigFault(value(), faults);
     else if (a == "--quantize") quantize = toDouble(a, value());
+    else if (a == "--camera-pixel-mm") pixel_mm = toDouble(a, value());
     else throw InputError("", "", "unknown option '" + a + "' (see lcnp-rig --help)");
   }
   if (!(scale > 0 && scale <= 10000)) throw InputError("", "", "--time-scale expects a number in (0, 10000]");
   if (!(quantize >= 0 && quantize <= 0.05)) throw InputError("", "", "--quantize expects metres in [0, 0.05]");
+  if (!(pixel_mm == 0.0 || (pixel_mm >= 0.2 && pixel_mm <= 50))) throw InputError("", "", "--camera-pixel-mm expects millimetres in [0.2, 50]");
   Scene s = loadScene(resolveScenePath(scene));
+  if (pixel_mm > 0) s.camera_json = calibrationToJson(pixelSizeCamera(s.workspace, pixel_mm / 1000).calib);
   VirtualRigConfig c = virtualRigConfig(s, task);
+  if (pixel_mm > 0) c.camera = pixelSizeCamera(s.workspace, pixel_mm / 1000);
   c.bind = bind;
   c.port = port;
   c.seed = uint64_t(seed);

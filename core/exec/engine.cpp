@@ -139,6 +139,7 @@ void Engine::beginSegment() {
 }
 
 void Engine::finishSegment(bool completed, const std::string& failure) {
+  if (completed) since_completed_ = 0;
   segm_.completed = completed;
   segm_.failure = failure;
   segm_.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - seg_t0_).count();
@@ -440,6 +441,7 @@ const LogRecord& Engine::act(const PushAction& push, const Pose2& z, LogRecord& 
   ++m_.steps;
   ++segm_.steps;
   ++tries_;
+  ++since_completed_;
   double pd = norm(push.delta);
   m_.pusher_distance += pd;
   segm_.pusher_distance += pd;
@@ -457,6 +459,8 @@ const LogRecord& Engine::act(const PushAction& push, const Pose2& z, LogRecord& 
 
   if (m_.steps >= p_.max_steps) {
     fail("no success within " + std::to_string(p_.max_steps) + " pushes", rec);
+  } else if (p_.max_failed_pushes > 0 && since_completed_ >= p_.max_failed_pushes) {
+    fail("stopped: " + std::to_string(since_completed_) + " pushes in a row completed no segment", rec);
   } else if (tries_ >= p_.max_tries) {
     replan("segment " + std::to_string(seg_) + " not done after " + std::to_string(tries_) + " tries", rec);
     if (rec.outcome == "replan") rec.outcome = "push+replan";

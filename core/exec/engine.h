@@ -26,6 +26,9 @@ struct EngineParams {
   int max_steps = 1500;          // pushes per run
   int max_tries = 60;            // pushes per segment
   int max_replans = 20;
+  /// > 0: the run stops (fails) after this many pushes in a row that complete no segment, replans
+  /// included — the rule the thesis stopped its peg-in-hole attempts by (§5.4: 100); 0 = off.
+  int max_failed_pushes = 0;
   int limit_cycle_window = 15;   // pushes without progress (and revisiting cells) that count as a limit cycle
   bool limit_cycle_replan = true; // a detected limit cycle ends the segment and replans; false: counted only (the thesis)
   double limit_cycle_progress = 0.002;  // progress that resets the window, metres (normalized)
@@ -123,6 +126,7 @@ class Engine {
   std::vector<uint8_t> marks_;
   int seg_ = 0;
   int tries_ = 0;
+  int since_completed_ = 0;  // pushes since a segment was last completed (max_failed_pushes)
   RunMetrics m_;
   SegmentMetrics segm_;
   std::chrono::steady_clock::time_point t0_, seg_t0_;

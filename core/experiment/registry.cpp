@@ -53,6 +53,11 @@ const std::vector<Experiment>& experiments() {
        "turns and intermediate points of the nominal path, and geometry, below the sensor resolution make the "
        "trajectory controller believe it passed waypoints it has not; they can be checked geometrically",
        exp::sensorResolution},
+      {"hardware", "§5.4 on the virtual rig with vision in the loop", "§5.4, Figs. 5-7 to 5-10",
+       "translations and rotations were quite easy with vision sensing, sliding along a wall worked smoothly, pushing "
+       "between objects worked but met more controllers than the simulator (5 mm pixels), and 3 of 10 peg-in-hole "
+       "attempts were stopped after 100 failed pushes",
+       exp::hardwareRuns},
   };
   return list;
 }

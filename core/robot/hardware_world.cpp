@@ -32,9 +32,14 @@ HardwareWorld::HardwareWorld(const Scene& scene, const std::string& object_id, c
   port_ = port;
   if (auto e = rigGeometryProblem(cfg_.geometry)) throw InputError("", "", "rig geometry: " + *e);
   cfg_.geometry.workspace = scene_.workspace;
-  calib_ = sceneCalibration(scene_);
-  rec_ = std::make_unique<HoughRecognizer>(cfg_.hough);
-  for (const Model& m : modelsFromScene(scene_, calib_))
+  calib_ = cfg_.camera_pixel_m > 0 ? pixelSizeCamera(scene_.workspace, cfg_.camera_pixel_m).calib : sceneCalibration(scene_);
+  const VisionParams vp = sceneVisionParams(scene_, calib_, {object_->id});
+  rec_ = std::make_unique<HoughRecognizer>(cfg_.hough ? *cfg_.hough : vp.hough);
+  ModelParams mp = vp.model;
+  if (cfg_.hough) mp.features = cfg_.hough->features;  // models and frames share their features
+  VisionParams mv = vp;
+  mv.model = mp;
+  for (const Model& m : modelsFromScene(scene_, calib_, mv))
     if (m.name == object_->id) rec_->addModel(m);
   if (rec_->models().empty()) throw InputError(scene_.source_file, "/objects", "no camera model for object '" + object_id + "'");
   rec_->setStaticMask(obstacleEdgeMask(scene_, calib_));
@@ -150,7 +155,7 @@ Pose2 HardwareWorld::sense() {
   return readPose();
 }
 
-Pose2 HardwareWorld::readPose() {
+cv::Mat HardwareWorld::fetchFrame(int64_t& index, double& stamp) {
   const RigHello rig = client_->rigHello();
   const double ts = rig.time_scale > 0 ? rig.time_scale : 1.0;
   cv::Mat img;
@@ -222,10 +227,15 @@ Pose2 HardwareWorld::readPose() {
     gi->stamp_s = f.stamp_s;
     std::lock_guard<std::mutex> g(mu_);
     last_frame_ = gi;
-    break;
+    index = f.index;
+    stamp = f.stamp_s;
+    return img;
   }
+}
 
-  // the recognizer, biased by the last pose (§5.3.2.4); a full search when the hint finds nothing
+Pose2 HardwareWorld::readPose() {
+  // the recognizer, biased by the last pose (§5.3.2.4); a full search when the hint finds nothing;
+  // a frame it finds nothing in is counted and a fresh one read (recognize_attempts in all)
   const Model& model = rec_->models().front();
   std::optional<Pose2> last;
   {
@@ -234,21 +244,40 @@ Pose2 HardwareWorld::readPose() {
   }
   PoseHints hints;
   if (last) hints[model.name] = tableToImagePose(calib_, *last);
-  auto find = [&](const PoseHints& h) -> std::optional<Detection> {
+  auto find = [&](const cv::Mat& img, const PoseHints& h) -> std::optional<Detection> {
     for (Detection& d : rec_->locate(img, h))
       if (d.model == model.name) return d;
     return std::nullopt;
   };
-  std::optional<Detection> d = find(hints);
-  if (!d && !hints.empty()) d = find({});
-  if (!d) fault("the camera does not see object '" + object_->id + "'");
-  ImagePose ip = d->pose;
-  if (model.symmetry_order != 1) ip = nearestEquivalent(model, ip, tableToImagePose(calib_, last ? *last : start_hint_).theta);
-  Pose2 p = imageToTablePose(calib_, ip);
-  p.theta = wrapTwoPi(p.theta);
+  const int attempts = std::max(1, cfg_.recognize_attempts);
+  for (int attempt = 1;; ++attempt) {
+    int64_t index = 0;
+    double stamp = 0;
+    const cv::Mat img = fetchFrame(index, stamp);
+    ++recognizer_frames_;
+    std::optional<Detection> d = find(img, hints);
+    if (!d && !hints.empty()) d = find(img, {});
+    if (!d) {
+      ++recognizer_failures_;
+      if (attempt >= attempts)
+        fault("the camera does not see object '" + object_->id + "' (" + std::to_string(attempts) +
+              " frames in a row); no push is sent");
+      continue;
+    }
+    ImagePose ip = d->pose;
+    if (model.symmetry_order != 1) ip = nearestEquivalent(model, ip, tableToImagePose(calib_, last ? *last : start_hint_).theta);
+    Pose2 p = imageToTablePose(calib_, ip);
+    p.theta = wrapTwoPi(p.theta);
+    std::lock_guard<std::mutex> g(mu_);
+    last_pose_ = p;
+    readings_.push_back({index, stamp, p, d->score});
+    return p;
+  }
+}
+
+std::vector<HardwareWorld::Reading> HardwareWorld::readings() const {
   std::lock_guard<std::mutex> g(mu_);
-  last_pose_ = p;
-  return p;
+  return readings_;
 }
 
 PushResult HardwareWorld::act(const PushAction& push) {
@@ -398,7 +427,9 @@ json HardwareWorld::status() const {
   j["camera"] = {{"frames", frames_},
                  {"last_stamp_s", last_stamp_ < 0 ? 0.0 : last_stamp_},
                  {"age_ms", age},
-                 {"stale", stale_}};
+                 {"stale", stale_},
+                 {"recognized_frames", recognizer_frames_.load()},
+                 {"recognizer_failures", recognizer_failures_.load()}};
   j["pushes"] = pushes_.load();
   j["table"] = {{"origin", vec3(cfg_.geometry.table_origin)},
                 {"yaw", cfg_.geometry.table_yaw},
@@ -441,12 +472,18 @@ HardwareWorldConfig rigConfigFromOptions(const json& options) {
     else if (k == "reply_timeout_ms") c.reply_timeout_ms = count(1, 600000);
     else if (k == "max_frame_age_ms") c.max_frame_age_ms = count(1, 600000);
     else if (k == "frame_attempts") c.frame_attempts = count(1, 100);
+    else if (k == "recognize_attempts") c.recognize_attempts = count(1, 100);
+    else if (k == "camera_pixel_mm") {
+      if (!v.is_number() || !(v.get<double>() >= 0.2 && v.get<double>() <= 50))
+        throw InputError("", path, "expects the camera's pixel size in millimetres, 0.2 to 50");
+      c.camera_pixel_m = v.get<double>() / 1000;
+    }
     else if (k == "frame_encoding") {
       if (!v.is_string() || (v != "png" && v != "gray8")) throw InputError("", path, "expects \"png\" or \"gray8\"");
       c.frame_encoding = v.get<std::string>();
     } else
       throw InputError("", path, "unknown rig option (address, connect_timeout_ms, reply_timeout_ms, max_frame_age_ms, "
-                                 "frame_attempts, frame_encoding)");
+                                 "frame_attempts, recognize_attempts, camera_pixel_mm, frame_encoding)");
   }
   return c;
 }

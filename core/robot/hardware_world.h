@@ -28,7 +28,15 @@ struct HardwareWorldConfig {
   PumaModel model = puma560();
   RigGeometry geometry;
   PushPlanOptions plan;
-  HoughParams hough;
+  /// The recognizer's parameters; nullopt (the default): derived from the scene's calibration and
+  /// the object's size (sceneVisionParams, core/vision/scale_params.h), so any frame size works.
+  std::optional<HoughParams> hough;
+  /// Frames read for one reading when the recognizer does not find the object in a frame (a failed
+  /// frame is counted and read again); all failing: the run stops with "the camera does not see …".
+  int recognize_attempts = 3;
+  /// > 0: the camera has pixels of this size on the table (pixelSizeCamera over the workspace, as
+  /// lcnp-rig --camera-pixel-mm makes it) instead of the scene's calibration.
+  double camera_pixel_m = 0;
   double obstacle_height = 0.0254;   // the static obstacles' height for the approach, m
 };
 
@@ -54,6 +62,20 @@ class HardwareWorld : public World {
   PushPlan checkPush(const PushAction& push) const;
   int pushes() const { return pushes_; }
 
+  /// One pose the engine was given: the frame it was recognized in and the table pose.
+  struct Reading {
+    int64_t frame_index = 0;  // the rig's camera counter
+    double stamp_s = 0;       // rig time the frame was taken
+    Pose2 pose;
+    double score = 0;         // the recognizer's
+  };
+  /// Every reading so far (one per recognized frame: sense() and the reading after each push).
+  std::vector<Reading> readings() const;
+  /// Frames given to the recognizer, and those in which it did not find the object.
+  int recognizerFrames() const { return recognizer_frames_; }
+  int recognizerFailures() const { return recognizer_failures_; }
+  const HoughParams& recognizerParams() const { return rec_->params(); }
+
  private:
   void ensureLink();
   /// Connects, retrying a refused connection (a rig that is restarting) until timeout_ms passed.
@@ -62,6 +84,8 @@ class HardwareWorld : public World {
   /// whether the rig confirmed it at rest, so the run's message tells what the arm is doing.
   [[noreturn]] void faultInMotion(const std::string& what);
   Pose2 readPose();
+  /// One fresh frame from the rig (stale ones asked again, up to frame_attempts); its index and stamp.
+  cv::Mat fetchFrame(int64_t& index, double& stamp);
   std::vector<TableObject> tableObjects(const Pose2& object_pose) const;
   [[noreturn]] void fault(const std::string& what);
 
@@ -91,6 +115,8 @@ class HardwareWorld : public World {
   bool fault_stopped_ = false;  // a fault sent the rig an e-stop: release it before the next motion
   std::atomic<int> pushes_{0};
   int64_t next_id_ = 1;
+  std::vector<Reading> readings_;
+  std::atomic<int> recognizer_frames_{0}, recognizer_failures_{0};
 };
 
 /// Checks the "rig" backend's options (below) without connecting: InputError naming the option and
@@ -99,7 +125,7 @@ HardwareWorldConfig rigConfigFromOptions(const nlohmann::json& options);
 
 /// The Session's "rig" backend: a HardwareWorld from backend options {"address": "HOST:PORT"
 /// (default rigDefaultAddress()), "connect_timeout_ms", "reply_timeout_ms", "max_frame_age_ms",
-/// "frame_attempts", "frame_encoding": "png"|"gray8"}. Throws InputError for a bad option.
+/// "frame_attempts", "recognize_attempts", "camera_pixel_mm", "frame_encoding": "png"|"gray8"}. Throws InputError for a bad option.
 std::shared_ptr<World> makeHardwareWorld(const Scene& scene, const Object& object, const Pose2& start,
                                          const nlohmann::json& options);
 

@@ -18,7 +18,7 @@ void parseRigFault(const std::string& spec, RigFaults& f) {
   const std::string key = spec.substr(0, eq);
   const char* kinds =
       "drop-link-after-pushes=N, delay-ms=N, stale-frames-after=N, reject-command=N, garbage-after-pushes=N, "
-      "oversized-line-after-pushes=N, restart-after-pushes=N, restart-ms=N";
+      "oversized-line-after-pushes=N, restart-after-pushes=N, restart-ms=N, hide-object-every=N";
   if (eq == std::string::npos || eq + 1 == spec.size())
     throw InputError("", "", "--fault expects KIND=N (" + std::string(kinds) + "), got '" + spec + "'");
   long v = 0;
@@ -36,6 +36,10 @@ void parseRigFault(const std::string& spec, RigFaults& f) {
   } else if (key == "garbage-after-pushes") f.garbage_after_pushes = int(v);
   else if (key == "oversized-line-after-pushes") f.oversized_after_pushes = int(v);
   else if (key == "restart-after-pushes") f.restart_after_pushes = int(v);
+  else if (key == "hide-object-every") {
+    if (v < 1) throw InputError("", "", "--fault hide-object-every: expects a period >= 1 frame");
+    f.hide_object_every = int(v);
+  }
   else if (key == "restart-ms") {
     if (v > 60000) throw InputError("", "", "--fault restart-ms: at most 60000 ms");
     f.restart_ms = int(v);
@@ -426,7 +430,15 @@ void VirtualRig::sendFrame(const RigFrameRequest& r) {
     f.data = base64Encode(bytes.data(), bytes.size());
   } else {
     const double stamp = rigTime();
-    cv::Mat img = renderFrame(c_.camera, c_.scene, {{c_.object, pose}}, c_.seed * 1000003ull + uint64_t(n));
+    const int H = c_.faults.hide_object_every;
+    const bool hidden = H >= 1 && (n + 1) % H == 0;  // the object is out of the camera's sight in this frame
+    std::vector<PlacedObject> shown;
+    if (!hidden) shown.push_back({c_.object, pose});
+    cv::Mat img = renderFrame(c_.camera, c_.scene, shown, c_.seed * 1000003ull + uint64_t(n));
+    {
+      std::lock_guard<std::mutex> g(mu_);
+      frame_truth_.push_back({n + 1, pose, hidden});
+    }
     f.index = n + 1;
     f.stamp_s = stamp;
     f.width = img.cols;
@@ -452,6 +464,11 @@ void VirtualRig::sendFrame(const RigFrameRequest& r) {
 
 // ---------------------------------------------------------------------------------------------
 // Simulation
+
+std::vector<VirtualRig::FrameTruth> VirtualRig::frameTruths() const {
+  std::lock_guard<std::mutex> g(mu_);
+  return frame_truth_;
+}
 
 RigStatus VirtualRig::statusLocked() const {
   RigStatus s;

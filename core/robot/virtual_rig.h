@@ -35,10 +35,11 @@ struct RigFaults {
   int oversized_after_pushes = -1;  // >= 0: in the middle of push N+1 the rig sends one line over kRigMaxLineBytes
   int restart_after_pushes = -1;    // >= 0: in the middle of push N+1 the rig restarts (below)
   int restart_ms = 500;             // how long a restart keeps the port closed (wall ms)
+  int hide_object_every = -1;       // >= 1: every N-th frame shows the table without the object (hidden, e.g. by the arm)
 };
 /// Parses one --fault spec ("drop-link-after-pushes=N", "delay-ms=N", "stale-frames-after=N",
 /// "reject-command=N", "garbage-after-pushes=N", "oversized-line-after-pushes=N",
-/// "restart-after-pushes=N", "restart-ms=N") into `f`. Throws InputError naming the spec.
+/// "restart-after-pushes=N", "restart-ms=N", "hide-object-every=N") into `f`. Throws InputError naming the spec.
 void parseRigFault(const std::string& spec, RigFaults& f);
 
 /// The default start joints: the toolbox's nominal pose with q3 within its travel (tip above the table).
@@ -103,6 +104,14 @@ class VirtualRig {
   /// Trajectories accepted when the first stale frame went out (-1: none went out yet).
   int64_t trajectoriesAtFirstStaleFrame() const { return trajectories_at_stale_; }
   std::vector<std::string> faults() const;
+  /// The truth behind each fresh frame served (a repeated stale frame adds none): its index, where
+  /// the object lay when it was taken, and whether the frame hid it.
+  struct FrameTruth {
+    int64_t index = 0;
+    Pose2 pose;
+    bool hidden = false;
+  };
+  std::vector<FrameTruth> frameTruths() const;
   double rigTime() const;
   /// Cuts the current client's link now (as a pulled cable).
   void dropLink(const std::string& why = "link dropped");
@@ -157,6 +166,8 @@ class VirtualRig {
     int64_t index = 0;
     double stamp = 0;
   } stale_;
+
+  std::vector<FrameTruth> frame_truth_;  // under mu_
 
   mutable std::mutex client_mu_;  // guards client_ (the link itself is thread-safe)
   std::shared_ptr<RigLink> client_;

@@ -82,6 +82,9 @@ std::vector<ParamSpec> declaredSpecs() {
       I("max_steps", "Max pushes", eng.max_steps, 1, 100000, "engine", "Pushes before a run gives up."),
       I("max_tries", "Max tries per segment", eng.max_tries, 1, 10000, "engine", "Pushes before a segment counts as failed."),
       I("max_replans", "Max replans", eng.max_replans, 0, 1000, "engine", "Replans before a run gives up."),
+      I("max_failed_pushes", "Stop after failed pushes", eng.max_failed_pushes, 0, 100000, "engine",
+        "Pushes in a row that complete no segment (replans included) after which the run stops; 0 = never "
+        "(the thesis stopped its peg-in-hole attempts after 100, §5.4)."),
       I("limit_cycle_window", "Limit-cycle window", eng.limit_cycle_window, 2, 1000, "engine",
         "Pushes without progress, revisiting cells, that count as a limit cycle."),
       B("limit_cycle_replan", "Replan on a limit cycle", eng.limit_cycle_replan, "engine",
@@ -277,6 +280,7 @@ EngineParams engineParamsOf(const Params& p) {
   e.max_steps = p.integer("max_steps");
   e.max_tries = p.integer("max_tries");
   e.max_replans = p.integer("max_replans");
+  e.max_failed_pushes = p.integer("max_failed_pushes");
   e.limit_cycle_window = p.integer("limit_cycle_window");
   e.goal_samples = p.integer("goal_samples");
   e.goal_margin = p.num("goal_margin");

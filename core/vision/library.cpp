@@ -45,19 +45,45 @@ Calibration sceneCalibration(const Scene& s, bool* from_scene) {
   }
 }
 
-std::vector<Model> modelsFromScene(const Scene& s, const Calibration& c, const ModelParams& p) {
-  Vec2 mid{0.5 * (s.workspace.xmin + s.workspace.xmax), 0.5 * (s.workspace.ymin + s.workspace.ymax)};
-  cv::Matx22d A = tableToImageJacobian(c, mid);
+namespace {
+Vec2 workspaceCentre(const Scene& s) {
+  return {0.5 * (s.workspace.xmin + s.workspace.xmax), 0.5 * (s.workspace.ymin + s.workspace.ymax)};
+}
+std::vector<Model> sceneModels(const Scene& s, const Calibration& c, const ModelParams& p, double blur_px) {
+  cv::Matx22d A = tableToImageJacobian(c, workspaceCentre(s));
   std::vector<Model> out;
   for (size_t i = 0; i < s.objects.size(); ++i) {
     try {
-      out.push_back(buildModelFromPolygon(s.objects[i].polygon, A, s.objects[i].id, p));
+      out.push_back(buildModelFromPolygon(s.objects[i].polygon, A, s.objects[i].id, p, 50, 200, blur_px));
     } catch (const InputError& e) {
       throw InputError(s.source_file, "/objects/" + std::to_string(i), e.reason);
     }
   }
   if (out.empty()) throw InputError(s.source_file, "/objects", "the scene has no object to look for");
   return out;
+}
+} // namespace
+
+std::vector<Model> modelsFromScene(const Scene& s, const Calibration& c, const ModelParams& p) {
+  return sceneModels(s, c, p, 0.8);
+}
+
+std::vector<Model> modelsFromScene(const Scene& s, const Calibration& c, const VisionParams& v) {
+  return sceneModels(s, c, v.model, v.model_blur_px);
+}
+
+VisionScale sceneVisionScale(const Scene& s, const Calibration& c, const std::vector<std::string>& ids) {
+  std::vector<Polygon> polys;
+  for (const Object& o : s.objects)
+    if (ids.empty() || std::find(ids.begin(), ids.end(), o.id) != ids.end()) polys.push_back(o.polygon);
+  for (const std::string& id : ids)
+    if (!s.findObject(id)) throw InputError(s.source_file, "/objects", "no object '" + id + "' in the scene");
+  if (polys.empty()) throw InputError(s.source_file, "/objects", "the scene has no object to look for");
+  return visionScaleOf(c, workspaceCentre(s), polys);
+}
+
+VisionParams sceneVisionParams(const Scene& s, const Calibration& c, const std::vector<std::string>& ids) {
+  return visionParamsFor(sceneVisionScale(s, c, ids));
 }
 
 cv::Mat obstacleEdgeMask(const Scene& s, const Calibration& c, double width_px) {

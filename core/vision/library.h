@@ -3,6 +3,7 @@
 // the scene's calibration, and detections as JSON (what `lcnp locate`, the studio and the browser show).
 #include "core/scene/scene.h"
 #include "core/vision/recognizer.h"
+#include "core/vision/scale_params.h"
 
 #include <nlohmann/json.hpp>
 
@@ -22,6 +23,14 @@ Calibration sceneCalibration(const Scene& s, bool* from_scene = nullptr);
 /// Models of the scene's objects, rendered through the calibration's local scale at the workspace
 /// centre (so a model's θ = 0 is the object's table θ = 0, its reference point the area centroid).
 std::vector<Model> modelsFromScene(const Scene& s, const Calibration& c, const ModelParams& p = {});
+/// The same with parameters derived from the scale (visionParamsFor): its model parameters and blur.
+std::vector<Model> modelsFromScene(const Scene& s, const Calibration& c, const VisionParams& v);
+
+/// The scale the scene's camera sees its objects at (visionScaleOf at the workspace centre, over
+/// `object_ids`, every object when empty). InputError when an id is not an object of the scene.
+VisionScale sceneVisionScale(const Scene& s, const Calibration& c, const std::vector<std::string>& object_ids = {});
+/// The recognizer's parameters for the scene's camera and objects: visionParamsFor(sceneVisionScale(...)).
+VisionParams sceneVisionParams(const Scene& s, const Calibration& c, const std::vector<std::string>& object_ids = {});
 
 /// The static obstacles' outlines drawn `width_px` wide into a calibration-sized mask, for
 /// HoughRecognizer::setStaticMask (empty when the scene has no obstacle).

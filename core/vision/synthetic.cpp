@@ -1,5 +1,6 @@
 #include "core/vision/synthetic.h"
 #include "core/util/error.h"
+#include "core/vision/scale_params.h"
 
 #include <opencv2/imgproc.hpp>
 
@@ -10,6 +11,19 @@ namespace lcnp {
 SyntheticCamera defaultSyntheticCamera(const Box2& ws) {
   SyntheticCamera c;
   c.calib = syntheticCalibration(ws.xmin, ws.ymin, ws.xmax, ws.ymax, 512, 484, 1000.0);
+  return c;
+}
+
+SyntheticCamera pixelSizeCamera(const Box2& ws, double pixel_m) {
+  if (!(pixel_m >= 0.0002 && pixel_m <= 0.05))
+    throw InputError("", "", "camera pixel size must be 0.2 mm to 50 mm (got " + std::to_string(pixel_m * 1000) + " mm)");
+  constexpr int margin = 4;
+  const int w = int(std::ceil((ws.xmax - ws.xmin) / pixel_m)) + 2 * margin;
+  const int h = int(std::ceil((ws.ymax - ws.ymin) / pixel_m)) + 2 * margin;
+  if (w > 4096 || h > 4096) throw InputError("", "", "camera frame would be " + std::to_string(w) + " x " + std::to_string(h) + " pixels (at most 4096 a side)");
+  SyntheticCamera c;
+  c.calib = syntheticCalibration(ws.xmin, ws.ymin, ws.xmax, ws.ymax, w, h, 1.0 / pixel_m);
+  c.blur_sigma = kOpticsBlurM / pixel_m;
   return c;
 }
 

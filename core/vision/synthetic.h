@@ -26,6 +26,12 @@ struct SyntheticCamera {
 /// The thesis-like camera: 512 × 484, about 1 px per mm, the 18 in workspace centred, mirrored.
 SyntheticCamera defaultSyntheticCamera(const Box2& workspace = Box2{0, 0, 0.4572, 0.4572});
 
+/// A camera whose pixels are `pixel_m` squares on the table (§5.4: the thesis's quantized frames had
+/// 5 mm pixels): the workspace seen mirrored with a 4-pixel margin, each pixel the area average of
+/// what it covers (4 × 4 supersampling), the optics' 0.8 mm blur in these pixels and the default noise.
+/// Throws InputError unless 0.0002 ≤ pixel_m ≤ 0.05 and the frame stays within 4096 pixels a side.
+SyntheticCamera pixelSizeCamera(const Box2& workspace, double pixel_m);
+
 /// An object of the scene at a table pose.
 struct PlacedObject {
   std::string id;

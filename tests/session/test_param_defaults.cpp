@@ -58,6 +58,7 @@ const std::map<std::string, std::function<json(const Built&)>>& readers() {
       {"max_steps", [](const Built& b) { return b.eng.max_steps; }},
       {"max_tries", [](const Built& b) { return b.eng.max_tries; }},
       {"max_replans", [](const Built& b) { return b.eng.max_replans; }},
+      {"max_failed_pushes", [](const Built& b) { return b.eng.max_failed_pushes; }},
       {"limit_cycle_window", [](const Built& b) { return b.eng.limit_cycle_window; }},
       {"limit_cycle_replan", [](const Built& b) { return b.eng.limit_cycle_replan; }},
       {"skip_refused", [](const Built& b) { return b.eng.skip_refused; }},

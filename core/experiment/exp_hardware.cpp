@@ -1,0 +1,243 @@
+// §5.4 on the virtual rig with vision in the loop: the five kinds of hardware experiment (translation,
+// rotation, sliding along a wall, pushing between objects, peg-in-hole) run over the rig protocol
+// against an in-process lcnp-rig on 127.0.0.1, the pose SENSED each cycle by the Hough recognizer
+// from the rig's camera frames at the thesis's quantized resolution (5 mm pixels, 8-bit, noisy),
+// its parameters derived from that pixel size (core/vision/scale_params.h). Each attempt is run
+// again in simulation (SimWorld, the same seed and profile) for the contexts the thesis compared.
+// The peg-in-hole attempts stop after 100 pushes in a row that complete no segment, as the thesis's did.
+#include "core/experiment/exp_common.h"
+
+#include "core/robot/hardware_world.h"
+#include "core/robot/virtual_rig.h"
+#include "core/scene/scene_io.h"
+#include "core/session/session.h"
+#include "core/vision/calibration.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+namespace lcnp::exp {
+
+namespace {
+
+constexpr double kPixelM = 0.005;        // the thesis's quantized frames (§5.4)
+constexpr double kTimeScale = 2000;      // rig seconds per wall second
+constexpr int kFailedPushStop = 100;     // the thesis stopped a peg-in-hole attempt after 100 failed pushes
+
+struct HwTask {
+  const char* kind;
+  const char* scene;
+  const char* task;
+  const char* thesis;  // what the thesis says of the kind
+  int attempts, quick_attempts;
+  int max_steps;
+};
+
+const HwTask kTasks[] = {
+    {"translation", "open-table", "l-translate", "\"quite easy\" with vision sensing (Fig. 5-7)", 3, 1, 300},
+    {"rotation", "open-table", "l-rotate", "\"quite easy\" with vision sensing (Fig. 5-8)", 3, 1, 300},
+    {"wall slide", "wall-slide", "slide-above", "\"worked quite smoothly\" (Fig. 5-9)", 3, 1, 300},
+    {"between objects", "gap", "l-through-gap", "\"also worked\"", 3, 1, 300},
+    {"peg-in-hole", "peg-in-hole", "insert", "completed in 7 of 10 attempts (3 stopped after 100 failed pushes)", 10, 1,
+     600},
+};
+
+struct Attempt {
+  int seed = 0;
+  bool success = false, stopped = false;
+  int pushes = 0, frames = 0, failures = 0;
+  size_t contexts = 0, sim_contexts = 0;
+  bool sim_success = false;
+  int sim_pushes = 0;
+  double sense_err_mm = 0, sense_err_max_mm = 0;  // recognized vs true position of the same frame
+  std::string failure;
+};
+
+bool withinGoal(const Task& t, const Pose2& p) {
+  return std::hypot(p.x - t.goal.x, p.y - t.goal.y) <= t.tolerance.position &&
+         std::abs(wrapPi(p.theta - t.goal.theta)) <= t.tolerance.theta;
+}
+
+void prepare(Session& s, const Scene& scene, const HwTask& t, const ExperimentOptions& o, int seed) {
+  s.setScene(scene);
+  s.selectTask(t.task);
+  s.setProfile(o.profile);
+  s.setParam("seed", seed);
+  s.setParam("max_steps", t.max_steps);
+  if (std::string(t.kind) == "peg-in-hole") s.setParam("max_failed_pushes", kFailedPushStop);
+}
+
+Attempt runAttempt(const Scene& scene, const SyntheticCamera& cam, const HwTask& t, const ExperimentOptions& o, int seed) {
+  Attempt a;
+  a.seed = seed;
+  VirtualRigConfig rc = virtualRigConfig(scene, t.task);
+  rc.port = 0;  // an ephemeral port on 127.0.0.1
+  rc.seed = uint64_t(seed);
+  rc.time_scale = kTimeScale;
+  rc.camera = cam;
+  rc.camera_set = true;
+  VirtualRig rig(rc);
+  rig.start();
+  Session s;
+  prepare(s, scene, t, o, seed);
+  s.setBackend("rig", {{"address", rig.address()}});
+  const RunMetrics m = s.run();
+  a.pushes = m.steps;
+  a.contexts = m.contexts_seen.size();
+  a.success = withinGoal(*scene.findTask(t.task), rig.objectPose());  // the rig's truth, not the camera's
+  a.stopped = m.failure.rfind("stopped:", 0) == 0;
+  a.failure = m.failure;
+  if (auto hw = std::dynamic_pointer_cast<HardwareWorld>(s.liveWorld())) {
+    a.frames = hw->recognizerFrames();
+    a.failures = hw->recognizerFailures();
+    const auto truths = rig.frameTruths();
+    double sum = 0;
+    int n = 0;
+    for (const HardwareWorld::Reading& r : hw->readings())
+      for (const VirtualRig::FrameTruth& f : truths)
+        if (f.index == r.frame_index && !f.hidden) {
+          const double e = 1000 * std::hypot(r.pose.x - f.pose.x, r.pose.y - f.pose.y);
+          sum += e;
+          a.sense_err_max_mm = std::max(a.sense_err_max_mm, e);
+          ++n;
+          break;
+        }
+    a.sense_err_mm = n ? sum / n : 0;
+  }
+  rig.stop();
+  Session sim;  // the same attempt in simulation: the thesis's error models instead of the camera
+  prepare(sim, scene, t, o, seed);
+  const RunMetrics ms = sim.run();
+  a.sim_contexts = ms.contexts_seen.size();
+  a.sim_success = ms.success;
+  a.sim_pushes = ms.steps;
+  return a;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+} // namespace
+
+ExperimentResult hardwareRuns(const ExperimentOptions& o) {
+  ExperimentResult r;
+  nlohmann::json tasks = nlohmann::json::array();
+  Plot ctx;
+  ctx.title = "Contexts met per attempt: the rig (5 mm camera) and the simulator, profile " + o.profile;
+  ctx.x_label = "task";
+  ctx.y_label = "contexts met (mean over attempts)";
+  PlotSeries rigBars, simBars;
+  rigBars.name = "rig, vision in the loop";
+  simBars.name = "simulator";
+  rigBars.style = simBars.style = SeriesStyle::Bars;
+  simBars.rgb = Rgb3{255, 127, 14};
+  std::string head;
+  int total_frames = 0, total_failures = 0;
+  for (const HwTask& t : kTasks) {
+    const auto t0 = std::chrono::steady_clock::now();
+    Scene scene = loadScene(resolveScenePath(t.scene));
+    const SyntheticCamera cam = pixelSizeCamera(scene.workspace, kPixelM);
+    scene.camera_json = calibrationToJson(cam.calib);  // the engine's calibration is the rig camera's
+    const int n = o.seeds > 0 ? o.seeds : (o.quick ? t.quick_attempts : t.attempts);
+    std::vector<Attempt> at;
+    for (int seed = 1; seed <= n; ++seed) {
+      at.push_back(runAttempt(scene, cam, t, o, seed));
+      const Attempt& a = at.back();
+      char line[300];
+      std::snprintf(line, sizeof line, "hardware: %s seed %d: %s, %d pushes, %zu contexts (sim %zu), %d/%d frames unrecognized%s%s",
+                    t.kind, seed, a.success ? "goal" : "no goal", a.pushes, a.contexts, a.sim_contexts, a.failures, a.frames,
+                    a.failure.empty() ? "" : "; ", a.failure.c_str());
+      say(o, line);
+    }
+    int ok = 0, stopped = 0, sim_ok = 0, frames = 0, failures = 0;
+    std::vector<double> pushes, sim_pushes;
+    double ctx_rig = 0, ctx_sim = 0, err = 0, err_max = 0;
+    nlohmann::json runs = nlohmann::json::array();
+    for (const Attempt& a : at) {
+      ok += a.success;
+      stopped += a.stopped;
+      sim_ok += a.sim_success;
+      frames += a.frames;
+      failures += a.failures;
+      pushes.push_back(a.pushes);
+      sim_pushes.push_back(a.sim_pushes);
+      ctx_rig += double(a.contexts) / n;
+      ctx_sim += double(a.sim_contexts) / n;
+      err += a.sense_err_mm / n;
+      err_max = std::max(err_max, a.sense_err_max_mm);
+      runs.push_back({{"seed", a.seed}, {"success", a.success}, {"stopped", a.stopped}, {"pushes", a.pushes},
+                      {"contexts", a.contexts}, {"sim_contexts", a.sim_contexts}, {"sim_success", a.sim_success},
+                      {"sim_pushes", a.sim_pushes}, {"frames", a.frames}, {"recognizer_failures", a.failures},
+                      {"sense_error_mm_mean", a.sense_err_mm}, {"sense_error_mm_max", a.sense_err_max_mm},
+                      {"failure", a.failure}});
+    }
+    total_frames += frames;
+    total_failures += failures;
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    tasks.push_back({{"kind", t.kind},
+                     {"scene", t.scene},
+                     {"task", t.task},
+                     {"attempts", n},
+                     {"successes", ok},
+                     {"stopped_after_failed_pushes", stopped},
+                     {"median_pushes", median(pushes)},
+                     {"sim_successes", sim_ok},
+                     {"sim_median_pushes", median(sim_pushes)},
+                     {"contexts_mean", ctx_rig},
+                     {"sim_contexts_mean", ctx_sim},
+                     {"frames", frames},
+                     {"recognizer_failures", failures},
+                     {"sense_error_mm_mean", err},
+                     {"sense_error_mm_max", err_max},
+                     {"seconds", secs},
+                     {"runs", runs}});
+    ctx.categories.push_back(t.kind);
+    rigBars.x.push_back(double(ctx.categories.size() - 1));
+    rigBars.y.push_back(ctx_rig);
+    simBars.x.push_back(double(ctx.categories.size() - 1));
+    simBars.y.push_back(ctx_sim);
+
+    char ours[300];
+    std::snprintf(ours, sizeof ours, "%d/%d attempts reach the goal, median %.0f pushes (simulator: %d/%d, median %.0f); %d of %d frames unrecognized",
+                  ok, n, median(pushes), sim_ok, n, median(sim_pushes), failures, frames);
+    r.rows.push_back({"§5.4", std::string(t.kind) + " on the rig, 5 mm camera: goal reached, pushes, recognizer failures",
+                      t.thesis, ours, n, ""});
+    char cs[160];
+    std::snprintf(cs, sizeof cs, "%.1f on the rig vs %.1f in simulation (mean per attempt)", ctx_rig, ctx_sim);
+    const bool between = std::string(t.kind) == "between objects";
+    r.rows.push_back({"§5.4", std::string(t.kind) + ": contexts met on the rig vs in simulation",
+                      between ? "more controllers on hardware than in simulation (5 mm pixels)" : "not reported", cs, n,
+                      between && ctx_rig <= ctx_sim ? "the rig met no more contexts than the simulator in these attempts" : ""});
+    if (std::string(t.kind) == "peg-in-hole") {
+      char ps[120];
+      std::snprintf(ps, sizeof ps, "%d of %d", stopped, n);
+      r.rows.push_back({"§5.4, Fig. 5-10", "peg-in-hole attempts stopped after 100 pushes completing no segment", "3 of 10", ps,
+                        n, ""});
+    }
+    char h[200];
+    std::snprintf(h, sizeof h, "%s%s %d/%d", head.empty() ? "" : ", ", t.kind, ok, n);
+    head += h;
+  }
+  ctx.series = {rigBars, simBars};
+  savePlot(o, ctx, "hardware_contexts", r.files);
+  r.figures = {{"profile", o.profile},
+               {"pixel_mm", kPixelM * 1000},
+               {"time_scale", kTimeScale},
+               {"failed_push_stop", kFailedPushStop},
+               {"frames", total_frames},
+               {"recognizer_failures", total_failures},
+               {"tasks", tasks}};
+  char tail[160];
+  std::snprintf(tail, sizeof tail, " reach the goal on the rig with 5 mm frames; %d of %d frames unrecognized", total_failures,
+                total_frames);
+  r.headline = "hardware: " + head + tail;
+  return r;
+}
+
+} // namespace lcnp::exp
