@@ -42,7 +42,7 @@ HardwareWorld::HardwareWorld(const Scene& scene, const std::string& object_id, c
   for (const Model& m : modelsFromScene(scene_, calib_, mv))
     if (m.name == object_->id) rec_->addModel(m);
   if (rec_->models().empty()) throw InputError(scene_.source_file, "/objects", "no camera model for object '" + object_id + "'");
-  rec_->setStaticMask(obstacleEdgeMask(scene_, calib_));
+  rec_->setStaticMask(obstacleEdgeMask(scene_, calib_, vp.mask_width_px));
   client_ = std::make_unique<RigClient>(host_, port_);
   if (!connectWithin(cfg_.connect_timeout_ms)) client_->send(RigEStopRelease{});  // a new World is a new run
 }

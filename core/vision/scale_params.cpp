@@ -62,6 +62,7 @@ VisionParams visionParamsFor(const VisionScale& s) {
   v.model.features = f;
   v.hough.features = f;
   v.model_blur_px = std::clamp(kOpticsBlurM / s.pixel_m, 0.0, 2.0);
+  v.mask_width_px = std::max(1.0, kMaskWidthM / s.pixel_m);
 
   // θ cells: one pixel of arc at the model's radius, doubled per level (the thesis: 1°, 2°, 4°)
   const double arc_deg = 180.0 / kPi / r;

@@ -12,6 +12,7 @@
 //   histogram filter    rows of ≤ 3 entries are dropped (the thesis) unless the model has too few
 //                       edge points per edge for it
 //   hint window         the largest push (kHintReachM on the table) in pixels
+//   obstacle mask       kMaskWidthM across on the table (a part in a hole 6 mm wider keeps its edges)
 //   minimum score       0.6 of the edges confirmed within 1 px on a model ≥ 30 px in radius, rising
 //                       to 0.8 at ≤ 10 px (chance confirmations of a wrong pose grow as it shrinks)
 // The edge thresholds (175 % of the mean gradient, 25 grey levels a pixel) are ratios and grey levels
@@ -37,11 +38,13 @@ struct VisionParams {
   ModelParams model;
   HoughParams hough;
   double model_blur_px = 0.8;    // buildModelFromPolygon's blur_sigma
+  double mask_width_px = 5.0;    // obstacleEdgeMask's line width: kMaskWidthM, at least 1 px
 };
 
 constexpr double kMinCoarseRadiusPx = 10.0;  // a model smaller than this at a level votes too sparsely
 constexpr double kOpticsBlurM = 0.0008;      // the camera's blur on the table (σ, metres)
 constexpr double kHintReachM = 0.02;         // how far the biased search looks around the last pose
+constexpr double kMaskWidthM = 0.005;        // the static obstacles' edge mask, across (5 px at 1 mm)
 
 /// The parameters for models and frames at this scale (the thesis's at 1 mm pixels and its L).
 VisionParams visionParamsFor(const VisionScale& s);

@@ -3,6 +3,7 @@
 // 5 mm pixels (§5.4's quantized frames) within a tolerance tied to the pixel size, and says "not
 // found" — rather than giving a wrong pose — when the part is out of view, hidden or another part.
 #include "fixtures.h"
+#include "core/scene/scene_io.h"
 #include "core/vision/library.h"
 #include "core/vision/scale_params.h"
 
@@ -70,6 +71,7 @@ TEST(ScaleParams, TheThesisCameraGetsTheThesisParameters) {
   EXPECT_NEAR(v.model.row_bin_deg[2], 4.5f, 0.5f) << "the 1 in edge is 6 px at 1/4 resolution";
   EXPECT_NEAR(v.model_blur_px, 0.8, 1e-6);
   EXPECT_DOUBLE_EQ(v.hough.min_score, 0.6);
+  EXPECT_NEAR(v.mask_width_px, 5.0, 1e-6);
   EXPECT_DOUBLE_EQ(v.hough.features.rel_threshold, 1.75);
   EXPECT_DOUBLE_EQ(v.hough.features.abs_threshold, 25.0);
 }
@@ -158,6 +160,28 @@ TEST(ScaleParams, AnotherPartInViewIsNotTakenForTheOneLookedFor) {
         EXPECT_FALSE(r.find(renderFrame(r.cam, r.scene, poses, seed)).has_value())
             << "the " << other << " taken for the L, " << px * 1000 << " mm, seed " << seed;
       }
+    }
+  }
+}
+
+TEST(ScaleParams, APegInItsHoleKeepsEnoughEdgesOffTheObstacleMaskAtEveryPixelSize) {
+  // the library's peg-in-hole: a 1 in peg in a 1.5 in hole, 6.35 mm from each wall; the mask is 5 mm across on the
+  // table (5 px at 1 mm), so at 5 mm pixels it is one pixel wide and the peg's edges stay off it
+  const Scene s = loadScene(resolveScenePath("peg-in-hole"));
+  for (double px : kPixels) {
+    const SyntheticCamera cam = pixelSizeCamera(s.workspace, px);
+    const VisionParams vp = sceneVisionParams(s, cam.calib, {"peg"});
+    HoughRecognizer rec(vp.hough);
+    rec.addModel(modelsFromScene(s, cam.calib, vp).front());
+    rec.setStaticMask(obstacleEdgeMask(s, cam.calib, vp.mask_width_px));
+    for (double y : {0.30, 0.34, 0.35, 0.36, 0.3937}) {  // outside, at the entry, half in, all in
+      const Pose2 p{0.2286, y, kPi / 2};
+      const cv::Mat img = renderFrame(cam, s, {{"peg", p}}, 7);
+      PoseHints h{{"peg", tableToImagePose(cam.calib, Pose2{p.x + 0.006, p.y - 0.006, p.theta + 0.08})}};  // the last pose
+      const auto d = rec.locate(img, h);
+      ASSERT_EQ(d.size(), 1u) << px * 1000 << " mm, y " << y;
+      const Pose2 t = imageToTablePose(cam.calib, d[0].pose);
+      EXPECT_LE(std::hypot(t.x - p.x, t.y - p.y), 0.5 * px + 0.0005) << px * 1000 << " mm, y " << y;
     }
   }
 }
