@@ -36,17 +36,17 @@ struct HwTask {
 };
 
 const HwTask kTasks[] = {
-    {"translation", "open-table", "l-translate", "\"quite easy\" with vision sensing (Fig. 5-7)", 3, 1, 300},
-    {"rotation", "open-table", "l-rotate", "\"quite easy\" with vision sensing (Fig. 5-8)", 3, 1, 300},
-    {"wall slide", "wall-slide", "slide-above", "\"worked quite smoothly\" (Fig. 5-9)", 3, 1, 300},
-    {"between objects", "gap", "l-through-gap", "\"also worked\"", 3, 1, 300},
+    {"translation", "open-table", "l-translate", "\"quite easy\" with vision sensing (Fig. 5-7)", 5, 1, 300},
+    {"rotation", "open-table", "l-rotate", "\"quite easy\" with vision sensing (Fig. 5-8)", 5, 1, 300},
+    {"wall slide", "wall-slide", "slide-above", "\"worked quite smoothly\" (Fig. 5-9)", 5, 1, 300},
+    {"between objects", "gap", "l-through-gap", "\"also worked\"", 5, 1, 300},
     {"peg-in-hole", "peg-in-hole", "insert", "completed in 7 of 10 attempts (3 stopped after 100 failed pushes)", 10, 1,
      600},
 };
 
 struct Attempt {
   int seed = 0;
-  bool success = false, stopped = false;
+  bool success = false, true_goal = false, stopped = false;
   int pushes = 0, frames = 0, failures = 0;
   size_t contexts = 0, sim_contexts = 0;
   bool sim_success = false;
@@ -86,7 +86,10 @@ Attempt runAttempt(const Scene& scene, const SyntheticCamera& cam, const HwTask&
   const RunMetrics m = s.run();
   a.pushes = m.steps;
   a.contexts = m.contexts_seen.size();
-  a.success = withinGoal(*scene.findTask(t.task), rig.objectPose());  // the rig's truth, not the camera's
+  // success as the profile's goal rule judges it on the camera's poses (the engine knows no other);
+  // whether the rig's true pose lies within the task tolerance is counted beside it
+  a.success = m.success;
+  a.true_goal = withinGoal(*scene.findTask(t.task), rig.objectPose());
   a.stopped = m.failure.rfind("stopped:", 0) == 0;
   a.failure = m.failure;
   if (auto hw = std::dynamic_pointer_cast<HardwareWorld>(s.liveWorld())) {
@@ -149,18 +152,19 @@ ExperimentResult hardwareRuns(const ExperimentOptions& o) {
     for (int seed = 1; seed <= n; ++seed) {
       at.push_back(runAttempt(scene, cam, t, o, seed));
       const Attempt& a = at.back();
-      char line[300];
-      std::snprintf(line, sizeof line, "hardware: %s seed %d: %s, %d pushes, %zu contexts (sim %zu), %d/%d frames unrecognized%s%s",
-                    t.kind, seed, a.success ? "goal" : "no goal", a.pushes, a.contexts, a.sim_contexts, a.failures, a.frames,
+      char line[400];
+      std::snprintf(line, sizeof line, "hardware: %s seed %d: %s%s, %d pushes, %zu contexts (sim %zu), %d/%d frames unrecognized%s%s",
+                    t.kind, seed, a.success ? "success" : "failure", a.true_goal ? " (true pose in the goal)" : "", a.pushes, a.contexts, a.sim_contexts, a.failures, a.frames,
                     a.failure.empty() ? "" : "; ", a.failure.c_str());
       say(o, line);
     }
-    int ok = 0, stopped = 0, sim_ok = 0, frames = 0, failures = 0;
+    int ok = 0, true_ok = 0, stopped = 0, sim_ok = 0, frames = 0, failures = 0;
     std::vector<double> pushes, sim_pushes;
     double ctx_rig = 0, ctx_sim = 0, err = 0, err_max = 0;
     nlohmann::json runs = nlohmann::json::array();
     for (const Attempt& a : at) {
       ok += a.success;
+      true_ok += a.true_goal;
       stopped += a.stopped;
       sim_ok += a.sim_success;
       frames += a.frames;
@@ -171,7 +175,7 @@ ExperimentResult hardwareRuns(const ExperimentOptions& o) {
       ctx_sim += double(a.sim_contexts) / n;
       err += a.sense_err_mm / n;
       err_max = std::max(err_max, a.sense_err_max_mm);
-      runs.push_back({{"seed", a.seed}, {"success", a.success}, {"stopped", a.stopped}, {"pushes", a.pushes},
+      runs.push_back({{"seed", a.seed}, {"success", a.success}, {"true_pose_in_goal", a.true_goal}, {"stopped", a.stopped}, {"pushes", a.pushes},
                       {"contexts", a.contexts}, {"sim_contexts", a.sim_contexts}, {"sim_success", a.sim_success},
                       {"sim_pushes", a.sim_pushes}, {"frames", a.frames}, {"recognizer_failures", a.failures},
                       {"sense_error_mm_mean", a.sense_err_mm}, {"sense_error_mm_max", a.sense_err_max_mm},
@@ -185,6 +189,7 @@ ExperimentResult hardwareRuns(const ExperimentOptions& o) {
                      {"task", t.task},
                      {"attempts", n},
                      {"successes", ok},
+                     {"true_pose_in_goal", true_ok},
                      {"stopped_after_failed_pushes", stopped},
                      {"median_pushes", median(pushes)},
                      {"sim_successes", sim_ok},
@@ -203,17 +208,23 @@ ExperimentResult hardwareRuns(const ExperimentOptions& o) {
     simBars.x.push_back(double(ctx.categories.size() - 1));
     simBars.y.push_back(ctx_sim);
 
-    char ours[300];
-    std::snprintf(ours, sizeof ours, "%d/%d attempts reach the goal, median %.0f pushes (simulator: %d/%d, median %.0f); %d of %d frames unrecognized",
-                  ok, n, median(pushes), sim_ok, n, median(sim_pushes), failures, frames);
-    r.rows.push_back({"§5.4", std::string(t.kind) + " on the rig, 5 mm camera: goal reached, pushes, recognizer failures",
+    char ours[400];
+    std::snprintf(ours, sizeof ours,
+                  "%d/%d attempts succeed (%d with the true pose in the goal), median %.0f pushes (simulator: %d/%d, median %.0f); "
+                  "contexts met %.1f on the rig vs %.1f in simulation; %d of %d frames unrecognized",
+                  ok, n, true_ok, median(pushes), sim_ok, n, median(sim_pushes), ctx_rig, ctx_sim, failures, frames);
+    r.rows.push_back({"§5.4", std::string(t.kind) + " on the rig, 5 mm camera: goal reached, pushes, contexts, recognizer failures",
                       t.thesis, ours, n, ""});
-    char cs[160];
-    std::snprintf(cs, sizeof cs, "%.1f on the rig vs %.1f in simulation (mean per attempt)", ctx_rig, ctx_sim);
-    const bool between = std::string(t.kind) == "between objects";
-    r.rows.push_back({"§5.4", std::string(t.kind) + ": contexts met on the rig vs in simulation",
-                      between ? "more controllers on hardware than in simulation (5 mm pixels)" : "not reported", cs, n,
-                      between && ctx_rig <= ctx_sim ? "the rig met no more contexts than the simulator in these attempts" : ""});
+    if (std::string(t.kind) == "between objects") {
+      char cs[160], note[300];
+      std::snprintf(cs, sizeof cs, "%.1f on the rig vs %.1f in simulation (mean per attempt)", ctx_rig, ctx_sim);
+      std::snprintf(note, sizeof note,
+                    "the rig's camera errs by %.1f mm on average (worst %.1f mm) and its arm pushes as commanded, while the "
+                    "simulator draws the thesis's errors (1 cm ball, ±10°)",
+                    err, err_max);
+      r.rows.push_back({"§5.4", "pushing between objects: contexts met on the rig vs in simulation",
+                        "more controllers on hardware than in simulation (5 mm pixels)", cs, n, ctx_rig > ctx_sim ? "" : note});
+    }
     if (std::string(t.kind) == "peg-in-hole") {
       char ps[120];
       std::snprintf(ps, sizeof ps, "%d of %d", stopped, n);
@@ -234,7 +245,7 @@ ExperimentResult hardwareRuns(const ExperimentOptions& o) {
                {"recognizer_failures", total_failures},
                {"tasks", tasks}};
   char tail[160];
-  std::snprintf(tail, sizeof tail, " reach the goal on the rig with 5 mm frames; %d of %d frames unrecognized", total_failures,
+  std::snprintf(tail, sizeof tail, " succeed on the rig with 5 mm frames; %d of %d frames unrecognized", total_failures,
                 total_frames);
   r.headline = "hardware: " + head + tail;
   return r;

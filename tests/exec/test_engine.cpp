@@ -148,6 +148,37 @@ TEST(Engine, StuckControllerReplansThenFails) {
   EXPECT_EQ(m.replans, 2);
 }
 
+TEST(Engine, MaxFailedPushesStopsTheRunAcrossReplansAfterThatManyPushesCompletingNoSegment) {
+  // the thesis's §5.4 rule: an attempt was stopped after 100 pushes had failed to complete a segment.
+  // The controllers learned the object moving; on the table it is stuck fast: no segment completes.
+  Rig r = makeRig(1, false);
+  PushSimulator stuck = [](const Pose2& p, const PushAction&) { PushResult x; x.before = x.after = p; return x; };
+  r.world = std::make_shared<SimWorld>(stuck, r.task.start, SimWorldConfig{});
+  EngineParams p;
+  p.max_replans = 1000;
+  p.max_tries = 3;  // each segment fails after 3 pushes and replans; the count runs on across them
+  p.max_failed_pushes = 7;
+  Engine e(r.grid, r.lib, r.world, r.task, p);
+  const RunMetrics& m = e.run();
+  EXPECT_FALSE(m.success);
+  EXPECT_EQ(m.failure.rfind("stopped: 7 pushes", 0), 0u) << m.failure;
+  EXPECT_GE(m.steps, 7);
+  EXPECT_GE(m.replans, 1);
+  // the last segment that completed (if any) lies 7 pushes back: none completed since
+  int since = 0;
+  for (const LogRecord& rec : e.log()) {
+    if (rec.outcome.find("segment") != std::string::npos) since = 0;
+    if (rec.push) ++since;
+  }
+  EXPECT_EQ(since, 7);
+  // without the rule the same run goes on until its replans run out
+  p.max_failed_pushes = 0;
+  p.max_replans = 20;
+  r.world->setPose(r.task.start);
+  Engine e2(r.grid, r.lib, r.world, r.task, p);
+  EXPECT_GT(e2.run().steps, m.steps);
+}
+
 TEST(Engine, NoPathIsReported) {
   Rig r = makeRig(1, false);
   // Wall all the way across at x index 32 in every slice.

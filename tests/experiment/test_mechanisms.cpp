@@ -106,3 +106,27 @@ TEST(MechanismExperiment, SensorResolutionCheckCountsThePathsFeatures) {
   // The gap scene's tasks pass through a gap narrower than the sensing ball: some cells are below it.
   EXPECT_GT(f["cells_below"].get<int>(), 0);
 }
+
+TEST(MechanismExperiment, HardwareRunsTheFiveTasksOverTheRigWithTheRecognizersPoses) {
+  ExperimentResult r = runQuickMechanism("hardware");
+  EXPECT_EQ(r.figures["pixel_mm"], 5.0);
+  const json& tasks = r.figures["tasks"];
+  ASSERT_EQ(tasks.size(), 5u);
+  const char* kinds[] = {"translation", "rotation", "wall slide", "between objects", "peg-in-hole"};
+  int frames = 0;
+  for (size_t i = 0; i < 5; ++i) {
+    EXPECT_EQ(tasks[i]["kind"], kinds[i]);
+    EXPECT_GE(tasks[i]["frames"].get<int>(), tasks[i]["attempts"].get<int>()) << "every attempt sensed through the camera";
+    EXPECT_GE(tasks[i]["recognizer_failures"].get<int>(), 0);
+    // the poses are the camera's: off the rig's truth, by less than a 5 mm pixel
+    EXPECT_GT(tasks[i]["sense_error_mm_mean"].get<double>(), 0.05) << kinds[i];
+    EXPECT_LT(tasks[i]["sense_error_mm_max"].get<double>(), 5.0) << kinds[i];
+    frames += tasks[i]["frames"].get<int>();
+  }
+  EXPECT_EQ(r.figures["frames"], frames);
+  EXPECT_EQ(tasks[0]["successes"], tasks[0]["attempts"]) << "the translation reaches the goal on the rig";
+  EXPECT_GE(tasks[3]["contexts_mean"].get<double>(), 2.0) << "between the blocks the L meets contexts beyond free space";
+  bool peg_row = false;
+  for (const ThesisRow& row : r.rows) peg_row |= row.thesis == "3 of 10";
+  EXPECT_TRUE(peg_row) << "the peg-in-hole's stopped attempts beside the thesis's 3 of 10";
+}
