@@ -213,8 +213,17 @@ ExperimentResult hardwareRuns(const ExperimentOptions& o) {
                   "%d/%d attempts succeed (%d with the true pose in the goal), median %.0f pushes (simulator: %d/%d, median %.0f); "
                   "contexts met %.1f on the rig vs %.1f in simulation; %d of %d frames unrecognized",
                   ok, n, true_ok, median(pushes), sim_ok, n, median(sim_pushes), ctx_rig, ctx_sim, failures, frames);
+    // why attempts failed, in the words of the run (the first reason and how many failed so)
+    std::string why;
+    int same = 0;
+    for (const Attempt& a : at)
+      if (!a.success && !a.failure.empty()) {
+        if (why.empty()) why = a.failure.substr(0, 140);
+        same += a.failure.substr(0, 40) == why.substr(0, 40);
+      }
+    const std::string note = why.empty() ? "" : std::to_string(same) + " of the failures: " + why;
     r.rows.push_back({"§5.4", std::string(t.kind) + " on the rig, 5 mm camera: goal reached, pushes, contexts, recognizer failures",
-                      t.thesis, ours, n, ""});
+                      t.thesis, ours, n, note});
     if (std::string(t.kind) == "between objects") {
       char cs[160], note[300];
       std::snprintf(cs, sizeof cs, "%.1f on the rig vs %.1f in simulation (mean per attempt)", ctx_rig, ctx_sim);
@@ -228,8 +237,13 @@ ExperimentResult hardwareRuns(const ExperimentOptions& o) {
     if (std::string(t.kind) == "peg-in-hole") {
       char ps[120];
       std::snprintf(ps, sizeof ps, "%d of %d", stopped, n);
+      char pn[300];
+      std::snprintf(pn, sizeof pn,
+                    "no attempt stalled at the entry for 100 pushes: the virtual rig's camera errs by %.1f mm on average (worst "
+                    "%.1f mm) and its arm pushes as commanded, far less error than the thesis's rig",
+                    err, err_max);
       r.rows.push_back({"§5.4, Fig. 5-10", "peg-in-hole attempts stopped after 100 pushes completing no segment", "3 of 10", ps,
-                        n, ""});
+                        n, stopped == 0 ? pn : ""});
     }
     char h[200];
     std::snprintf(h, sizeof h, "%s%s %d/%d", head.empty() ? "" : ", ", t.kind, ok, n);
