@@ -5,6 +5,7 @@
 // its parameters derived from that pixel size (core/vision/scale_params.h). Each attempt is run
 // again in simulation (SimWorld, the same seed and profile) for the contexts the thesis compared.
 // The peg-in-hole attempts stop after 100 pushes in a row that complete no segment, as the thesis's did.
+#include "core/experiment/batch.h"
 #include "core/experiment/exp_common.h"
 
 #include "core/robot/hardware_world.h"
@@ -119,13 +120,6 @@ Attempt runAttempt(const Scene& scene, const SyntheticCamera& cam, const HwTask&
   return a;
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 } // namespace
 
 ExperimentResult hardwareRuns(const ExperimentOptions& o) {
@@ -191,9 +185,9 @@ ExperimentResult hardwareRuns(const ExperimentOptions& o) {
                      {"successes", ok},
                      {"true_pose_in_goal", true_ok},
                      {"stopped_after_failed_pushes", stopped},
-                     {"median_pushes", median(pushes)},
+                     {"median_pushes", statOf(pushes).median},
                      {"sim_successes", sim_ok},
-                     {"sim_median_pushes", median(sim_pushes)},
+                     {"sim_median_pushes", statOf(sim_pushes).median},
                      {"contexts_mean", ctx_rig},
                      {"sim_contexts_mean", ctx_sim},
                      {"frames", frames},
@@ -212,7 +206,7 @@ ExperimentResult hardwareRuns(const ExperimentOptions& o) {
     std::snprintf(ours, sizeof ours,
                   "%d/%d attempts succeed (%d with the true pose in the goal), median %.0f pushes (simulator: %d/%d, median %.0f); "
                   "contexts met %.1f on the rig vs %.1f in simulation; %d of %d frames unrecognized",
-                  ok, n, true_ok, median(pushes), sim_ok, n, median(sim_pushes), ctx_rig, ctx_sim, failures, frames);
+                  ok, n, true_ok, statOf(pushes).median, sim_ok, n, statOf(sim_pushes).median, ctx_rig, ctx_sim, failures, frames);
     // why attempts failed, in the words of the run (the first reason and how many failed so)
     std::string why;
     int same = 0;

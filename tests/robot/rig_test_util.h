@@ -13,9 +13,11 @@ namespace lcnp::test {
 
 inline Scene libraryScene(const std::string& name) { return loadScene(resolveScenePath(name)); }
 
+/// `camera`: the rig's camera instead of the scene's (e.g. pixelSizeCamera at 5 mm).
 inline std::unique_ptr<VirtualRig> startRig(const Scene& s, const std::string& task, uint64_t seed, double time_scale,
-                                            RigFaults faults = {}, int port = 0) {
+                                            RigFaults faults = {}, int port = 0, const SyntheticCamera* camera = nullptr) {
   VirtualRigConfig c = virtualRigConfig(s, task);
+  if (camera) c.camera = *camera;
   c.port = port;
   c.seed = seed;
   c.time_scale = time_scale;

@@ -22,16 +22,7 @@ struct FiveMm {
   SyntheticCamera cam = pixelSizeCamera(scene.workspace, kPixelM);
   FiveMm() { scene.camera_json = calibrationToJson(cam.calib); }
   std::unique_ptr<VirtualRig> rig(uint64_t seed, RigFaults f = {}) const {
-    VirtualRigConfig c = virtualRigConfig(scene, "l-translate");
-    c.port = 0;
-    c.seed = seed;
-    c.time_scale = 2000;
-    c.faults = f;
-    c.camera = cam;
-    c.camera_set = true;
-    auto r = std::make_unique<VirtualRig>(c);
-    r->start();
-    return r;
+    return startRig(scene, "l-translate", seed, 2000, f, 0, &cam);
   }
   void prepare(Session& s, const VirtualRig& rig, int seed) const {
     s.setScene(scene);
