@@ -139,6 +139,17 @@ void printSummary(const json& s) {
                 f["pushes"]["mean"].get<double>(), f["pushes"]["median"].get<double>(),
                 f["pusher_distance_m"]["mean"].get<double>(), f["contexts"]["mean"].get<double>(),
                 f["limit_cycles"].get<int>(), f["idle_pushes"].get<int>(), f["wall_ms"]["mean"].get<double>());
+  if (!s.contains("labels")) return;
+  for (const auto& [l, by] : s["labels"].items()) {
+    std::string line;
+    for (const auto& [m, f] : by.items()) {
+      char b[96];
+      std::snprintf(b, sizeof b, "  %s %d/%d (%.0f %%, %.1f pushes)", m.c_str(), f["successes"].get<int>(),
+                    f["runs"].get<int>(), 100 * f["success_rate"]["mean"].get<double>(), f["pushes"]["mean"].get<double>());
+      line += b;
+    }
+    std::printf("  label %-12s%s\n", l.c_str(), line.c_str());
+  }
 }
 
 int tasks(const cli::Args& a) {

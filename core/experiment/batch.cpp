@@ -12,6 +12,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -112,6 +113,7 @@ std::vector<BatchCombo> enumerateCombos(const BatchSpec& spec) {
         c.task = tasks[i].second.id;
         c.object = objects[i].first;
         c.shape = objects[i].second;
+        c.label = tasks[i].second.label;
         c.method = m;
         c.seed = seed;
         out.push_back(c);
@@ -174,6 +176,33 @@ BatchResult runUnits(const std::vector<std::vector<BatchCombo>>& units, const Ba
   std::vector<BatchRow> rows;
   std::exception_ptr error;
   auto stopped = [&] { return opt.cancel.cancelled() || error; };
+  // One C-space per (scene, object), built by the first thread that needs it and shared: it depends
+  // only on the scene, the object and the grid parameters (the same for every method).
+  std::mutex cspace_mu;
+  std::map<std::string, std::shared_future<std::shared_ptr<const OccupancyGrid>>> cspaces;
+  auto shareCSpace = [&](Session& s, const BatchCombo& c) {
+    const std::string key = c.scene + "\n" + c.object;
+    std::promise<std::shared_ptr<const OccupancyGrid>> mine;
+    std::shared_future<std::shared_ptr<const OccupancyGrid>> f;
+    bool build = false;
+    {
+      std::lock_guard<std::mutex> l(cspace_mu);
+      auto it = cspaces.find(key);
+      if (it == cspaces.end()) {
+        it = cspaces.emplace(key, mine.get_future().share()).first;
+        build = true;
+      }
+      f = it->second;
+    }
+    if (build) {
+      try {
+        mine.set_value(s.cspace());
+      } catch (...) {
+        mine.set_exception(std::current_exception());
+      }
+    }
+    s.adoptCSpace(f.get());
+  };
   auto work = [&] {
     // One Session per scene on this thread: the scene and C-space are loaded once.
     std::map<std::string, std::unique_ptr<Session>> sessions;
@@ -193,6 +222,7 @@ BatchResult runUnits(const std::vector<std::vector<BatchCombo>>& units, const Ba
           base = sp->params().toJson();
         }
         sp->selectTask(unit.front().task);
+        shareCSpace(*sp, unit.front());
         sp->clearControllers();  // every unit learns from scratch: rows do not depend on the schedule
         for (const BatchCombo& c : unit) {
           if (stopped()) break;
@@ -223,7 +253,7 @@ BatchResult runUnits(const std::vector<std::vector<BatchCombo>>& units, const Ba
 
 namespace {
 
-const char* const kColumns[] = {"index", "scene", "task", "object", "shape", "method", "seed", "success", "pushes",
+const char* const kColumns[] = {"index", "scene", "task", "object", "shape", "label", "method", "seed", "success", "pushes",
                                 "pusher_distance_m", "contexts", "controllers_built", "replans", "stuck",
                                 "limit_cycles", "idle_pushes", "position_error_m", "theta_error_deg", "wall_ms", "failure"};
 constexpr size_t kNumColumns = sizeof(kColumns) / sizeof(kColumns[0]);
@@ -287,7 +317,7 @@ std::string csvHeader() {
 std::string csvLine(const BatchRow& r) {
   const BatchCombo& c = r.combo;
   std::vector<std::string> f = {std::to_string(c.index), quoted(c.scene), quoted(c.task), quoted(c.object),
-                                quoted(c.shape), c.method, std::to_string(c.seed), r.success ? "1" : "0",
+                                quoted(c.shape), quoted(c.label), c.method, std::to_string(c.seed), r.success ? "1" : "0",
                                 std::to_string(r.pushes), num(r.pusher_distance), std::to_string(r.contexts),
                                 std::to_string(r.controllers_built), std::to_string(r.replans), std::to_string(r.stuck),
                                 std::to_string(r.limit_cycles), std::to_string(r.idle_pushes), num(r.position_error), num(radToDeg(r.theta_error)),
@@ -309,21 +339,22 @@ BatchRow parseCsvLine(const std::string& line) {
   r.combo.task = f[2];
   r.combo.object = f[3];
   r.combo.shape = f[4];
-  r.combo.method = f[5];
-  r.combo.seed = I(6);
-  r.success = I(7) != 0;
-  r.pushes = I(8);
-  r.pusher_distance = D(9);
-  r.contexts = I(10);
-  r.controllers_built = I(11);
-  r.replans = I(12);
-  r.stuck = I(13);
-  r.limit_cycles = I(14);
-  r.idle_pushes = I(15);
-  r.position_error = D(16);
-  r.theta_error = degToRad(D(17));
-  r.wall_ms = D(18);
-  r.failure = f[19];
+  r.combo.label = f[5];
+  r.combo.method = f[6];
+  r.combo.seed = I(7);
+  r.success = I(8) != 0;
+  r.pushes = I(9);
+  r.pusher_distance = D(10);
+  r.contexts = I(11);
+  r.controllers_built = I(12);
+  r.replans = I(13);
+  r.stuck = I(14);
+  r.limit_cycles = I(15);
+  r.idle_pushes = I(16);
+  r.position_error = D(17);
+  r.theta_error = degToRad(D(18));
+  r.wall_ms = D(19);
+  r.failure = f[20];
   return r;
 }
 
@@ -417,16 +448,18 @@ nlohmann::json byMethod(const std::vector<const BatchRow*>& rows) {
 
 nlohmann::json summarizeRows(const std::vector<BatchRow>& rows) {
   std::vector<const BatchRow*> all;
-  std::map<std::string, std::vector<const BatchRow*>> tasks, scenes;
+  std::map<std::string, std::vector<const BatchRow*>> tasks, scenes, labels;
   for (const BatchRow& r : rows) {
     all.push_back(&r);
     tasks[taskKey(r.combo)].push_back(&r);
     scenes[r.combo.scene].push_back(&r);
+    labels[r.combo.label.empty() ? "(none)" : r.combo.label].push_back(&r);
   }
-  nlohmann::json t = nlohmann::json::object(), s = nlohmann::json::object();
+  nlohmann::json t = nlohmann::json::object(), s = nlohmann::json::object(), l = nlohmann::json::object();
   for (const auto& [k, v] : tasks) t[k] = byMethod(v);
   for (const auto& [k, v] : scenes) s[k] = byMethod(v);
-  return {{"runs", rows.size()}, {"methods", byMethod(all)}, {"scenes", s}, {"tasks", t}};
+  for (const auto& [k, v] : labels) l[k] = byMethod(v);
+  return {{"runs", rows.size()}, {"methods", byMethod(all)}, {"scenes", s}, {"labels", l}, {"tasks", t}};
 }
 
 std::vector<std::string> writeBatchReport(const std::string& dir, std::vector<BatchRow> rows, const nlohmann::json& extra) {
@@ -440,41 +473,50 @@ std::vector<std::string> writeBatchReport(const std::string& dir, std::vector<Ba
   for (auto it = extra.begin(); it != extra.end(); ++it) summary[it.key()] = it.value();
   writeFileAtomic(files[1], summary.dump(2) + "\n");
 
-  // Plots per scene, one bar per method.
-  std::vector<std::string> scenes, methods;
+  // Plots per scene and per task label, one bar per method.
+  std::vector<std::string> scenes, methods, labels;
   for (const BatchRow& r : rows) {
     if (std::find(scenes.begin(), scenes.end(), r.combo.scene) == scenes.end()) scenes.push_back(r.combo.scene);
     if (std::find(methods.begin(), methods.end(), r.combo.method) == methods.end()) methods.push_back(r.combo.method);
   }
+  for (const std::string& l : taskLabels())
+    if (summary["labels"].contains(l)) labels.push_back(l);
+  if (summary["labels"].contains("(none)")) labels.push_back("(none)");
   struct Chart {
     const char* file;
     const char* title;
     const char* ylabel;
+    const char* group;  // "scenes" or "labels"
     std::function<double(const nlohmann::json&)> value;
   };
+  auto success = [](const nlohmann::json& f) { return f["success_rate"]["mean"].get<double>(); };
+  auto pushes = [](const nlohmann::json& f) { return f["pushes"]["mean"].get<double>(); };
   const Chart charts[] = {
-      {"success", "Success rate per scene", "success rate",
-       [](const nlohmann::json& f) { return f["success_rate"]["mean"].get<double>(); }},
-      {"pushes", "Mean pushes per scene", "pushes", [](const nlohmann::json& f) { return f["pushes"]["mean"].get<double>(); }},
-      {"distance", "Mean pusher distance per scene", "pusher distance (m)",
+      {"success", "Success rate per scene", "success rate", "scenes", success},
+      {"pushes", "Mean pushes per scene", "pushes", "scenes", pushes},
+      {"distance", "Mean pusher distance per scene", "pusher distance (m)", "scenes",
        [](const nlohmann::json& f) { return f["pusher_distance_m"]["mean"].get<double>(); }},
+      {"success_by_label", "Success rate per task label", "success rate", "labels", success},
+      {"pushes_by_label", "Mean pushes per task label", "pushes", "labels", pushes},
   };
   for (const Chart& ch : charts) {
+    const bool by_label = std::string(ch.group) == "labels";
+    const std::vector<std::string>& cats = by_label ? labels : scenes;
     Plot p;
     p.title = ch.title;
     p.y_label = ch.ylabel;
-    p.x_label = "scene";
-    p.categories = scenes;
-    if (std::string(ch.file) == "success") p.y_range = std::array<double, 2>{0, 1.1};
+    p.x_label = by_label ? "task label" : "scene";
+    p.categories = cats;
+    if (std::string(ch.ylabel) == "success rate") p.y_range = std::array<double, 2>{0, 1.1};
     for (const std::string& m : methods) {
       PlotSeries s;
       s.name = m;
       s.style = SeriesStyle::Bars;
-      for (size_t i = 0; i < scenes.size(); ++i) {
-        const nlohmann::json& sc = summary["scenes"][scenes[i]];
-        if (!sc.contains(m)) continue;
+      for (size_t i = 0; i < cats.size(); ++i) {
+        const nlohmann::json& g = summary[ch.group][cats[i]];
+        if (!g.contains(m)) continue;
         s.x.push_back(double(i));
-        s.y.push_back(ch.value(sc[m]));
+        s.y.push_back(ch.value(g[m]));
       }
       p.series.push_back(s);
     }

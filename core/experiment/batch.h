@@ -48,6 +48,7 @@ struct BatchSpec {
 struct BatchCombo {
   int index = 0;  // position in the canonical order (scene, task, method, seed)
   std::string scene, task, object, shape, method;
+  std::string label;  // the task's label (docs/scene-format.md), empty when it has none
   int seed = 1;
 };
 
@@ -108,13 +109,15 @@ struct Stat {
   double mean = 0, median = 0;
 };
 Stat statOf(std::vector<double> v);
-/// {"methods": {m: figures}, "tasks": {"scene/task": {m: figures}}, "scenes": {...}, "runs": n}; the
+/// {"methods": {m: figures}, "tasks": {"scene/task": {m: figures}}, "scenes": {...}, "labels": {label:
+/// {m: figures}} (unlabelled tasks under "(none)"), "runs": n}; the
 /// figures are runs, successes, success_rate {mean, median over tasks}, and mean/median of pushes,
 /// pusher_distance_m, contexts, controllers_built, replans, wall_ms, plus stuck and limit_cycle totals.
 nlohmann::json summarizeRows(const std::vector<BatchRow>& rows);
 
 /// Writes DIR/results.csv (sorted), DIR/summary.json (with `extra` merged in) and the plots
-/// DIR/success.{png,svg}, DIR/pushes.{png,svg}, DIR/distance.{png,svg}. Returns the files written.
+/// DIR/success.{png,svg}, DIR/pushes.{png,svg}, DIR/distance.{png,svg} (per scene) and
+/// DIR/success_by_label.{png,svg}, DIR/pushes_by_label.{png,svg} (per task label). Returns the files written.
 std::vector<std::string> writeBatchReport(const std::string& dir, std::vector<BatchRow> rows,
                                           const nlohmann::json& extra = nlohmann::json::object());
 

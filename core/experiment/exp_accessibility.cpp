@@ -39,6 +39,7 @@ ExperimentResult accessibilityStudy(const ExperimentOptions& o) {
     auto improve = [&](const ImproveOptions& io) {
       Session s;
       s.loadScene(scene);
+      s.setProfile(o.profile);
       s.selectTask(task);
       return s.improve(io);
     };

@@ -82,6 +82,7 @@ ExperimentResult ambiguousContexts(const ExperimentOptions& o) {
       const auto& [scene, task] = tasks[units[u].task];
       Session s;
       s.loadScene(scene);
+      s.setProfile(o.profile);
       s.selectTask(task);
       s.setParams({{"contexts", st.contexts}, {"estimator", st.estimator}});
       Tally t;

@@ -82,6 +82,10 @@ PlotSeries poseLine(const std::vector<Pose2>& ps, const std::string& name) {
 
 ExperimentResult carKDelta(const ExperimentOptions& o) {
   ExperimentResult r;
+  // The car's controllers and backchaining take the car scene's own parameters (CarParams), none of
+  // the pushing parameters a profile sets.
+  const std::string kCarProfileNote = sameUnderEveryProfile(
+      "the car domain (§4.3) has no pushing parameters; its k, delta and R_max come from the car scenes");
   const std::vector<std::string> scenes = o.quick ? std::vector<std::string>{"parallel-park"}
                                                   : std::vector<std::string>{"parallel-park", "garage", "wall-gap", "corner"};
   const CarOptions defaults;
@@ -213,11 +217,13 @@ ExperimentResult carKDelta(const ExperimentOptions& o) {
   r.rows.push_back({"§3.3.2, Fig. 3-11", "backchained paths as the sequence length k grows (shots off, " +
                         std::to_string(both_found) + " car scenes)",
                     "longer sequences give smoother paths (pictures, no number)", ours, 0,
-                    "fewer reversals and shorter paths; steering changes per metre do not fall (the k = 1 table's "
-                    "merged outcomes already avoid the thrashing of Fig. 4-38)"});
+                    withNote("fewer reversals and shorter paths; steering changes per metre do not fall (the k = 1 table's "
+                             "merged outcomes already avoid the thrashing of Fig. 4-38)",
+                             kCarProfileNote)});
   r.rows.push_back({"§4.3.1, Fig. 4-39", "k chosen for R_max = 0..4 (" + scenes.front() + ")",
                     "low R_max: short paths (2) set k and delta; high R_max: paths like 1 (no number)", ks_text, 0,
-                    "k = the smallest reaching as many neighbouring cells as any k <= " + std::to_string(kmax)});
+                    withNote("k = the smallest reaching as many neighbouring cells as any k <= " + std::to_string(kmax),
+                             kCarProfileNote)});
   return r;
 }
 

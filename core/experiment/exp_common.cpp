@@ -1,6 +1,9 @@
 #include "core/experiment/exp_common.h"
 
+#include "core/scene/scene_io.h"
 #include "core/util/files.h"
+
+#include <map>
 
 #include <filesystem>
 
@@ -64,5 +67,25 @@ void say(const ExperimentOptions& o, const std::string& line) {
 }
 
 int seedsOr(const ExperimentOptions& o, int def, int quick_def) { return o.seeds > 0 ? o.seeds : o.quick ? quick_def : def; }
+
+std::vector<std::pair<std::string, std::string>> librarySample(int per_label, std::vector<std::string> scenes) {
+  if (scenes.empty()) scenes = listEnvironments();
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const std::string& name : scenes) {
+    const Scene sc = loadScene(resolveScenePath(name));
+    std::map<std::string, int> taken;
+    for (const Task& t : sc.tasks)
+      if (taken[t.label]++ < per_label) out.push_back({name, t.id});
+  }
+  return out;
+}
+
+std::string sameUnderEveryProfile(const std::string& why) { return "the same under every profile: " + why; }
+
+std::string withNote(const std::string& note, const std::string& more) {
+  if (note.empty()) return more;
+  if (more.empty()) return note;
+  return note + "; " + more;
+}
 
 } // namespace lcnp::exp

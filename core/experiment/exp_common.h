@@ -23,6 +23,16 @@ void savePlot(const ExperimentOptions& o, const Plot& p, const std::string& base
 void say(const ExperimentOptions& o, const std::string& line);
 int seedsOr(const ExperimentOptions& o, int def, int quick_def);
 
+/// A deterministic sample of the task library: in each scene (every library environment when
+/// `scenes` is empty), the first `per_label` tasks of each label in file order (the hand-placed
+/// tasks come first). Pairs of (scene, task id), scenes in order.
+std::vector<std::pair<std::string, std::string>> librarySample(int per_label, std::vector<std::string> scenes = {});
+/// The ThesisRow note of an experiment the parameter profile cannot change: "the same under every
+/// profile: <why>".
+std::string sameUnderEveryProfile(const std::string& why);
+/// `note` followed by the profile note (either may be empty).
+std::string withNote(const std::string& note, const std::string& more);
+
 /// The wall-sequence scene continued to `walls` walls, one task past each (experiment 4).
 Scene wallSequenceScene(int walls);
 

@@ -8,9 +8,13 @@
 #include "core/experiment/exp_common.h"
 #include "core/plan/planner.h"
 #include "core/scene/scene_io.h"
+#include "core/session/params.h"
+#include "core/session/profiles.h"
 
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
+#include <map>
 #include <set>
 
 namespace lcnp::exp {
@@ -20,41 +24,58 @@ ExperimentResult contextsBound(const ExperimentOptions& o) {
   BatchSpec spec;
   spec.seeds = seedsOr(o, 3, 1);
   spec.methods = {kMethodLcnp};
-  for (const std::string& e : listEnvironments()) spec.scenes.push_back(e);
-  if (o.quick) spec.scenes = {"wall-sequence"};
+  spec.profile = o.profile;
+  // A deterministic sample of the library: the first 3 tasks of each label in each scene.
+  const std::vector<std::pair<std::string, std::string>> sample =
+      o.quick ? librarySample(1, {"wall-sequence"}) : librarySample(3);
+  const std::set<std::pair<std::string, std::string>> in_sample(sample.begin(), sample.end());
+  for (const auto& [scene, task] : sample)
+    if (std::find(spec.scenes.begin(), spec.scenes.end(), scene) == spec.scenes.end()) spec.scenes.push_back(scene);
+  std::vector<BatchCombo> combos;
+  for (const BatchCombo& c : enumerateCombos(spec))
+    if (in_sample.count({c.scene, c.task})) combos.push_back(c);
   BatchRunOptions ro;
   ro.jobs = o.jobs;
-  const std::vector<BatchRow> rows = runUnits(batchUnits(enumerateCombos(spec)), spec, ro).rows;
+  const std::vector<BatchRow> rows = runUnits(batchUnits(combos), spec, ro).rows;
   std::vector<double> per_run;
   for (const BatchRow& b : rows) per_run.push_back(b.contexts);
   const Stat st = statOf(per_run);
   const double max_run = per_run.empty() ? 0 : *std::max_element(per_run.begin(), per_run.end());
-  // The C-space side: every free cell's context, and the cells within one cell of each planned path.
+  // The C-space side: every free cell's context, and the cells within one cell of each planned path,
+  // on the profile's grid (one C-space per scene and object).
   nlohmann::json per_task = nlohmann::json::array();
   std::vector<double> in_cspace, near_path;
-  for (const std::string& name : spec.scenes) {
-    const Scene sc = loadScene(resolveScenePath(name));
-    for (const Task& t : sc.tasks) {
-      const Object* obj = sc.findObject(t.object);
-      if (!obj) continue;
-      GridSpec g{sc.grid.nx, sc.grid.ny, sc.grid.nt, sc.workspace};
-      const OccupancyGrid grid = buildOccupancy(obj->polygon, obstaclePolygons(sc.obstacles), g);
-      std::set<int> all, tube;
+  std::string loaded;
+  Scene scene;
+  std::map<std::string, std::pair<OccupancyGrid, size_t>> grids;  // object -> grid, distinct free-cell contexts
+  for (const auto& [name, task_id] : sample) {
+    if (name != loaded) scene = loadScene(resolveScenePath(name)), loaded = name, grids.clear();
+    const Task& t = *scene.findTask(task_id);
+    const Object* obj = scene.findObject(t.object);
+    if (!obj) continue;
+    const GridSpec g = gridSpecOf(profileParams(o.profile, &scene), scene.workspace);
+    auto it = grids.find(obj->id);
+    if (it == grids.end()) {
+      OccupancyGrid grid = buildOccupancy(obj->polygon, obstaclePolygons(scene.obstacles), g);
+      std::set<int> all;
       for (size_t i = 0; i < grid.occ.size(); ++i)
         if (!grid.occ[i]) all.insert(grid.context(g.cellOfIndex(i)));
-      const PlannedPath p = planPath(grid, t.start, t.goal);
-      for (const Cell& c : p.cells)
-        for (int dk = -1; dk <= 1; ++dk)
-          for (int dj = -1; dj <= 1; ++dj)
-            for (int di = -1; di <= 1; ++di) {
-              Cell n{c.i + di, c.j + dj, ((c.k + dk) % g.nt + g.nt) % g.nt};
-              if (g.inRange(n) && !grid.occupied(n)) tube.insert(grid.context(n));
-            }
-      in_cspace.push_back(double(all.size()));
-      near_path.push_back(double(tube.size()));
-      per_task.push_back({{"task", name + "/" + t.id}, {"cspace_contexts", all.size()}, {"path_tube_contexts", tube.size()},
-                          {"path_found", p.found}});
+      it = grids.emplace(obj->id, std::make_pair(std::move(grid), all.size())).first;
     }
+    const OccupancyGrid& grid = it->second.first;
+    std::set<int> tube;
+    const PlannedPath p = planPath(grid, t.start, t.goal);
+    for (const Cell& c : p.cells)
+      for (int dk = -1; dk <= 1; ++dk)
+        for (int dj = -1; dj <= 1; ++dj)
+          for (int di = -1; di <= 1; ++di) {
+            Cell n{c.i + di, c.j + dj, ((c.k + dk) % g.nt + g.nt) % g.nt};
+            if (g.inRange(n) && !grid.occupied(n)) tube.insert(grid.context(n));
+          }
+    in_cspace.push_back(double(it->second.second));
+    near_path.push_back(double(tube.size()));
+    per_task.push_back({{"task", name + "/" + t.id}, {"label", t.label}, {"cspace_contexts", it->second.second},
+                        {"path_tube_contexts", tube.size()}, {"path_found", p.found}});
   }
   const Stat sc = statOf(in_cspace), sp = statOf(near_path);
   const double bound = std::pow(2.0, 1.5);  // 2^{n/2}, n = 3
@@ -87,7 +108,8 @@ ExperimentResult contextsBound(const ExperimentOptions& o) {
   char ours[200];
   std::snprintf(ours, sizeof ours, "median %.0f, max %.0f per run", st.median, max_run);
   r.rows.push_back({"§4.2.6", "distinct contexts met per LCNP run (n = 3)", "rarely exceeded O(2^{n/2}), about 3", ours,
-                    spec.seeds, std::to_string(rows.size()) + " runs over the library's tasks"});
+                    spec.seeds, std::to_string(rows.size()) + " runs over " + std::to_string(sample.size()) +
+                        " library tasks (the first 3 of each label in each scene)"});
   std::snprintf(ours, sizeof ours, "median %.0f in the C-space, %.0f next to the path", sc.median, sp.median);
   r.rows.push_back({"§4.2.6", "distinct contexts of the free cells (of 2^{2n} = 64)", "many cannot arise (no number)", ours, 0, ""});
   return r;

@@ -7,6 +7,7 @@
 #include "core/experiment/exp_common.h"
 #include "core/scene/scene_io.h"
 #include "core/session/params.h"
+#include "core/session/profiles.h"
 #include "core/session/session.h"
 
 #include <cstdio>
@@ -36,8 +37,7 @@ ExperimentResult forwardChaining(const ExperimentOptions& o) {
     const Scene sc = loadScene(resolveScenePath(scene_name));
     const Task task = *sc.findTask(task_id);
     const Object obj = *sc.findObject(task.object);
-    Params p;
-    p.adoptScene(sc);
+    Params p = profileParams(o.profile, &sc);
     if (o.quick) p.fromJson({{"grid_nx", 64}, {"grid_ny", 64}, {"grid_nt", 36}, {"sim_step", 0.001}});
     const PushEnvironment env = environmentOf(sc, obj);
     const PushParams pp = pushParamsOf(p, &obj);

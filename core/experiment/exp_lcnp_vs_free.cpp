@@ -1,5 +1,6 @@
-// Experiment 3 (§4.2.5): LCNP against the free-space controller alone on the library's tasks with
-// obstacles: success, pushes, and how often a segment ended stuck or in a limit cycle.
+// Experiment 3 (§4.2.5): LCNP against the free-space controller alone (and LCNP without replanning,
+// and the geometric rule) over the task library: success, pushes, and how often a segment ended
+// stuck or in a limit cycle, on the tasks with obstacles together and per task label.
 #include "core/experiment/batch.h"
 #include "core/experiment/exp_common.h"
 #include "core/scene/scene_io.h"
@@ -8,14 +9,17 @@
 
 namespace lcnp::exp {
 
+// Seeds per (task, method): the library's 600 tasks x 4 methods keep the experiment to about 3 min
+// per profile on 2 cores (docs/experiments.md gives the measured time).
+constexpr int kLcnpVsFreeSeeds = 1;
+
 ExperimentResult lcnpVsFreeSpace(const ExperimentOptions& o) {
   ExperimentResult r;
   BatchSpec spec;
-  spec.seeds = seedsOr(o, 10, 1);
+  spec.seeds = seedsOr(o, kLcnpVsFreeSeeds, 1);
   spec.profile = o.profile;
   spec.methods = {kMethodLcnp, kMethodFreeSpace, kMethodLcnpNoReplan, kMethodGeometric};
-  for (const std::string& e : listEnvironments())
-    if (e != "open-table") spec.scenes.push_back(e);  // the scenes with obstacles
+  spec.scenes = listEnvironments();  // the whole library, every label
   if (o.quick) spec.scenes = {"wall-sequence", "gap"};
   BatchRunOptions ro;
   ro.jobs = o.jobs;
@@ -24,7 +28,12 @@ ExperimentResult lcnpVsFreeSpace(const ExperimentOptions& o) {
     if (++done % 20 == 0) say(o, std::to_string(done) + " runs done");
   };
   std::vector<BatchRow> rows = runUnits(batchUnits(enumerateCombos(spec)), spec, ro).rows;
-  nlohmann::json sum = summarizeRows(rows);
+  const nlohmann::json all = summarizeRows(rows);
+  // The thesis's comparison is on the tasks with obstacles: every label but free-space.
+  std::vector<BatchRow> obstacle_rows;
+  for (const BatchRow& b : rows)
+    if (b.combo.label != "free-space") obstacle_rows.push_back(b);
+  const nlohmann::json sum = summarizeRows(obstacle_rows);
   if (!o.out_dir.empty()) {
     for (const std::string& f : writeBatchReport(o.out_dir, rows)) r.files.push_back(f);
   }
@@ -56,7 +65,15 @@ ExperimentResult lcnpVsFreeSpace(const ExperimentOptions& o) {
                   {"mean_replans", f["replans"]["mean"]}};
   }
   savePlot(o, modes, "failure_modes", r.files);
-  r.figures = {{"methods", methods}, {"scenes", spec.scenes}, {"seeds", spec.seeds}, {"summary", sum["scenes"]}};
+  // Success per label and method.
+  nlohmann::json labels = nlohmann::json::object();
+  for (const auto& [l, by] : all["labels"].items())
+    for (const auto& [m, f] : by.items())
+      labels[l][m] = {{"runs", f["runs"]}, {"successes", f["successes"]}, {"success_rate", f["success_rate"]["mean"]},
+                      {"mean_pushes", f["pushes"]["mean"]}, {"stuck", f["stuck"]}, {"limit_cycles", f["limit_cycles"]},
+                      {"idle_pushes", f["idle_pushes"]}};
+  r.figures = {{"methods", methods}, {"scenes", spec.scenes}, {"seeds", spec.seeds}, {"summary", all["scenes"]},
+               {"labels", labels}, {"runs", rows.size()}, {"obstacle_runs", obstacle_rows.size()}};
   auto text = [&](const char* label, const nlohmann::json& f) {
     char b[200];
     std::snprintf(b, sizeof b, "%s %d/%d (%.1f pushes, %d stuck, %d limit cycles, %d idle pushes)", label,
@@ -75,6 +92,23 @@ ExperimentResult lcnpVsFreeSpace(const ExperimentOptions& o) {
   r.rows.push_back({"§4.2.5", "obstacle tasks solved, LCNP without replanning", "(not reported)", nr, spec.seeds, ""});
   r.rows.push_back({"§4.2.2, Fig. 4-11", "obstacle tasks solved, the geometric rule",
                     "better than hand-coded behaviours, trouble with rotations; cannot handle every shape", gr, spec.seeds, ""});
+  // Per label: LCNP against the free-space controller alone.
+  for (const std::string& l : taskLabels()) {
+    if (!labels.contains(l)) continue;
+    const nlohmann::json& lb = labels[l];
+    auto rate = [&](const char* m) {
+      if (!lb.contains(m)) return std::string("-");
+      char b[120];
+      std::snprintf(b, sizeof b, "%d/%d (%d limit cycles)", lb[m]["successes"].get<int>(), lb[m]["runs"].get<int>(),
+                    lb[m]["limit_cycles"].get<int>());
+      return std::string(b);
+    };
+    const std::string ours = "LCNP " + rate(kMethodLcnp) + ", free space " + rate(kMethodFreeSpace);
+    const char* claim = l == "free-space" ? "the free-space controller alone does well in free space (Fig. 4-14)"
+                                          : "the free-space controller gets stuck or limit-cycles where LCNP succeeds";
+    r.rows.push_back({"§4.2.5", "tasks solved by label: " + l, claim, ours, spec.seeds,
+                      std::to_string(lb[kMethodLcnp]["runs"].get<int>() / std::max(1, spec.seeds)) + " tasks"});
+  }
   return r;
 }
 

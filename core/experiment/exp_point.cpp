@@ -49,6 +49,11 @@ namespace lcnp::exp {
 
 ExperimentResult pointRobot(const ExperimentOptions& o) {
   ExperimentResult r;
+  // The lattice point robot has its own errors and budget (PointRunOptions), none of the pushing
+  // parameters a profile sets.
+  const std::string kPointProfileNote =
+      sameUnderEveryProfile("the chapter-1 point robot on its lattice has no pushing parameters (its sensing, "
+                            "context and control errors are Fig. 1-17's)");
   const PointScene scene;
   const int seeds = seedsOr(o, 500, 100);
   PointRunOptions base;  // the thesis's errors, a budget of 60 actions
@@ -130,9 +135,11 @@ ExperimentResult pointRobot(const ExperimentOptions& o) {
   std::snprintf(ours, sizeof ours, "LCNP %.2f, plain map %.2f", lcnp.successRate(), plain.successRate());
   r.rows.push_back({"§1.2, Fig. 1-17", "success within 60 actions, x sensing error 8 × hole width, random context error",
                     "LCNP traces reach the hole (no rate given)", ours, seeds,
-                    "the plain map also gets in given time, dithered by the sensing noise (see point_budget)"});
+                    withNote("the plain map also gets in given time, dithered by the sensing noise (see point_budget)",
+                             kPointProfileNote)});
   std::snprintf(ours, sizeof ours, "LCNP %.0f, plain map %.0f", lcnp.median_steps_success, plain.median_steps_success);
-  r.rows.push_back({"§1.2, Fig. 1-17", "median actions to the hole (successful runs)", "not given", ours, seeds, ""});
+  r.rows.push_back({"§1.2, Fig. 1-17", "median actions to the hole (successful runs)", "not given", ours, seeds,
+                    kPointProfileNote});
   return r;
 }
 

@@ -1,6 +1,18 @@
 #include "core/scene/scene.h"
 
+#include <algorithm>
+
 namespace lcnp {
+
+const std::vector<std::string>& taskLabels() {
+  static const std::vector<std::string> l = {"free-space", "wall-slide", "gap", "corner", "peg-in-hole", "clutter"};
+  return l;
+}
+
+bool isTaskLabel(const std::string& label) {
+  const auto& l = taskLabels();
+  return std::find(l.begin(), l.end(), label) != l.end();
+}
 
 std::vector<Polygon> obstaclePolygons(const std::vector<Obstacle>& obstacles) {
   std::vector<Polygon> out;

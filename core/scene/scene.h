@@ -57,7 +57,14 @@ struct Task {
   std::string object;  // Object id
   Pose2 start, goal;   // table frame, radians
   Tolerance tolerance;
+  std::string label;   // what makes the task hard, one of taskLabels(); empty = unlabelled
 };
+
+/// The task labels of the library (issue #15), in their canonical order: "free-space", "wall-slide",
+/// "gap", "corner", "peg-in-hole", "clutter" (docs/scene-format.md says what each means).
+const std::vector<std::string>& taskLabels();
+/// Whether `label` is one of taskLabels().
+bool isTaskLabel(const std::string& label);
 
 /// Error models of SimWorld; thesis defaults §4.2.2.
 struct ErrorModel {

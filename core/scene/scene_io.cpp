@@ -166,8 +166,14 @@ Object readObject(const Reader& r, const json& j, const std::string& path) {
   return o;
 }
 
+std::string unknownLabelReason(const std::string& label) {
+  std::string list;
+  for (const std::string& l : taskLabels()) list += (list.empty() ? "" : ", ") + l;
+  return "unknown task label \"" + label + "\" (labels: " + list + ")";
+}
+
 Task readTask(const Reader& r, const json& j, const std::string& path) {
-  r.object(j, path, {"id", "object", "start", "goal", "tolerance"}, false);
+  r.object(j, path, {"id", "object", "start", "goal", "tolerance", "label"}, false);
   Task t;
   t.id = r.id(r.require(j, path, "id"), child(path, "id"));
   t.object = r.string(r.require(j, path, "object"), child(path, "object"));
@@ -178,6 +184,10 @@ Task readTask(const Reader& r, const json& j, const std::string& path) {
     r.object(*tol, tp, {"position", "theta_deg"}, false);
     if (const json* p = r.optional(*tol, "position")) t.tolerance.position = r.positive(*p, child(tp, "position"));
     if (const json* a = r.optional(*tol, "theta_deg")) t.tolerance.theta = degToRad(r.positive(*a, child(tp, "theta_deg")));
+  }
+  if (const json* l = r.optional(j, "label")) {
+    t.label = r.string(*l, child(path, "label"));
+    if (!isTaskLabel(t.label)) r.fail(child(path, "label"), unknownLabelReason(t.label));
   }
   return t;
 }
@@ -215,6 +225,7 @@ void checkSemantics(const Scene& s, const std::string& file) {
     const std::string p = child("/tasks", i);
     if (t.id.empty()) r.fail(child(p, "id"), "an id must not be empty");
     if (!tasks.insert(t.id).second) r.fail(child(p, "id"), "duplicate task id \"" + t.id + "\"");
+    if (!t.label.empty() && !isTaskLabel(t.label)) r.fail(child(p, "label"), unknownLabelReason(t.label));
     const Object* o = s.findObject(t.object);
     if (!o) {
       std::string ids;
@@ -391,10 +402,12 @@ json sceneToJson(const Scene& s) {
   }
   j["objects"] = objects;
   json tasks = json::array();
-  for (const Task& t : s.tasks)
-    tasks.push_back({{"id", t.id}, {"object", t.object}, {"start", poseJson(t.start)}, {"goal", poseJson(t.goal)},
-                     {"tolerance", {{"position", t.tolerance.position},
-                                    {"theta_deg", clean(radToDeg(t.tolerance.theta), 1e-9)}}}});
+  for (const Task& t : s.tasks) {
+    json tj = {{"id", t.id}, {"object", t.object}, {"start", poseJson(t.start)}, {"goal", poseJson(t.goal)},
+               {"tolerance", {{"position", t.tolerance.position}, {"theta_deg", clean(radToDeg(t.tolerance.theta), 1e-9)}}}};
+    if (!t.label.empty()) tj["label"] = t.label;
+    tasks.push_back(tj);
+  }
   j["tasks"] = tasks;
   j["errors"] = {{"push_direction_deg", clean(radToDeg(s.errors.push_direction), 1e-9)},
                  {"position", s.errors.position},

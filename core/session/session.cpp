@@ -635,6 +635,39 @@ void Session::buildCSpace() {
     publish(SessionStatus::Idle);
   });
 }
+std::shared_ptr<const OccupancyGrid> Session::cspace() {
+  return callSync([&] {
+    doBuildCSpace();
+    publish(SessionStatus::Idle);
+    return st_->grid;
+  });
+}
+
+void Session::adoptCSpace(std::shared_ptr<const OccupancyGrid> grid) {
+  callSync([&] {
+    requirePushDomain("adopting a C-space");
+    State& s = *st_;
+    if (!s.scene) throw InputError("", "", "no scene loaded");
+    const GridSpec g = gridSpecOf(s.params, s.scene->workspace);
+    const Box2& w = g.workspace;
+    if (!grid || grid->spec.nx != g.nx || grid->spec.ny != g.ny || grid->spec.nt != g.nt ||
+        grid->spec.workspace.xmin != w.xmin || grid->spec.workspace.ymin != w.ymin ||
+        grid->spec.workspace.xmax != w.xmax || grid->spec.workspace.ymax != w.ymax ||
+        grid->occ.size() != g.cellCount())
+      throw InputError("", "/grid", "the C-space to adopt is not on the session's grid");
+    const std::string key = gridKey(s.scene_rev, s.object, g);
+    if (s.grid == grid && s.grid_key == key) return;
+    s.grid = std::move(grid);
+    s.facets.reset();
+    s.occupied = s.grid->occupiedCount();
+    s.grid_key = key;
+    s.cspace_ms = 0;
+    s.engine.reset();
+    s.path.reset();
+    publish(SessionStatus::Idle);
+  });
+}
+
 PlannedPath Session::plan() { return callSync([&] { return doPlan(); }); }
 LogRecord Session::step() { return callSync([&] { return doStep(); }); }
 // A pause is cleared when the run is asked for, not when it starts: a pause or e-stop that comes

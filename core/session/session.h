@@ -91,6 +91,13 @@ class Session {
 
   /// Builds the C-space for the selected task's object (cached until the scene or grid changes).
   void buildCSpace();
+  /// The selected object's C-space, built first when missing.
+  std::shared_ptr<const OccupancyGrid> cspace();
+  /// Takes `grid` as the selected object's C-space on the current grid parameters instead of
+  /// building it (the batch builds one per scene and object and shares it between its threads); it
+  /// stays until the scene, the object or the grid changes. InputError when its grid size or
+  /// workspace is not the session's.
+  void adoptCSpace(std::shared_ptr<const OccupancyGrid> grid);
   /// Plans the nominal path from the task's start to its goal; found or not, the result is returned.
   PlannedPath plan();
   /// One sense–context–act cycle of the run (a run is set up first when there is none).

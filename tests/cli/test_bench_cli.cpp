@@ -18,7 +18,7 @@ std::string outDir(const std::string& name) {
   return d;
 }
 
-// The data rows of a results.csv with the wall_ms column (the 19th) blanked.
+// The data rows of a results.csv with the wall_ms column (the 20th) blanked.
 std::vector<std::string> rowsWithoutWallTime(const std::string& csv) {
   std::vector<std::string> rows;
   std::istringstream in(slurp(csv));
@@ -27,7 +27,7 @@ std::vector<std::string> rowsWithoutWallTime(const std::string& csv) {
   while (std::getline(in, line)) {
     if (line.empty()) continue;
     size_t p = 0;
-    for (int i = 0; i < 18 && p != std::string::npos; ++i) p = line.find(',', p + 1);  // wall_ms is column 19
+    for (int i = 0; i < 19 && p != std::string::npos; ++i) p = line.find(',', p + 1);  // wall_ms is column 20
     size_t q = p == std::string::npos ? p : line.find(',', p + 1);
     rows.push_back(p == std::string::npos || q == std::string::npos ? line : line.substr(0, p + 1) + line.substr(q));
   }
@@ -47,7 +47,9 @@ TEST(CliBench, WritesResultsSummaryAndPlots) {
   EXPECT_EQ(j["methods"]["lcnp"]["runs"], 4);
   EXPECT_EQ(j["methods"]["free_space"]["runs"], 4);
   EXPECT_FALSE(j["interrupted"].get<bool>());
-  for (const char* f : {"results.csv", "summary.json", "success.png", "success.svg", "pushes.png", "distance.svg"})
+  EXPECT_EQ(j["labels"]["corner"]["lcnp"]["runs"], 4);  // the wall-sequence tasks are labelled corner
+  for (const char* f : {"results.csv", "summary.json", "success.png", "success.svg", "pushes.png", "distance.svg",
+                        "success_by_label.png", "pushes_by_label.svg"})
     EXPECT_TRUE(std::filesystem::exists(d + "/" + f)) << f;
   EXPECT_EQ(rowsWithoutWallTime(d + "/results.csv").size(), 8u);
 }

@@ -403,3 +403,33 @@ TEST(CliTasks, ListsTasksWithDegreesAndFreePoses) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(json::parse(r.out)["tasks"][0]["start_hits"], json::array({"block"}));
 }
+
+TEST(CliTasks, CheckSaysFreeConnectedPerTaskAndExits2WhenOneIsNot) {
+  Result r = runLcnp("tasks peg-in-hole --check --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  json j = json::parse(r.out);
+  ASSERT_FALSE(j["tasks"].empty());
+  for (const json& t : j["tasks"]) {
+    EXPECT_TRUE(t["check"]["ok"].get<bool>()) << t.dump();
+    EXPECT_EQ(t["check"]["verdict"], "free, connected") << t.dump();
+    EXPECT_FALSE(t["label"].get<std::string>().empty()) << "library tasks are labelled: " << t.dump();
+  }
+  EXPECT_EQ(j["check"]["failed"], 0);
+  EXPECT_EQ(j["check"]["tasks"], j["tasks"].size());
+  EXPECT_TRUE(j["per_label"].contains("peg-in-hole")) << j["per_label"].dump();
+  // A start on the block: listed, the reason given, exit 2.
+  json bad = goodScene();
+  bad["tasks"][0]["start"] = {{"x", 0.35}, {"y", 0.35}, {"theta_deg", 0}};
+  std::string file = writeScene("check-hits.json", bad.dump());
+  r = runLcnp("tasks " + quote(file) + " --check");
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_NE(r.out.find("start overlaps block"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("1 not free and connected"), std::string::npos) << r.out;
+  // A bad label is refused on load with its JSON path.
+  bad = goodScene();
+  bad["tasks"][0]["label"] = "tricky";
+  r = runLcnp("tasks " + quote(writeScene("bad-label.json", bad.dump())));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("/tasks/0/label"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("unknown task label \"tricky\""), std::string::npos) << r.err;
+}

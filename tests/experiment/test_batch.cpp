@@ -40,7 +40,9 @@ TEST(BatchCombos, EveryTaskSeedAndMethodInCanonicalOrder) {
   s.tasks = "gap/*";
   s.seeds = 3;
   std::vector<BatchCombo> c = enumerateCombos(s);
-  ASSERT_EQ(c.size(), 4u * 3u * 2u);  // gap has 4 tasks
+  const size_t gap_tasks = loadScene(resolveScenePath("gap")).tasks.size();
+  ASSERT_GT(gap_tasks, 0u);
+  ASSERT_EQ(c.size(), gap_tasks * 3u * 2u);  // every gap task × 3 seeds × the 2 default methods
   std::set<std::string> methods;
   for (size_t i = 0; i < c.size(); ++i) {
     EXPECT_EQ(c[i].index, int(i));
@@ -49,7 +51,7 @@ TEST(BatchCombos, EveryTaskSeedAndMethodInCanonicalOrder) {
   }
   EXPECT_EQ(methods, (std::set<std::string>{"lcnp", "free_space"}));
   std::vector<std::vector<BatchCombo>> units = batchUnits(c);
-  ASSERT_EQ(units.size(), 8u);  // (task, method)
+  ASSERT_EQ(units.size(), gap_tasks * 2u);  // (task, method)
   for (const auto& u : units) {
     ASSERT_EQ(u.size(), 3u);
     for (size_t k = 0; k < u.size(); ++k) {

@@ -421,3 +421,31 @@ TEST(SceneErrors, MutatedFilesLoadOrFailWithInputErrorOnly) {
   EXPECT_GT(rejected, 100);
   EXPECT_GT(loaded, 10);
 }
+
+TEST(SceneIO, TaskLabelIsReadCheckedAndSavedBack) {
+  json j = baseScene();
+  Scene plain = parseScene(j, "scene.json");
+  EXPECT_TRUE(plain.tasks[0].label.empty());  // optional: an unlabelled task stays unlabelled
+  EXPECT_FALSE(sceneToJson(plain)["tasks"][0].contains("label"));
+  for (const std::string& l : taskLabels()) {
+    j["tasks"][0]["label"] = l;
+    Scene s = parseScene(j, "scene.json");
+    EXPECT_EQ(s.tasks[0].label, l);
+    EXPECT_EQ(parseScene(sceneToJson(s), "again.json").tasks[0].label, l);  // save → load keeps it
+  }
+  j["tasks"][0]["label"] = "narrow";
+  InputError e = expectError(j);
+  expectMessage(e, "/tasks/0/label", "unknown task label \"narrow\"");
+  for (const std::string& l : taskLabels()) EXPECT_NE(e.reason.find(l), std::string::npos) << "the message lists " << l;
+  j["tasks"][0]["label"] = 3;
+  expectMessage(expectError(j), "/tasks/0/label", "");
+  // A scene built in memory is held to the same rule.
+  Scene mem = plain;
+  mem.tasks[0].label = "Gap";
+  try {
+    validateScene(mem);
+    ADD_FAILURE() << "validateScene accepted the label \"Gap\"";
+  } catch (const InputError& x) {
+    EXPECT_NE(x.json_path.find("/tasks/0/label"), std::string::npos) << x.json_path;
+  }
+}
