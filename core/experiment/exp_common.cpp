@@ -3,7 +3,9 @@
 #include "core/scene/scene_io.h"
 #include "core/util/files.h"
 
+#include <algorithm>
 #include <map>
+#include <set>
 
 #include <filesystem>
 
@@ -78,6 +80,17 @@ std::vector<std::pair<std::string, std::string>> librarySample(int per_label, st
       if (taken[t.label]++ < per_label) out.push_back({name, t.id});
   }
   return out;
+}
+
+std::vector<BatchCombo> sampleCombos(BatchSpec& spec, const std::vector<std::pair<std::string, std::string>>& sample) {
+  const std::set<std::pair<std::string, std::string>> in_sample(sample.begin(), sample.end());
+  spec.scenes.clear();
+  for (const auto& st : sample)
+    if (std::find(spec.scenes.begin(), spec.scenes.end(), st.first) == spec.scenes.end()) spec.scenes.push_back(st.first);
+  std::vector<BatchCombo> combos;
+  for (const BatchCombo& c : enumerateCombos(spec))
+    if (in_sample.count({c.scene, c.task})) combos.push_back(c);
+  return combos;
 }
 
 std::string sameUnderEveryProfile(const std::string& why) { return "the same under every profile: " + why; }

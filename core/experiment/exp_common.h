@@ -1,6 +1,7 @@
 #pragma once
 // Helpers shared by the experiments (not part of the public API): plot series for scenes, traces
 // and outlines, and the experiment functions the registry lists.
+#include "core/experiment/batch.h"
 #include "core/experiment/experiment.h"
 #include "core/experiment/plot.h"
 #include "core/scene/scene.h"
@@ -27,6 +28,8 @@ int seedsOr(const ExperimentOptions& o, int def, int quick_def);
 /// `scenes` is empty), the first `per_label` tasks of each label in file order (the hand-placed
 /// tasks come first). Pairs of (scene, task id), scenes in order.
 std::vector<std::pair<std::string, std::string>> librarySample(int per_label, std::vector<std::string> scenes = {});
+/// The combinations of `spec` for the sampled tasks only; sets spec.scenes to the sample's scenes.
+std::vector<BatchCombo> sampleCombos(BatchSpec& spec, const std::vector<std::pair<std::string, std::string>>& sample);
 /// The ThesisRow note of an experiment the parameter profile cannot change: "the same under every
 /// profile: <why>".
 std::string sameUnderEveryProfile(const std::string& why);

@@ -28,12 +28,7 @@ ExperimentResult contextsBound(const ExperimentOptions& o) {
   // A deterministic sample of the library: the first 3 tasks of each label in each scene.
   const std::vector<std::pair<std::string, std::string>> sample =
       o.quick ? librarySample(1, {"wall-sequence"}) : librarySample(3);
-  const std::set<std::pair<std::string, std::string>> in_sample(sample.begin(), sample.end());
-  for (const auto& [scene, task] : sample)
-    if (std::find(spec.scenes.begin(), spec.scenes.end(), scene) == spec.scenes.end()) spec.scenes.push_back(scene);
-  std::vector<BatchCombo> combos;
-  for (const BatchCombo& c : enumerateCombos(spec))
-    if (in_sample.count({c.scene, c.task})) combos.push_back(c);
+  const std::vector<BatchCombo> combos = sampleCombos(spec, sample);
   BatchRunOptions ro;
   ro.jobs = o.jobs;
   const std::vector<BatchRow> rows = runUnits(batchUnits(combos), spec, ro).rows;

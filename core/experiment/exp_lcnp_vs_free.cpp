@@ -5,29 +5,35 @@
 #include "core/experiment/exp_common.h"
 #include "core/scene/scene_io.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <set>
 
 namespace lcnp::exp {
 
-// Seeds per (task, method): the library's 600 tasks x 4 methods keep the experiment to about 3 min
-// per profile on 2 cores (docs/experiments.md gives the measured time).
-constexpr int kLcnpVsFreeSeeds = 1;
+// The library's 600 tasks x 4 methods cost minutes per seed (every (task, method) learns its tables
+// from scratch), so the experiment runs a deterministic sample of every label: the first
+// kTasksPerLabel tasks of each label in each scene (the hand-placed ones come first), kSeeds seeds
+// each, about as many runs as the 21-task library had at 10 seeds.
+constexpr int kTasksPerLabel = 4;
+constexpr int kSeeds = 5;
 
 ExperimentResult lcnpVsFreeSpace(const ExperimentOptions& o) {
   ExperimentResult r;
   BatchSpec spec;
-  spec.seeds = seedsOr(o, kLcnpVsFreeSeeds, 1);
+  spec.seeds = seedsOr(o, kSeeds, 1);
   spec.profile = o.profile;
   spec.methods = {kMethodLcnp, kMethodFreeSpace, kMethodLcnpNoReplan, kMethodGeometric};
-  spec.scenes = listEnvironments();  // the whole library, every label
-  if (o.quick) spec.scenes = {"wall-sequence", "gap"};
+  const std::vector<std::pair<std::string, std::string>> sample =
+      librarySample(kTasksPerLabel, o.quick ? std::vector<std::string>{"wall-sequence", "gap"} : std::vector<std::string>{});
+  const std::vector<BatchCombo> combos = sampleCombos(spec, sample);
   BatchRunOptions ro;
   ro.jobs = o.jobs;
   int done = 0;
   ro.on_row = [&](const BatchRow&) {
     if (++done % 20 == 0) say(o, std::to_string(done) + " runs done");
   };
-  std::vector<BatchRow> rows = runUnits(batchUnits(enumerateCombos(spec)), spec, ro).rows;
+  std::vector<BatchRow> rows = runUnits(batchUnits(combos), spec, ro).rows;
   const nlohmann::json all = summarizeRows(rows);
   // The thesis's comparison is on the tasks with obstacles: every label but free-space.
   std::vector<BatchRow> obstacle_rows;
@@ -73,7 +79,8 @@ ExperimentResult lcnpVsFreeSpace(const ExperimentOptions& o) {
                       {"mean_pushes", f["pushes"]["mean"]}, {"stuck", f["stuck"]}, {"limit_cycles", f["limit_cycles"]},
                       {"idle_pushes", f["idle_pushes"]}};
   r.figures = {{"methods", methods}, {"scenes", spec.scenes}, {"seeds", spec.seeds}, {"summary", all["scenes"]},
-               {"labels", labels}, {"runs", rows.size()}, {"obstacle_runs", obstacle_rows.size()}};
+               {"labels", labels}, {"runs", rows.size()}, {"obstacle_runs", obstacle_rows.size()},
+               {"tasks", sample.size()}, {"tasks_per_label_and_scene", kTasksPerLabel}};
   auto text = [&](const char* label, const nlohmann::json& f) {
     char b[200];
     std::snprintf(b, sizeof b, "%s %d/%d (%.1f pushes, %d stuck, %d limit cycles, %d idle pushes)", label,
@@ -86,7 +93,9 @@ ExperimentResult lcnpVsFreeSpace(const ExperimentOptions& o) {
                     gr = text("geometric rule", methods[kMethodGeometric]);
   r.headline = lc + " vs " + fs + "; " + nr + "; " + gr;
   const std::string claim = "only LCNP solves the tasks without significant limit cycling and chatter";
-  r.rows.push_back({"§4.2.5", "obstacle tasks solved, LCNP", claim, lc, spec.seeds, ""});
+  r.rows.push_back({"§4.2.5", "obstacle tasks solved, LCNP", claim, lc, spec.seeds,
+                    std::to_string(sample.size()) + " library tasks, the first " + std::to_string(kTasksPerLabel) +
+                        " of each label in each scene (the obstacle rows leave out free-space)"});
   r.rows.push_back({"§4.2.5", "obstacle tasks solved, free-space controller alone",
                     "gets stuck and limit-cycles near obstacles", fs, spec.seeds, ""});
   r.rows.push_back({"§4.2.5", "obstacle tasks solved, LCNP without replanning", "(not reported)", nr, spec.seeds, ""});

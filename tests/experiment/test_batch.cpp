@@ -1,6 +1,7 @@
 // The batch runner: combinations and globs, CSV rows and the summary computed from them, the same
 // rows whatever the schedule, and stopping early.
 #include "core/experiment/batch.h"
+#include "core/scene/scene_io.h"
 #include "core/util/error.h"
 
 #include <gtest/gtest.h>
@@ -105,7 +106,7 @@ TEST(BatchCombos, BadInputIsAnInputError) {
 
 TEST(BatchCsv, LinesRoundTripWithQuotesAndCommas) {
   BatchRow r;
-  r.combo = {7, "gap", "l-through-gap", "L", "l-shape", "lcnp", 3};
+  r.combo = {7, "gap", "l-through-gap", "L", "l-shape", "lcnp", "gap, narrow", 3};  // a label with a comma is quoted
   r.success = false;
   r.pushes = 123;
   r.pusher_distance = 1.25;

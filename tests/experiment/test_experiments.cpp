@@ -1,6 +1,7 @@
 // Each thesis experiment in its reduced (quick) mode: it runs, writes its plots, and its figures show
 // the thesis's qualitative claim.
 #include "core/experiment/experiment.h"
+#include "core/scene/scene.h"
 #include "tests/experiment/quick_run.h"
 
 #include <gtest/gtest.h>
@@ -77,7 +78,13 @@ TEST(Experiment, UnderTheThesisProtocolOnlyLcnpSolvesTheObstacleTasks) {
   EXPECT_GT(a["successes"].get<int>(), b["successes"].get<int>());
   EXPECT_GE(a["success_rate"].get<double>(), 0.85);
   EXPECT_LT(a["idle_pushes"].get<int>() * 3, b["idle_pushes"].get<int>() * 2) << "free space chatters more";
-  EXPECT_EQ(r.rows.size(), 4u);  // LCNP, free space, LCNP without replanning, the geometric rule
+  // LCNP, free space, LCNP without replanning, the geometric rule; then one row per label met.
+  ASSERT_TRUE(r.figures["labels"].is_object());
+  EXPECT_EQ(r.rows.size(), 4u + r.figures["labels"].size());
+  for (const auto& [label, by] : r.figures["labels"].items()) {
+    EXPECT_TRUE(isTaskLabel(label)) << label;
+    EXPECT_EQ(by["lcnp"]["runs"], by["free_space"]["runs"]) << label;
+  }
   EXPECT_EQ(r.figures["methods"]["geometric"]["runs"], a["runs"]);
   for (const ThesisRow& row : r.rows) EXPECT_FALSE(row.ours.empty() || row.thesis.empty());
 }
