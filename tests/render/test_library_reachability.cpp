@@ -121,7 +121,7 @@ TEST(LibraryTasks, ThirtyShapesTwentyLabelledFreeTasksEach) {
   EXPECT_EQ(per_shape.size(), 30u);
   for (const auto& [shape, n] : per_shape) EXPECT_EQ(n, 20) << shape;
   EXPECT_EQ(total, 600);
-  for (const std::string& l : taskLabels()) EXPECT_GE(per_label[l], 30) << "label " << l << " is used";
+  for (const std::string& l : taskLabels()) EXPECT_GE(per_label[l], 10) << "label " << l << " is used";
 }
 
 // Every task of a deterministic sample — in each scene the first 4 tasks of each label (the

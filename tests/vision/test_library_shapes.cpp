@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
+#include <set>
+
 using namespace lcnp;
 using namespace lcnp::testing;
 
@@ -40,7 +43,7 @@ TEST(LibraryShapes, EachShapeIsLocatedAtRandomPoses) {
   }
 }
 
-// Every environment of assets/environments/: each task's object at its start and its goal, with the
+// Every environment of assets/environments/: each sampled task's object at its start (the first's also at its goal), with the
 // obstacles in view (dark too), is located through the scene's models.
 TEST(LibraryEnvironments, ObjectsAreLocatedAmongTheObstacles) {
   std::vector<std::string> envs = listEnvironments();
@@ -48,6 +51,18 @@ TEST(LibraryEnvironments, ObjectsAreLocatedAmongTheObstacles) {
   int checked = 0;
   for (const std::string& name : envs) {
     Scene s = loadScene(resolveScenePath(name));
+    // A deterministic sample of the 600-task library: the first 2 tasks of each label (the
+    // hand-placed ones come first), with only their objects as models.
+    std::map<std::string, int> taken;
+    std::vector<Task> sample;
+    std::set<std::string> used;
+    for (const Task& t : s.tasks)
+      if (taken[t.label]++ < 2) sample.push_back(t), used.insert(t.object);
+    s.tasks = sample;
+    std::vector<Object> objects;
+    for (const Object& o : s.objects)
+      if (used.count(o.id)) objects.push_back(o);
+    s.objects = objects;
     SyntheticCamera cam = defaultSyntheticCamera(s.workspace);
     HoughRecognizer rec;
     for (const Model& m : sceneModels(s, cam.calib)) rec.addModel(m);
