@@ -153,6 +153,9 @@ void printSummary(const json& s) {
 }
 
 int tasks(const cli::Args& a) {
+  // Ctrl-C from the start: one during the set-up (reading 600 tasks) still ends with the report.
+  g_stop.reset();
+  SignalGuard guard;
   BatchSpec spec;
   spec.tasks = a.str("--tasks", "*");
   spec.shapes = a.str("--shapes", "*");
@@ -206,8 +209,6 @@ int tasks(const cli::Args& a) {
                  combos.size() / (size_t(spec.seeds) * spec.methods.size()), spec.seeds, spec.methods.size(), jobs,
                  world.mpi ? (" x " + std::to_string(world.size) + " ranks (rank 0 shows its share)").c_str() : "");
 
-  g_stop.reset();
-  SignalGuard guard;
   int done = 0;
   BatchRunOptions opt;
   opt.jobs = int(jobs);
@@ -296,9 +297,10 @@ cli::Register reg({"bench", "batch runs over the task library: LCNP vs the free-
                    "cycles and idle pushes are counted); lcnp_no_replan (LCNP along the first path only).\n"
                    "--profile starts every run from a parameter profile (default, thesis, calibrated), --params\n"
                    "sets values on top; summary.json names both. Writes DIR/results.csv (one row per run, written as runs finish), DIR/summary.json\n"
-                   "(mean and median per method, per scene and per task) and plots DIR/{success,pushes,distance}\n"
-                   ".{png,svg}. Ctrl-C stops starting runs, writes what is done and exits 130. Failed runs are\n"
-                   "the benchmark's figures, not errors: exit 0 once every run ran, 2 on bad input.\n\n"
+                   "(mean and median per method, per scene, per task and per task label) and plots\n"
+                   "DIR/{success,pushes,distance,success_by_label,pushes_by_label}.{png,svg}. Ctrl-C stops\n"
+                   "starting runs, writes what is done and exits 130. Failed runs are the benchmark's figures,\n"
+                   "not errors: exit 0 once every run ran, 2 on bad input.\n\n"
                    "Each (task, method) starts from an empty controller library and reuses it for its later\n"
                    "seeds, so every row is the same whatever the thread or process that ran it. Under mpirun\n"
                    "(when built with MPI) the (task, method) units are split across ranks (unit i on rank\n"

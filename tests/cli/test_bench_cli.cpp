@@ -74,7 +74,7 @@ TEST(CliBench, InterruptKeepsTheResultsSoFar) {
   const std::string d = outDir("bench-int");
   // SIGINT after 3 s of a batch that takes far longer: exit 130, files from the runs done.
   const std::string cmd = "timeout --preserve-status -s INT 3 " + quote(LCNP_CLI) +
-                          " bench tasks --seeds 200 --jobs 1 --quiet --out " + quote(d) + " >/dev/null 2>&1";
+                          " bench tasks --scenes wall-sequence,gap --seeds 200 --jobs 1 --quiet --out " + quote(d) + " >/dev/null 2>&1";
   int status = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 130);
