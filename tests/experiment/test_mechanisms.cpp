@@ -36,6 +36,10 @@ TEST(MechanismExperiment, PointRobotLocalControllersBeatThePlainMap) {
   const json& last = r.figures["by_budget"].back();
   EXPECT_GE(last["lcnp"]["success_rate"].get<double>(), 0.95);
   EXPECT_GE(r.figures["by_sensing_error"][0]["lcnp"]["success_rate"].get<double>(), 0.95);
+  // The lattice has no pushing parameters: every row says the profile cannot change it.
+  ASSERT_FALSE(r.rows.empty());
+  for (const ThesisRow& row : r.rows)
+    EXPECT_NE(row.note.find("the same under every profile"), std::string::npos) << row.quantity << ": " << row.note;
 }
 
 TEST(MechanismExperiment, AmbiguityIsCountedAndTheKnowledgeSetEstimatesBetter) {
