@@ -1,6 +1,7 @@
 // The batch runner: combinations and globs, CSV rows and the summary computed from them, the same
 // rows whatever the schedule, and stopping early.
 #include "core/experiment/batch.h"
+#include "core/scene/scene_io.h"
 #include "core/util/error.h"
 
 #include <gtest/gtest.h>
@@ -40,7 +41,9 @@ TEST(BatchCombos, EveryTaskSeedAndMethodInCanonicalOrder) {
   s.tasks = "gap/*";
   s.seeds = 3;
   std::vector<BatchCombo> c = enumerateCombos(s);
-  ASSERT_EQ(c.size(), 4u * 3u * 2u);  // gap has 4 tasks
+  const size_t gap_tasks = loadScene(resolveScenePath("gap")).tasks.size();
+  ASSERT_GT(gap_tasks, 0u);
+  ASSERT_EQ(c.size(), gap_tasks * 3u * 2u);  // every gap task × 3 seeds × the 2 default methods
   std::set<std::string> methods;
   for (size_t i = 0; i < c.size(); ++i) {
     EXPECT_EQ(c[i].index, int(i));
@@ -49,7 +52,7 @@ TEST(BatchCombos, EveryTaskSeedAndMethodInCanonicalOrder) {
   }
   EXPECT_EQ(methods, (std::set<std::string>{"lcnp", "free_space"}));
   std::vector<std::vector<BatchCombo>> units = batchUnits(c);
-  ASSERT_EQ(units.size(), 8u);  // (task, method)
+  ASSERT_EQ(units.size(), gap_tasks * 2u);  // (task, method)
   for (const auto& u : units) {
     ASSERT_EQ(u.size(), 3u);
     for (size_t k = 0; k < u.size(); ++k) {
@@ -103,7 +106,7 @@ TEST(BatchCombos, BadInputIsAnInputError) {
 
 TEST(BatchCsv, LinesRoundTripWithQuotesAndCommas) {
   BatchRow r;
-  r.combo = {7, "gap", "l-through-gap", "L", "l-shape", "lcnp", 3};
+  r.combo = {7, "gap", "l-through-gap", "L", "l-shape", "lcnp", "gap, narrow", 3};  // a label with a comma is quoted
   r.success = false;
   r.pushes = 123;
   r.pusher_distance = 1.25;
