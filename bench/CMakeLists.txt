@@ -46,6 +46,13 @@ foreach(src ${bench_srcs})
       set_tests_properties(web.soak_quick PROPERTIES TIMEOUT 120 ENVIRONMENT "LCNP_ASSETS=${LCNP_SOURCE_DIR}/assets")
     endif()
   endif()
+  if(name STREQUAL "car" AND LCNP_BUILD_TESTS)
+    # the cold mode, bounded: one scene, one fresh process per planner, one warm OMPL run; the final
+    # JSON line carries both cold figures only when both child processes planned
+    add_test(NAME bench.car_cold_quick COMMAND bench_car 1 --cold 1 parallel-park)
+    set_tests_properties(bench.car_cold_quick PROPERTIES TIMEOUT 120 ENVIRONMENT "LCNP_ASSETS=${LCNP_SOURCE_DIR}/assets"
+      PASS_REGULAR_EXPRESSION "\"cold\":{\"ours\":[0-9.e+-]+,\"peer\":[0-9.e+-]+,\"processes\":1,\"ratio\":[0-9.e+-]+}")
+  endif()
   if((name STREQUAL "cspace" OR name STREQUAL "polygon") AND CGAL_FOUND)
     target_link_libraries(bench_${name} PRIVATE CGAL::CGAL)
   endif()

@@ -1,9 +1,14 @@
-// bench_car [RUNS] [SCENE...]: our car planner (k–δ sequence tables + backchaining, §3.3.2, §4.3.1) against OMPL 1.5
-// ReedsSheppStateSpace + RRTConnect on every scene of assets/car/ (or the scenes named), with the same collision test
-// (CarCollider: the car polygon against the obstacles and the workspace, checked at the same spacing).
-// OMPL runs several times per scene (median time to solution; its path is then simplified, which
-// is not timed, and its length and reversals are medians too). Ends with one JSON line: ours and peer
-// are the medians over scenes of the planning times (ms), ratio = peer / ours.
+// bench_car [RUNS] [--cold N] [SCENE...]: our car planner (k–δ sequence tables + backchaining, §3.3.2, §4.3.1)
+// against OMPL 1.5 ReedsSheppStateSpace + RRTConnect on every scene of assets/car/ (or the scenes named), with the
+// same collision test (CarCollider: the car polygon against the obstacles and the workspace, checked at the same
+// spacing). Each planner is timed from a loaded scene to a plan: ours is runCarScene's plan_ms (the k–δ table
+// and the free-space cost table when not yet built in the process, + backchaining); OMPL's is the state
+// space's construction, setup() and solve() (its path is then simplified, untimed, for its length and cusps).
+//   cold: the first plan of a fresh process. bench_car re-executes itself (`--cold-one SCENE ours|ompl K`,
+//         which prints one JSON line) N times per scene and planner (default 5, --cold 0: none); median.
+//   warm: in this process, after a first plan of the scene: ours the median of 5 plans, OMPL of RUNS.
+// Prints both, with the ratios OMPL / ours, and ends with one JSON line: ours, peer, ratio are the warm
+// medians over scenes (ms), "cold" and "warm" hold both.
 #include "core/car/car_run.h"
 
 #include <ompl/base/spaces/ReedsSheppStateSpace.h>
@@ -14,13 +19,21 @@
 
 #include <nlohmann/json.hpp>
 
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <stdexcept>
 #include <string>
 #include <vector>
+
+extern char** environ;
 
 using namespace lcnp;
 namespace ob = ompl::base;
@@ -68,6 +81,7 @@ double yawOf(double theta) {
 }
 
 PeerRun runOmpl(const CarScene& sc, const CarCollider& col, double time_limit) {
+  const auto t0 = std::chrono::steady_clock::now();
   auto space = std::make_shared<ob::ReedsSheppStateSpace>(sc.car.minTurnRadius());
   ob::RealVectorBounds b(2);
   b.setLow(0, sc.workspace.xmin);
@@ -88,7 +102,6 @@ PeerRun runOmpl(const CarScene& sc, const CarCollider& col, double time_limit) {
   ss.setPlanner(std::make_shared<og::RRTConnect>(ss.getSpaceInformation()));
   ss.setup();
   PeerRun r;
-  const auto t0 = std::chrono::steady_clock::now();
   ob::PlannerStatus st = ss.solve(time_limit);
   r.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   r.solved = st == ob::PlannerStatus::EXACT_SOLUTION;
@@ -100,19 +113,127 @@ PeerRun runOmpl(const CarScene& sc, const CarCollider& col, double time_limit) {
   return r;
 }
 
+CarOptions planOnly() {
+  CarOptions opt;
+  opt.track = false;
+  opt.holonomic = false;
+  return opt;
+}
+
+// The child of a cold sample: one plan in this fresh process, one JSON line.
+int coldOne(const std::string& name, const std::string& who, int k) {
+  const CarScene sc = loadCarScene(resolveCarScenePath(name));
+  nlohmann::json j;
+  if (who == "ours") {
+    const CarRunResult r = runCarScene(sc, planOnly());
+    j = {{"ms", r.plan_ms}, {"solved", r.plan.found}};
+  } else if (who == "ompl") {
+    ompl::RNG::setSeed(7 + k);  // each process its own sample
+    CarCollider col(sc.car, sc.obstaclePolygons(), sc.workspace);
+    const PeerRun p = runOmpl(sc, col, 10.0);
+    j = {{"ms", p.ms}, {"solved", p.solved}};
+  } else {
+    std::fprintf(stderr, "bench_car: --cold-one expects ours or ompl, not '%s'\n", who.c_str());
+    return 2;
+  }
+  std::printf("%s\n", j.dump().c_str());
+  return 0;
+}
+
+struct ColdFigure {
+  double ms = std::nan("");  // median over the processes that solved
+  int solved = 0, processes = 0;
+};
+
+// N fresh processes of `self --cold-one name who k`; the median of their plan times.
+ColdFigure coldSamples(const std::string& self, const std::string& name, const char* who, int n) {
+  ColdFigure f;
+  std::vector<double> ms;
+  for (int k = 0; k < n; ++k) {
+    int fd[2];
+    if (pipe(fd) != 0) throw std::runtime_error("pipe failed");
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_adddup2(&fa, fd[1], 1);
+    posix_spawn_file_actions_addclose(&fa, fd[0]);
+    const std::string ks = std::to_string(k);
+    std::vector<char*> argv = {const_cast<char*>(self.c_str()), const_cast<char*>("--cold-one"),
+                               const_cast<char*>(name.c_str()), const_cast<char*>(who), const_cast<char*>(ks.c_str()),
+                               nullptr};
+    pid_t pid = 0;
+    const int rc = posix_spawn(&pid, self.c_str(), &fa, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&fa);
+    close(fd[1]);
+    if (rc != 0) {
+      close(fd[0]);
+      throw std::runtime_error("cannot start " + self);
+    }
+    std::string out;
+    char buf[512];
+    for (ssize_t got; (got = read(fd[0], buf, sizeof buf)) > 0;) out.append(buf, size_t(got));
+    close(fd[0]);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ++f.processes;
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+      throw std::runtime_error("cold sample of " + name + " (" + who + ") failed: " + out);
+    const nlohmann::json j = nlohmann::json::parse(out.substr(0, out.find('\n')));
+    if (j["solved"].get<bool>()) {
+      ++f.solved;
+      ms.push_back(j["ms"].get<double>());
+    }
+  }
+  f.ms = median(ms);
+  return f;
+}
+
+std::string selfPath() {
+  char buf[4096];
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) throw std::runtime_error("cannot read /proc/self/exe");
+  return std::string(buf, size_t(n));
+}
+
+nlohmann::json numberOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+
 } // namespace
 
 int main(int argc, char** argv) {
-  int runs = argc > 1 ? std::max(1, std::atoi(argv[1])) : 10;
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+  int runs = 10, cold = 5;
+  std::vector<std::string> names;  // scene names or files to run instead of the library's
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--cold-one") {
+      if (i + 3 >= argc) {
+        std::fprintf(stderr, "bench_car: --cold-one expects SCENE ours|ompl K\n");
+        return 2;
+      }
+      try {
+        return coldOne(argv[i + 1], argv[i + 2], std::atoi(argv[i + 3]));
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "bench_car: %s\n", e.what());
+        return 2;
+      }
+    }
+    if (a == "--cold") {
+      cold = i + 1 < argc ? std::atoi(argv[++i]) : -1;
+      if (cold < 0 || cold > 100) {
+        std::fprintf(stderr, "bench_car: --cold expects a count of processes from 0 to 100\n");
+        return 2;
+      }
+    } else if (i == 1 && !a.empty() && std::isdigit(static_cast<unsigned char>(a[0]))) {
+      runs = std::max(1, std::atoi(a.c_str()));
+    } else {
+      names.push_back(a);
+    }
+  }
   ompl::RNG::setSeed(7);
-  std::vector<double> ours_ms, peer_ms, cold_ms;
-  int solved_ours = 0, solved_peer = 0, length_ok = 0, reversals_ok = 0, faster = 0, scenes = 0;
-  std::printf("%-15s | %-7s %9s %8s %4s | %-6s %9s %8s %4s | %6s\n", "scene", "ours", "plan_ms", "length", "rev",
-              "ompl", "ms(med)", "length", "rev", "ratio");
-  // further arguments: scene names or files to run instead of the library's
-  std::vector<std::string> names;
-  for (int i = 2; i < argc; ++i) names.push_back(argv[i]);
+  const std::string self = selfPath();
+  std::vector<double> ours_ms, peer_ms, ours_cold, peer_cold;
+  int solved_ours = 0, solved_peer = 0, length_ok = 0, reversals_ok = 0, faster = 0, faster_cold = 0, scenes = 0;
+  std::printf("%-15s | %-6s %8s %4s | %-6s %8s %4s | %9s %9s %6s | %9s %9s %6s\n", "scene", "ours", "length", "rev",
+              "ompl", "length", "rev", "ours cold", "ompl cold", "ratio", "ours warm", "ompl warm", "ratio");
   if (names.empty()) names = listCarScenes();
   for (const std::string& name : names) {
     CarScene sc;
@@ -123,18 +244,28 @@ int main(int argc, char** argv) {
       return 2;
     }
     ++scenes;
-    CarOptions opt;
-    opt.track = false;
-    opt.holonomic = false;
+    // cold: fresh processes (before this process plans anything of this car)
+    ColdFigure oc, pc;
+    if (cold > 0) {
+      try {
+        oc = coldSamples(self, name, "ours", cold);
+        pc = coldSamples(self, name, "ompl", cold);
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "bench_car: %s\n", e.what());
+        return 1;
+      }
+    }
+    // warm: a first plan, then the timed ones
+    const CarOptions opt = planOnly();
+    CarRunResult ours = runCarScene(sc, opt);
     std::vector<double> t;
-    CarRunResult ours;
     for (int i = 0; i < 5; ++i) {
       ours = runCarScene(sc, opt);
       t.push_back(ours.plan_ms);
     }
     const double our_ms = median(t);
-    cold_ms.push_back(t.front());  // the first plan also builds the table's free-space cost
     CarCollider col(sc.car, sc.obstaclePolygons(), sc.workspace);
+    runOmpl(sc, col, 10.0);  // OMPL's first plan in this process, untimed
     std::vector<double> pms, plen, prev;
     int ok = 0;
     for (int i = 0; i < runs; ++i) {
@@ -157,17 +288,32 @@ int main(int argc, char** argv) {
       ours_ms.push_back(our_ms);
       peer_ms.push_back(peer);
     }
-    std::printf("%-15s | %-7s %9.2f %8.2f %4d | %2d/%-3d %9.2f %8.2f %4.1f | %6.2f\n", sc.name.c_str(),
-                found ? "solved" : "FAILED", our_ms, ours.path_length, ours.reversals, ok, runs, peer, peer_len, peer_rev,
-                peer / our_ms);
+    if (cold > 0 && oc.solved > 0 && pc.solved > 0) {
+      ours_cold.push_back(oc.ms);
+      peer_cold.push_back(pc.ms);
+      faster_cold += oc.ms < pc.ms;
+    }
+    std::printf("%-15s | %-6s %8.2f %4d | %2d/%-3d %8.2f %4.1f | %9.2f %9.2f %6.2f | %9.2f %9.2f %6.2f\n",
+                sc.name.c_str(), found ? "solved" : "FAILED", ours.path_length, ours.reversals, ok, runs, peer_len,
+                peer_rev, oc.ms, pc.ms, pc.ms / oc.ms, our_ms, peer, peer / our_ms);
   }
-  const double o = median(ours_ms), p = median(peer_ms);
+  const double o = median(ours_ms), p = median(peer_ms), oc = median(ours_cold), pc = median(peer_cold);
   std::printf("scenes %d: ours solved %d, OMPL solved %d; length <= 1.3x OMPL on %d, reversals <= OMPL on %d, "
-              "faster on %d (of the %zu both solved)\n",
-              scenes, solved_ours, solved_peer, length_ok, reversals_ok, faster, ours_ms.size());
-  std::printf("median planning time over scenes: ours %.2f ms (first plan of a scene: %.2f ms), OMPL RRTConnect %.2f ms\n",
-              o, median(cold_ms), p);
-  nlohmann::json j = {{"bench", "car"}, {"unit", "ms"}, {"ours", o}, {"peer", p}, {"ratio", p / o}};
+              "faster warm on %d (of the %zu both solved), faster cold on %d (of %zu)\n",
+              scenes, solved_ours, solved_peer, length_ok, reversals_ok, faster, ours_ms.size(), faster_cold,
+              ours_cold.size());
+  if (cold > 0)
+    std::printf("cold (first plan of a fresh process, median of %d processes per scene; median over scenes): "
+                "ours %.2f ms, OMPL RRTConnect %.2f ms, ratio %.2f\n",
+                cold, oc, pc, pc / oc);
+  std::printf("warm (in-process after a first plan; median over scenes): ours %.2f ms, OMPL RRTConnect %.2f ms, "
+              "ratio %.2f\n",
+              o, p, p / o);
+  nlohmann::json j = {{"bench", "car"}, {"unit", "ms"}, {"ours", o}, {"peer", p}, {"ratio", p / o},
+                      {"warm", {{"ours", o}, {"peer", p}, {"ratio", p / o}, {"ompl_runs", runs}}}};
+  if (cold > 0)
+    j["cold"] = {{"ours", numberOrNull(oc)}, {"peer", numberOrNull(pc)}, {"ratio", numberOrNull(pc / oc)},
+                 {"processes", cold}};
   std::printf("%s\n", j.dump().c_str());
   return 0;
 }

@@ -109,14 +109,21 @@ bool isLibraryCarScene(const std::string& name) {
   return std::find(names.begin(), names.end(), name) != names.end();
 }
 
+// the point robot's scenes of chapter 1 (core/point/point_domain.h), as the Session names them
+std::vector<std::string> pointScenes() { return {"point:fig1-3", "point:fig1-4b"}; }
+
 std::string availableScenes() {
-  return "scenes: " + joinNames(listEnvironments()) + "; car scenes: " + joinNames(libraryCarScenes());
+  return "scenes: " + joinNames(listEnvironments()) + "; car scenes: " + joinNames(libraryCarScenes()) +
+         "; point scenes: " + joinNames(pointScenes());
 }
 
 json sessionSummary(const SessionEntry& e) {
   auto snap = e.session->snapshot();
   const double idle = std::chrono::duration<double>(std::chrono::steady_clock::now() - e.last_used).count();
-  json name = snap->scene ? json(snap->scene->name) : snap->car_scene ? json(snap->car_scene->name) : json();
+  json name = snap->scene       ? json(snap->scene->name)
+              : snap->car_scene ? json(snap->car_scene->name)
+              : snap->point_scene ? json("point:" + snap->point_scene_name)
+                                  : json();
   return {{"id", e.id}, {"domain", domainName(snap->domain)}, {"scene", name}, {"task", snap->task_id},
           {"status", statusName(snap->status)}, {"version", snap->version}, {"idle_s", idle}};
 }
@@ -130,6 +137,8 @@ json remoteCommand(const json& command) {
     if (!c["path"].is_string()) fail(400, cmd + " needs \"scene\" (object) or \"path\" (library name)");
     const std::string name = c["path"].get<std::string>();
     const bool push = cmd == "load" && isLibraryScene(name);
+    const auto points = pointScenes();
+    if (cmd == "load" && std::find(points.begin(), points.end(), name) != points.end()) return c;  // not a file
     if (!push && !isLibraryCarScene(name)) fail(404, "unknown library scene '" + name + "' (" + availableScenes() + ")");
     if (!push) {
       c["cmd"] = "load_car";
@@ -400,7 +409,8 @@ Response Api::health(const Request&, const std::string&) {
 
 Response Api::scenes(const Request&, const std::string&) {
   // "scenes": the pushing environments (as always); "car_scenes": the car-parking scenes (docs/car.md)
-  return jsonResponse(200, {{"scenes", listEnvironments()}, {"car_scenes", libraryCarScenes()}});
+  // "point_scenes": the point robot of chapter 1 (§1.2)
+  return jsonResponse(200, {{"scenes", listEnvironments()}, {"car_scenes", libraryCarScenes()}, {"point_scenes", pointScenes()}});
 }
 
 Response Api::commands(const Request&, const std::string&) {
@@ -471,6 +481,8 @@ Response Api::createSession(const Request& r, const std::string&) {
     const std::string name = body["scene_id"].get<std::string>();
     if (isLibraryScene(name)) s->loadScene(name);
     else if (isLibraryCarScene(name)) s->loadCarScene(carLibraryPath(name));
+    else if (const auto points = pointScenes(); std::find(points.begin(), points.end(), name) != points.end())
+      s->loadPointScene(name);
     else fail(404, "unknown scene_id '" + name + "' (" + availableScenes() + ")");
   }
   if (body.contains("params")) s->setParams(body["params"]);
@@ -482,7 +494,10 @@ Response Api::createSession(const Request& r, const std::string&) {
   auto snap = s->snapshot();
   const std::string id = reg_.add(std::move(s));
   if (id.empty()) fail(429, "too many live sessions (" + std::to_string(reg_.capacity()) + "); delete one first");
-  const std::string name = snap->scene ? snap->scene->name : snap->car_scene ? snap->car_scene->name : "";
+  const std::string name = snap->scene       ? snap->scene->name
+                           : snap->car_scene ? snap->car_scene->name
+                           : snap->point_scene ? "point:" + snap->point_scene_name
+                                               : "";
   return jsonResponse(201, {{"id", id}, {"domain", domainName(snap->domain)}, {"scene", name}, {"task", snap->task_id}});
 }
 

@@ -274,7 +274,8 @@ int bench(const cli::Args& a) {
 
 cli::Register reg({"bench", "batch runs over the task library: LCNP vs the free-space controller",
                    "usage: lcnp bench tasks [--tasks GLOB] [--shapes GLOB] [--seeds N] [--jobs J] [--out DIR]\n"
-                   "                        [--methods lcnp,free_space,lcnp_no_replan] [--scenes A,B]\n"
+                   "                        [--methods lcnp,free_space,lcnp_no_replan,geometric,behaviours]\n"
+                   "                        [--scenes A,B]\n"
                    "                        [--profile default|thesis|calibrated] [--params JSON] [--quiet] [--json]\n"
                    "       lcnp bench info [--json]\n\n"
                    "Runs every (task, seed, method) of the library scenes (assets/environments/) whose\n"
@@ -282,7 +283,10 @@ cli::Register reg({"bench", "batch runs over the task library: LCNP vs the free-
                    "1..N (default 5), with LCNP and with the free-space controller alone, on J threads (default:\n"
                    "all cores). Methods: lcnp; free_space, the thesis's baseline (the single free-space table, no\n"
                    "context switching, gray cells or limit-cycle replanning: a failed segment ends the run, limit\n"
-                   "cycles and idle pushes are counted); lcnp_no_replan (LCNP along the first path only).\n"
+                   "cycles and idle pushes are counted); lcnp_no_replan (LCNP along the first path only);\n"
+                   "geometric, the geometric rule of Fig. 4-11, and behaviours, hand-coded behaviours\n"
+                   "(follow-path, return-to-path, slide-along-contact with inhibition, sec. 1.2.3 and 4.2.2),\n"
+                   "both run like free_space.\n"
                    "--profile starts every run from a parameter profile (default, thesis, calibrated), --params\n"
                    "sets values on top; summary.json names both. Writes DIR/results.csv (one row per run, written as runs finish), DIR/summary.json\n"
                    "(mean and median per method, per scene and per task) and plots DIR/{success,pushes,distance}\n"

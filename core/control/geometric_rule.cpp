@@ -18,6 +18,17 @@ double rayHit(Vec2 o, Vec2 u, Vec2 a, Vec2 b) {
 
 } // namespace
 
+int farthestRayCrossing(const Loop& l, Vec2 dir, double* t) {
+  int best = -1;
+  double far = -1;
+  for (size_t i = 0; i < l.size(); ++i) {
+    const double h = rayHit({0, 0}, dir, l[i], l[(i + 1) % l.size()]);
+    if (h > far) far = h, best = int(i);
+  }
+  if (t) *t = far;
+  return best;
+}
+
 std::optional<PushAction> geometricRulePush(const Polygon& objectLocal, const Pose2& at, const Pose2& target,
                                             const GeometricRuleParams& p) {
   const Loop& l = objectLocal.outer;
@@ -33,12 +44,7 @@ std::optional<PushAction> geometricRulePush(const Polygon& objectLocal, const Po
   if (dist < 0.25 * std::abs(dtheta) * r) want = Vec2{0, dtheta > 0 ? 1.0 : -1.0};
   const Vec2 u = normalized(want);
   // The edge with the farthest crossing of the ray from O opposite to the translation.
-  int best = -1;
-  double far = -1;
-  for (size_t i = 0; i < n; ++i) {
-    const double t = rayHit({0, 0}, -1.0 * u, l[i], l[(i + 1) % n]);
-    if (t > far) far = t, best = int(i);
-  }
+  const int best = farthestRayCrossing(l, -1.0 * u);
   if (best < 0) return std::nullopt;
   // The turn wanted, as a moment arm: cross(p, u) > 0 turns counter-clockwise (Mason's rule).
   const double arm = std::clamp(dtheta * r / std::max(dist, 0.5 * r * std::abs(dtheta) + 1e-9), -1.0, 1.0) * 0.5 * r;

@@ -16,6 +16,12 @@ struct GeometricRuleParams {
   double standoff = 0.012;  // the pusher starts this far before the contact point
 };
 
+/// The edge of the loop (index i: l[i] → l[i+1]) holding the farthest crossing of the ray from the
+/// origin along `dir`, and that crossing's distance (`*t`); -1 when the ray meets no edge. For the ray
+/// opposite a wanted translation this is the far side of the object, where a push along the
+/// translation passes through the centre (Fig. 4-11's R).
+int farthestRayCrossing(const Loop& l, Vec2 dir, double* t = nullptr);
+
 /// The push (table frame) the rule picks to move the object from `at` toward `target`; nullopt when
 /// the wanted motion is below a millimetre and a degree or no edge offers a point.
 std::optional<PushAction> geometricRulePush(const Polygon& objectLocal, const Pose2& at, const Pose2& target,

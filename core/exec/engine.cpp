@@ -1,5 +1,6 @@
 #include "core/exec/engine.h"
 
+#include "core/control/behaviours.h"
 #include "core/control/geometric_rule.h"
 
 #include <algorithm>
@@ -382,6 +383,26 @@ const LogRecord& Engine::stepCycle() {
     }
   }
 
+  if (p_.behaviours) {
+    // Hand-coded behaviours (§4.2.2's first approach, §1.2.3's arbitration) instead of a table: they
+    // read the same sensed pose and context as LCNP's controllers, and the nominal path.
+    BehaviourInput in;
+    in.at = z;
+    in.target = rec.target;
+    in.path = path_.waypoints;
+    in.segment = seg_;
+    in.context = ctx;
+    in.stray = strayThreshold(grid_->spec.dx(), grid_->spec.dy(), p_.sensing.position);
+    const BehaviourChoice b =
+        chooseBehaviour(lib_->object(), in, {lib_->params().actions.d, lib_->params().actions.standoff});
+    rec.note = behaviourName(b.active);
+    if (!b.push) {
+      replan("stuck: behaviour " + std::string(behaviourName(b.active)) + " outputs no push (" + b.why + ")", rec);
+      log_.push_back(rec);
+      return last_ = rec, last_;
+    }
+    return act(*b.push, z, rec, outcome, d, -1, nullptr);
+  }
   if (p_.geometric_rule) {
     // The thesis's geometric rule (Fig. 4-11) instead of a table: no controllers, no contexts used.
     GeometricRuleParams gp;

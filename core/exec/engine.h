@@ -38,6 +38,7 @@ struct EngineParams {
   bool thesis_goal = false;
   bool free_space_only = false;  // the baseline: the context-0 controller everywhere
   bool geometric_rule = false;   // the baseline of Fig. 4-11: a geometric rule instead of any table
+  bool behaviours = false;       // the baseline of §4.2.2's first approach: hand-coded behaviours (control/behaviours.h)
   bool prebuild_contexts = true; // SingleRunSetup builds controllers for the expected contexts
   bool gray_on_failure = true;   // cells of a failed segment turn gray for the replan (§4.2.7)
   bool skip_refused = true;      // selection passes over pushes the world refuses (pusher inside a wall, arm limits)

@@ -34,18 +34,28 @@ bool startsWith(const std::string& s, const char* p) { return s.rfind(p, 0) == 0
 } // namespace
 
 const std::vector<std::string>& batchMethods() {
-  static const std::vector<std::string> m = {kMethodLcnp, kMethodFreeSpace, kMethodLcnpNoReplan, kMethodGeometric};
+  static const std::vector<std::string> m = {kMethodLcnp, kMethodFreeSpace, kMethodLcnpNoReplan, kMethodGeometric,
+                                             kMethodBehaviours};
   return m;
 }
 
 nlohmann::json methodParams(const std::string& method) {
-  if (method == kMethodFreeSpace || method == kMethodGeometric)
-    return {{"free_space_only", true},  {"gray_on_failure", false}, {"limit_cycle_replan", false},
-            {"max_replans", 0},         {"skip_refused", false},     {"stats_min_uses", 0},
-            {"geometric_rule", method == kMethodGeometric}};
+  if (method == kMethodFreeSpace || method == kMethodGeometric || method == kMethodBehaviours) {
+    nlohmann::json j = {{"free_space_only", method != kMethodBehaviours},  // the behaviours read the context
+                        {"gray_on_failure", false},
+                        {"limit_cycle_replan", false},
+                        {"max_replans", 0},
+                        {"skip_refused", false},
+                        {"stats_min_uses", 0},
+                        {"geometric_rule", method == kMethodGeometric},
+                        {"behaviours", method == kMethodBehaviours}};
+    if (method == kMethodBehaviours) j["prebuild_contexts"] = false;  // no table is used
+    return j;
+  }
   if (method == kMethodLcnpNoReplan)
-    return {{"free_space_only", false}, {"max_replans", 0}, {"gray_on_failure", false}, {"geometric_rule", false}};
-  if (method == kMethodLcnp) return {{"free_space_only", false}, {"geometric_rule", false}};
+    return {{"free_space_only", false}, {"max_replans", 0},       {"gray_on_failure", false},
+            {"geometric_rule", false},  {"behaviours", false}};
+  if (method == kMethodLcnp) return {{"free_space_only", false}, {"geometric_rule", false}, {"behaviours", false}};
   std::string list;
   for (const std::string& m : batchMethods()) list += (list.empty() ? "" : ", ") + m;
   throw InputError("", "", "unknown method '" + method + "' (methods: " + list + ")");

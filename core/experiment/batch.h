@@ -30,6 +30,9 @@ inline const char* const kMethodFreeSpace = "free_space";
 inline const char* const kMethodLcnpNoReplan = "lcnp_no_replan";
 /// The geometric rule of §4.2.2 (Fig. 4-11) instead of any table, run like free_space.
 inline const char* const kMethodGeometric = "geometric";
+/// §4.2.2's first approach, hand-coded behaviours (core/control/behaviours.h: follow-path,
+/// return-to-path, slide-along-contact with inhibition) instead of any table, run like free_space.
+inline const char* const kMethodBehaviours = "behaviours";
 /// Every method, in the order above.
 const std::vector<std::string>& batchMethods();
 /// The parameters a method sets on top of the profile's (and the spec's) values.

@@ -13,7 +13,7 @@ ExperimentResult lcnpVsFreeSpace(const ExperimentOptions& o) {
   BatchSpec spec;
   spec.seeds = seedsOr(o, 10, 1);
   spec.profile = o.profile;
-  spec.methods = {kMethodLcnp, kMethodFreeSpace, kMethodLcnpNoReplan, kMethodGeometric};
+  spec.methods = {kMethodLcnp, kMethodFreeSpace, kMethodLcnpNoReplan, kMethodGeometric, kMethodBehaviours};
   for (const std::string& e : listEnvironments())
     if (e != "open-table") spec.scenes.push_back(e);  // the scenes with obstacles
   if (o.quick) spec.scenes = {"wall-sequence", "gap"};
@@ -66,15 +66,19 @@ ExperimentResult lcnpVsFreeSpace(const ExperimentOptions& o) {
   };
   const std::string lc = text("LCNP", methods[kMethodLcnp]), fs = text("free space", methods[kMethodFreeSpace]),
                     nr = text("LCNP without replanning", methods[kMethodLcnpNoReplan]),
-                    gr = text("geometric rule", methods[kMethodGeometric]);
-  r.headline = lc + " vs " + fs + "; " + nr + "; " + gr;
+                    gr = text("geometric rule", methods[kMethodGeometric]),
+                    hb = text("hand-coded behaviours", methods[kMethodBehaviours]);
+  r.headline = lc + " vs " + fs + "; " + nr + "; " + gr + "; " + hb;
   const std::string claim = "only LCNP solves the tasks without significant limit cycling and chatter";
   r.rows.push_back({"§4.2.5", "obstacle tasks solved, LCNP", claim, lc, spec.seeds, ""});
   r.rows.push_back({"§4.2.5", "obstacle tasks solved, free-space controller alone",
                     "gets stuck and limit-cycles near obstacles", fs, spec.seeds, ""});
   r.rows.push_back({"§4.2.5", "obstacle tasks solved, LCNP without replanning", "(not reported)", nr, spec.seeds, ""});
   r.rows.push_back({"§4.2.2, Fig. 4-11", "obstacle tasks solved, the geometric rule",
-                    "better than hand-coded behaviours, trouble with rotations; cannot handle every shape", gr, spec.seeds, ""});
+                    "better than hand-coded behaviours, trouble with rotations; cannot handle every shape", gr + " vs " + hb,
+                    spec.seeds, ""});
+  r.rows.push_back({"§4.2.2", "obstacle tasks solved, hand-coded behaviours (follow-path, return-to-path, slide-along-contact)",
+                    "no single set of behaviours handled all the shapes", hb, spec.seeds, ""});
   return r;
 }
 

@@ -10,5 +10,7 @@ namespace lcnp {
 
 /// The floor with the hole, the start's uncertainty circle and one line per run's true trail.
 Plot pointTracePlot(const PointScene& scene, const std::vector<PointRun>& runs, const std::string& title);
+/// The traces plot's title for a method.
+std::string pointTraceTitle(PointMethod m);
 
 } // namespace lcnp

@@ -1,5 +1,7 @@
 #include "core/point/point_domain.h"
 
+#include "core/util/error.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -7,15 +9,48 @@ namespace lcnp {
 
 bool PointScene::blocked(LatticePoint p) const {
   if (p.x < xmin || p.x > xmax || p.y > ymax || p.y < -hole_depth - 2) return true;
+  if (step_height > 0 && p.x >= step_x && p.x < step_x + step_width && p.y <= step_height) return true;
   if (p.y >= 1) return false;
   const bool in_hole_column = p.x >= 0 && p.x < hole_width;
   return !(in_hole_column && p.y >= 1 - hole_depth);
 }
 
+int PointScene::topAt(int x) const {
+  if (step_height > 0 && x >= step_x && x < step_x + step_width) return step_height;
+  return x >= 0 && x < hole_width ? -hole_depth : 0;
+}
+
 std::vector<std::array<double, 2>> PointScene::outline() const {
-  const double top = 0.5, bottom = 0.5 - hole_depth, base = -hole_depth - 1.5;
-  return {{xmin - 0.5, top}, {-0.5, top}, {-0.5, bottom}, {hole_width - 0.5, bottom}, {hole_width - 0.5, top},
-          {xmax + 0.5, top}, {xmax + 0.5, base}, {xmin - 0.5, base}};
+  // The staircase between the blocked and the free points, left to right, then the base.
+  const double base = -hole_depth - 1.5;
+  std::vector<std::array<double, 2>> out{{xmin - 0.5, topAt(xmin) + 0.5}};
+  for (int x = xmin; x < xmax; ++x)
+    if (topAt(x) != topAt(x + 1)) {
+      out.push_back({x + 0.5, topAt(x) + 0.5});
+      out.push_back({x + 0.5, topAt(x + 1) + 0.5});
+    }
+  out.push_back({xmax + 0.5, topAt(xmax) + 0.5});
+  out.push_back({xmax + 0.5, base});
+  out.push_back({xmin - 0.5, base});
+  return out;
+}
+
+PointScene fig13Scene() { return PointScene{}; }
+
+PointScene fig14bScene() {
+  PointScene s;
+  // Between the start's disc (x ≤ −11) and the hole (x = 0), clear of both: the robot meets it on
+  // the floor whatever its start.
+  s.step_x = -7;
+  s.step_width = 3;
+  s.step_height = 2;
+  return s;
+}
+
+PointScene pointSceneNamed(const std::string& name) {
+  if (name == "fig1-3") return fig13Scene();
+  if (name == "fig1-4b") return fig14bScene();
+  throw InputError("", "", "unknown point scene '" + name + "' (scenes: fig1-3, fig1-4b)");
 }
 
 uint8_t pointContext(const PointScene& s, LatticePoint p) {
@@ -60,7 +95,25 @@ int controlMapFor(uint8_t context, double ex, double ey) {
   return controlMap0(ex, ey);
 }
 
-const char* pointMethodName(PointMethod m) { return m == PointMethod::Lcnp ? "lcnp" : "plain_map"; }
+const char* pointMethodName(PointMethod m) {
+  switch (m) {
+    case PointMethod::Lcnp: return "lcnp";
+    case PointMethod::PlainMap: return "plain_map";
+    case PointMethod::Behaviours: return "behaviours";
+    case PointMethod::MoveDownRight: return "move_down_right";
+  }
+  return "?";
+}
+
+int pointBehaviours(uint8_t sensed, bool up_and_right, int& monostable) {
+  const bool blocked_below = sensed & kPointMinusY, blocked_right = sensed & kPointPlusX;
+  // MoveUpAndRight (Fig. 1-9): Output(a_2, 2), then Output(a_0); it inhibits MoveRight, and while its
+  // mono-stable runs it holds the actuator.
+  if (up_and_right && monostable == 0 && blocked_below && blocked_right) monostable = 3;
+  if (monostable > 0) return --monostable > 0 ? 2 : 0;
+  if (!blocked_below) return 6;  // MoveDown (Fig. 1-8): if ¬Blocked(py − 1) Output(a_6)
+  return 0;                      // MoveRight (Fig. 1-8): if Blocked(py − 1) Output(a_0)
+}
 
 PointRun runPoint(const PointScene& scene, const PointRunOptions& opt) {
   std::mt19937_64 rng(opt.seed * 0x9e3779b97f4a7c15ULL + 12345);
@@ -79,6 +132,8 @@ PointRun runPoint(const PointScene& scene, const PointRunOptions& opt) {
   r.trail.push_back(p);
   const LatticePoint way[2] = {scene.holeTop(), scene.goal()};
   int seg = 0;
+  int monostable = 0;  // MoveUpAndRight's state
+  const bool behaviours = opt.method == PointMethod::Behaviours || opt.method == PointMethod::MoveDownRight;
   for (; r.steps < opt.max_steps;) {
     // Sense: x with the error, y exact (§1.2.2).
     const double zx = p.x + opt.errors.position_error * (2 * unit(rng) - 1);
@@ -92,8 +147,10 @@ PointRun runPoint(const PointScene& scene, const PointRunOptions& opt) {
     if (seg == 0 && ((zy <= way[0].y && std::abs(zx - way[0].x) <= opt.eps_x) || zy < way[0].y)) seg = 1;
     const double ex = way[seg].x - zx, ey = double(way[seg].y - zy);
     int a;
+    r.sensed_x.push_back(zx);
     if (opt.method == PointMethod::PlainMap) {
       a = controlMap0(ex, ey);
+      r.step_contexts.push_back(-1);
     } else {
       const uint8_t truth = pointContext(scene, p);
       uint8_t ctx = truth;
@@ -104,7 +161,14 @@ PointRun runPoint(const PointScene& scene, const PointRunOptions& opt) {
       }
       if (ctx != truth) ++r.context_errors;
       if (std::find(r.contexts_seen.begin(), r.contexts_seen.end(), ctx) == r.contexts_seen.end()) r.contexts_seen.push_back(ctx);
-      a = ctx == 0 ? controlMap0(ex, ey) : controlMapFor(ctx, ex, ey);
+      r.step_contexts.push_back(ctx);
+      if (behaviours) {
+        const int before = monostable;
+        a = pointBehaviours(ctx, opt.method == PointMethod::Behaviours, monostable);
+        if (before == 0 && monostable > 0) ++r.up_and_right;
+      } else {
+        a = ctx == 0 ? controlMap0(ex, ey) : controlMapFor(ctx, ex, ey);
+      }
     }
     ++r.steps;
     if (a < 0) {
@@ -155,7 +219,8 @@ PointSummary summarizePointRuns(const std::vector<PointRun>& runs) {
 
 nlohmann::json toJson(const PointScene& s) {
   return {{"xmin", s.xmin}, {"xmax", s.xmax}, {"ymax", s.ymax}, {"hole_width", s.hole_width},
-          {"hole_depth", s.hole_depth}, {"start", {s.start.x, s.start.y}}, {"start_radius", s.start_radius}};
+          {"hole_depth", s.hole_depth}, {"start", {s.start.x, s.start.y}}, {"start_radius", s.start_radius},
+          {"step", {{"x", s.step_x}, {"width", s.step_width}, {"height", s.step_height}}}};
 }
 
 nlohmann::json toJson(const PointRun& r, bool with_trail) {
@@ -164,12 +229,15 @@ nlohmann::json toJson(const PointRun& r, bool with_trail) {
   nlohmann::json j = {{"success", r.success},       {"steps", r.steps},
                       {"blocked_moves", r.blocked_moves}, {"null_actions", r.null_actions},
                       {"context_errors", r.context_errors}, {"ambiguous_cycles", r.contexts_possible_gt1},
+                      {"up_and_right", r.up_and_right},
                       {"start", {r.start.x, r.start.y}}, {"contexts", ctx},
                       {"failure", r.failure.empty() ? nlohmann::json() : nlohmann::json(r.failure)}};
   if (with_trail) {
     nlohmann::json t = nlohmann::json::array();
     for (LatticePoint p : r.trail) t.push_back({p.x, p.y});
     j["trail"] = t;
+    j["step_contexts"] = r.step_contexts;
+    j["sensed_x"] = r.sensed_x;
   }
   return j;
 }

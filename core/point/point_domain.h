@@ -14,6 +14,13 @@
 //   (ControlMapB of Fig. 1-15 for the floor, and the same rule for every wall set) drop the error's
 //   components that point into a wall of the context, so the robot moves along the wall instead.
 //   The nominal path (Fig. 1-17): to the top centre of the hole, then straight down into it.
+//   Behaviours (§1.2.3, Figs. 1-8, 1-9): MoveDown (a_6 when not Blocked below), MoveRight (a_0 when
+//   Blocked below) and MoveUpAndRight (when Blocked below and to the right: a_2 for two cycles, a
+//   mono-stable, then a_0), which inhibits MoveRight ("we could have the MoveUpAndRight behavior inhibit
+//   the MoveRight behavior"). While its mono-stable runs it holds the one actuator, MoveDown included:
+//   after the first a_2 nothing is below the robot, and MoveDown's a_6 would undo it. Blocked is read by
+//   the same local-configuration sensor as the contexts (with the same random error); the behaviours
+//   use no position reading and no nominal path.
 #include <array>
 #include <cstdint>
 #include <random>
@@ -38,6 +45,9 @@ struct PointScene {
   int hole_depth = 4;
   LatticePoint start{-14, 10};
   int start_radius = 3;  // the start is drawn uniformly from the lattice points within this radius
+  /// A step on the floor: columns step_x … step_x + step_width − 1 blocked up to y = step_height
+  /// (0: none, Fig. 1-3).
+  int step_x = 0, step_width = 0, step_height = 0;
 
   bool blocked(LatticePoint p) const;
   bool inGoal(LatticePoint p) const { return p.y == 1 - hole_depth && p.x >= 0 && p.x < hole_width; }
@@ -46,7 +56,18 @@ struct PointScene {
   LatticePoint holeTop() const { return {(hole_width - 1) / 2, 1}; }
   /// The obstacle outline as a polygon (x, y pairs; the floor with the hole cut out), for drawing.
   std::vector<std::array<double, 2>> outline() const;
+  /// The height of the obstacle's top at column x: the last blocked y below the free space.
+  int topAt(int x) const;
 };
+
+/// Fig. 1-3's scene (the default PointScene).
+PointScene fig13Scene();
+/// Fig. 1-4b's variation as we read it (the figure's drawing is not in the text): a step on the floor
+/// between the start and the hole, two points high — what MoveUpAndRight (Fig. 1-9: up two, then right)
+/// is written to climb and what MoveRight alone (Fig. 1-8) runs into, whether it pushes a_0 or a_1.
+PointScene fig14bScene();
+/// "fig1-3" or "fig1-4b"; InputError for another name.
+PointScene pointSceneNamed(const std::string& name);
 
 /// Context bits of the point domain (Fig. 1-13), the pushing domain's order without θ.
 enum PointContextBit : uint8_t { kPointPlusX = 1, kPointMinusX = 2, kPointPlusY = 4, kPointMinusY = 8 };
@@ -62,8 +83,13 @@ int controlMap0(double ex, double ey);
 /// the context's walls dropped, then ControlMap0; -1 (no action) when nothing is left.
 int controlMapFor(uint8_t context, double ex, double ey);
 
-enum class PointMethod { Lcnp, PlainMap };
-const char* pointMethodName(PointMethod m);  // "lcnp", "plain_map"
+/// Lcnp and PlainMap along the nominal path; Behaviours: MoveDown, MoveRight and MoveUpAndRight
+/// (Figs. 1-8, 1-9); MoveDownRight: Fig. 1-8's two alone.
+enum class PointMethod { Lcnp, PlainMap, Behaviours, MoveDownRight };
+const char* pointMethodName(PointMethod m);  // "lcnp", "plain_map", "behaviours", "move_down_right"
+/// The action the behaviours output this cycle, given what the context sensor reads; `monostable`
+/// is MoveUpAndRight's state (cycles of its output left, 0 = idle), updated. -1: no behaviour active.
+int pointBehaviours(uint8_t sensed_context, bool up_and_right, int& monostable);
 
 struct PointErrors {
   double position_error = 8;   // x sensing error, in lattice units (Fig. 1-17: 8 × the hole width)
@@ -89,8 +115,13 @@ struct PointRun {
   int null_actions = 0;        // cycles where the controller output no action
   int context_errors = 0;      // cycles whose sensed context was not the true one
   int contexts_possible_gt1 = 0;  // cycles where the local model offered several contexts (ambiguous)
+  int up_and_right = 0;           // times MoveUpAndRight fired (behaviours)
   LatticePoint start;
   std::vector<LatticePoint> trail;  // true points, start first
+  // per action (trail[i] → trail[i + 1]): the context the controller read there (−1: the plain map
+  // reads none) and the sensed x it acted on
+  std::vector<int> step_contexts;
+  std::vector<double> sensed_x;
   std::vector<uint8_t> contexts_seen;
   std::string failure;
 };

@@ -11,6 +11,7 @@ const char* commandDomainName(CommandDomain d) {
   switch (d) {
     case CommandDomain::Push: return "push";
     case CommandDomain::Car: return "car";
+    case CommandDomain::Point: return "point";
     case CommandDomain::Any: return "any";
   }
   return "?";
@@ -44,6 +45,7 @@ const std::vector<CommandSpec>& commandSpecs() {
     addSceneCommands(v);
     addRunCommands(v);
     addCarCommands(v);
+    addPointCommands(v);
     addQueryCommands(v);
     std::sort(v.begin(), v.end(), [](const CommandSpec& a, const CommandSpec& b) { return a.name < b.name; });
     return v;

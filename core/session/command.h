@@ -16,12 +16,12 @@ namespace lcnp {
 class Session;
 
 /// Which scene a command needs: a pushing scene, a car scene, or either.
-enum class CommandDomain { Push, Car, Any };
+enum class CommandDomain { Push, Car, Point, Any };
 /// How a command runs. Immediate: on the caller's thread, never queued, never refused while busy
 /// (pause, e-stop, reads of the latest snapshot). Queued: on the worker, refused while long work
 /// goes. Long: like Queued, and may itself take long (a run, a C-space build, planning).
 enum class CommandLane { Immediate, Queued, Long };
-const char* commandDomainName(CommandDomain d);  // "push", "car", "any"
+const char* commandDomainName(CommandDomain d);  // "push", "car", "point", "any"
 const char* commandLaneName(CommandLane l);      // "immediate", "queued", "long"
 
 /// An argument's JSON type. Params is an object {name: value} checked against the parameter specs.
@@ -84,6 +84,7 @@ nlohmann::json commandSpecsJson();
 void addSceneCommands(std::vector<CommandSpec>& out);
 void addRunCommands(std::vector<CommandSpec>& out);
 void addCarCommands(std::vector<CommandSpec>& out);
+void addPointCommands(std::vector<CommandSpec>& out);
 void addQueryCommands(std::vector<CommandSpec>& out);
 
 } // namespace lcnp

@@ -8,6 +8,7 @@
 #include "core/render/slice_png.h"
 #include "core/scene/scene_io.h"
 #include "core/session/pose_check.h"
+#include "core/view/point_drawing.h"
 #include "core/view/view_json.h"
 
 #include <cerrno>
@@ -139,6 +140,12 @@ void addQueryCommands(std::vector<CommandSpec>& out) {
                  [](Session& s, const nlohmann::json&) -> nlohmann::json {
                    auto snap = s.snapshot();
                    if (snap->domain == SessionDomain::Car && snap->car_scene) return carDrawing(*snap);
+                   if (snap->domain == SessionDomain::Point && snap->point_scene) {
+                     static const std::vector<std::pair<PointMethod, PointRun>> none;
+                     return {{"domain", "point"},
+                             {"point_drawing", toJson(drawPointScene(snap->point_scene_name, *snap->point_scene,
+                                                                     snap->point_runs ? *snap->point_runs : none))}};
+                   }
                    if (!snap->scene) throw NotReadyError("", "", "the session has no scene");
                    return pushDrawing(*snap);
                  }});

@@ -41,7 +41,7 @@ CommandSpec editing(CommandSpec c) {
   return c;
 }
 
-const ArgSpec kPath{"path", ArgType::String, false, "a scene file or a library name"};
+const ArgSpec kPath{"path", ArgType::String, false, "a scene file, a library name or point:NAME"};
 const ArgSpec kScene{"scene", ArgType::Object, false, "an inline scene document (lcnp-scene/1 or lcnp-car-scene/1)"};
 const std::vector<ArgSpec> kPose = {{"x", ArgType::Number, true, "metres"},
                                     {"y", ArgType::Number, true, "metres"},
@@ -54,6 +54,10 @@ void addSceneCommands(std::vector<CommandSpec>& out) {
     const bool posted = c.contains("scene");
     if (!posted && !c.contains("path")) throw InputError("", "/path", "load needs \"scene\" (object) or \"path\"");
     const std::string path = posted ? "" : c["path"].get<std::string>();
+    if (!car_only && !posted && isPointSceneRef(path)) {
+      s.doSetPointScene(path);
+      return {{"ok", true}, {"domain", "point"}, {"scene", s.st_->point_scene_name}};
+    }
     const bool car = car_only || (posted ? isCarSceneJson(c["scene"]) : isCarSceneRef(path));
     if (car) {
       s.doSetCarScene(posted ? parseCarScene(c["scene"], "<posted car scene>") : loadCarScene(resolveCarScenePath(path)));
@@ -63,7 +67,8 @@ void addSceneCommands(std::vector<CommandSpec>& out) {
     return {{"ok", true}, {"domain", "push"}, {"task", s.st_->task_id}};
   };
   out.push_back(editing({"load", CommandDomain::Any, CommandLane::Queued, {kPath, kScene},
-                 "opens a pushing scene or a car scene (by its format, or for a name by its folder)",
+                 "opens a pushing scene or a car scene (by its format, or for a name by its folder), or the point "
+                 "robot's scene (point:fig1-3, point:fig1-4b)",
                  [load](Session& s, const nlohmann::json& c) { return load(s, c, false); }}));
   out.push_back(editing({"load_car", CommandDomain::Any, CommandLane::Queued, {kPath, kScene}, "opens a car scene (docs/car.md)",
                  [load](Session& s, const nlohmann::json& c) { return load(s, c, true); }}));

@@ -104,6 +104,9 @@ std::vector<ParamSpec> declaredSpecs() {
         "Baseline: the context-0 controller everywhere."),
       B("geometric_rule", "Geometric rule (Fig. 4-11)", eng.geometric_rule, "engine",
         "Baseline: the thesis's geometric control rule instead of the learned tables (§4.2.2)."),
+      B("behaviours", "Hand-coded behaviours (§4.2.2)", eng.behaviours, "engine",
+        "Baseline: follow-path, return-to-path and slide-along-contact behaviours with inhibition (§1.2.3, §1.3) "
+        "instead of the learned tables."),
       C("contexts", "Ambiguous contexts", contextChoiceName(eng.contexts), {"nearest", "random"}, "engine",
         "When the sensing error ball meets cells of several contexts: the nearest cell's, or one at random (§1.2.4)."),
       C("estimator", "State estimate", estimatorName(eng.estimator), {"plain", "knowledge"}, "engine",
@@ -287,6 +290,7 @@ EngineParams engineParamsOf(const Params& p) {
   e.skip_refused = p.flag("skip_refused");
   e.free_space_only = p.flag("free_space_only");
   e.geometric_rule = p.flag("geometric_rule");
+  e.behaviours = p.flag("behaviours");
   parseContextChoice(p.choice("contexts"), e.contexts);
   parseEstimator(p.choice("estimator"), e.estimator);
   e.sensing = errorModelOf(p);

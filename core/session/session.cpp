@@ -260,6 +260,9 @@ void Session::publish(SessionStatus status, const std::string& message) {
   snap->domain = s.domain;
   snap->car_scene = s.car_scene;
   snap->car_run = s.car_run;
+  snap->point_scene_name = s.point_scene_name;
+  snap->point_scene = s.point_scene;
+  snap->point_runs = s.point_runs;
   if (s.engine) {
     std::lock_guard<std::mutex> l(live_mu_);
     const auto& log = s.engine->log();
@@ -324,6 +327,7 @@ void Session::doSetScene(Scene sc) {
   s.domain = SessionDomain::Push;
   s.car_scene.reset();
   s.car_run.reset();
+  clearPointScene();
   ++s.scene_rev;
   invalidate(true, true);
   s.task_id.clear();
@@ -469,6 +473,7 @@ RunMetrics Session::doRun() {
 
 void Session::loadScene(const std::string& path_or_name) {
   if (isCarSceneRef(path_or_name)) return loadCarScene(path_or_name);
+  if (isPointSceneRef(path_or_name)) return loadPointScene(path_or_name);
   Scene sc = ::lcnp::loadScene(resolveScenePath(path_or_name));
   callSync([&] { doSetScene(sc); });
 }
@@ -656,7 +661,8 @@ void Session::reset() {
     s.sensed_trail.clear();
     dropLiveWorld();
     if (s.domain == SessionDomain::Car) s.car_run.reset();  // the car's reset: forget the last run
-    publish(s.scene || s.car_scene ? SessionStatus::Idle : SessionStatus::Empty);
+    if (s.domain == SessionDomain::Point) s.point_runs.reset();
+    publish(s.scene || s.car_scene || s.point_scene ? SessionStatus::Idle : SessionStatus::Empty);
   });
 }
 
@@ -748,6 +754,12 @@ void Session::checkCommand(const CommandSpec& spec, const nlohmann::json& cmd, S
     throw DomainError("", "/cmd", "the session holds a car scene ('" + (snap->car_scene ? snap->car_scene->name : std::string()) +
                                       "'): " + spec.name + " is for pushing scenes; use car_run, or load a pushing scene");
   }
+  if (spec.domain == CommandDomain::Push && domain == SessionDomain::Point)
+    throw DomainError("", "/cmd", "the session holds the point robot's scene ('" + snapshot()->point_scene_name + "'): " +
+                                      spec.name + " is for pushing scenes; use point_run, or load a pushing scene");
+  if (spec.domain == CommandDomain::Point && domain != SessionDomain::Point)
+    throw DomainError("", "/cmd", spec.name + " is for the point robot (§1.2): load it first, e.g. {\"cmd\": \"load\", \"path\": "
+                                  "\"point:fig1-3\"} (point scenes: point:fig1-3, point:fig1-4b)");
   if (spec.domain == CommandDomain::Car && domain != SessionDomain::Car) {
     std::string names;
     for (const std::string& n : listCarScenes()) names += (names.empty() ? "" : ", ") + n;

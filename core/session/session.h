@@ -52,6 +52,9 @@ std::shared_ptr<World> makeSimWorld(const WorldContext& c);
 std::shared_ptr<ControllerLibrary> makeControllerLibrary(const PushEnvironment& env, const Object& object,
                                                          const Params& p, uint64_t seed);
 
+/// "point:NAME": the point robot's scene NAME (fig1-3, fig1-4b), not a file.
+bool isPointSceneRef(const std::string& path_or_name);
+
 class Session {
  public:
   Session();
@@ -124,6 +127,13 @@ class Session {
   /// The facet mesh of the selected object's C-space (computed on first ask, cached with the grid).
   std::shared_ptr<const FacetMesh> facets();
 
+  // ---- the point robot (§1.2, core/point/point_domain.h) ----
+  // A third domain beside pushing and the car: "point:fig1-3" or "point:fig1-4b" (isPointSceneRef)
+  // loads the chapter-1 scene; point_run runs LCNP, the plain map and the behaviours from one seed.
+  void loadPointScene(const std::string& ref);
+  /// The three methods from `seed` within `budget` actions (the thesis's errors, Fig. 1-17).
+  std::vector<std::pair<PointMethod, PointRun>> runPoint(uint64_t seed, int budget);
+
   // ---- the hardware side (callable from any thread, never waits for a running job) ----
   /// The live World's status (World::status(); {} when there is no run): arm, link, faults.
   nlohmann::json backendStatus() const;
@@ -183,6 +193,9 @@ class Session {
   void doSetCarScene(CarScene s);                                                       // session_car.cpp
   CarRunResult doRunCar();                                                              // session_car.cpp
   void requirePushDomain(const char* what) const;                                       // session_car.cpp
+  void doSetPointScene(const std::string& ref);                                         // session_point.cpp
+  std::vector<std::pair<PointMethod, PointRun>> doRunPoint(uint64_t seed, int budget);  // session_point.cpp
+  void clearPointScene();                                                               // session_point.cpp
   void ensureEngine(const char* what);  // what: "step" or "run" (named when a pose refuses it)
   /// BlockedPoseError when the start or goal is not free and not accepted (session_poses.cpp).
   void refuseBlockedPose(const char* what) const;
@@ -200,6 +213,7 @@ class Session {
   friend void addSceneCommands(std::vector<CommandSpec>& out);
   friend void addRunCommands(std::vector<CommandSpec>& out);
   friend void addCarCommands(std::vector<CommandSpec>& out);
+  friend void addPointCommands(std::vector<CommandSpec>& out);
   friend void addQueryCommands(std::vector<CommandSpec>& out);
 
   std::unique_ptr<State> st_;  // touched only on the worker thread

@@ -24,6 +24,7 @@ void Session::doSetCarScene(CarScene sc) {
   s.domain = SessionDomain::Car;
   s.car_scene = std::make_shared<const CarScene>(std::move(sc));
   s.car_run.reset();
+  clearPointScene();
   publish(SessionStatus::Idle);
 }
 
@@ -49,6 +50,9 @@ CarRunResult Session::doRunCar() {
 }
 
 void Session::requirePushDomain(const char* what) const {
+  if (st_->domain == SessionDomain::Point)
+    throw DomainError("", "/cmd", "the session holds the point robot's scene ('" + st_->point_scene_name + "'): " + what +
+                                     " is for pushing scenes; use point_run, or load a pushing scene");
   if (st_->domain == SessionDomain::Car)
     throw DomainError("", "/cmd", std::string("the session holds a car scene ('") +
                                      (st_->car_scene ? st_->car_scene->name : std::string()) + "'): " + what +

@@ -42,6 +42,10 @@ struct Session::State {
   SessionDomain domain = SessionDomain::Push;  // which scene the session holds
   std::shared_ptr<const CarScene> car_scene;
   std::shared_ptr<const CarRunResult> car_run;        // the last car run (null until one ran)
+  // the point robot (session_point.cpp)
+  std::string point_scene_name;
+  std::shared_ptr<const PointScene> point_scene;
+  std::shared_ptr<const std::vector<std::pair<PointMethod, PointRun>>> point_runs;
 };
 
 } // namespace lcnp

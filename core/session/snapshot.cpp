@@ -32,7 +32,9 @@ const char* statusName(SessionStatus s) {
   return "?";
 }
 
-const char* domainName(SessionDomain d) { return d == SessionDomain::Car ? "car" : "push"; }
+const char* domainName(SessionDomain d) {
+  return d == SessionDomain::Car ? "car" : d == SessionDomain::Point ? "point" : "push";
+}
 std::ostream& operator<<(std::ostream& o, SessionStatus s) { return o << statusName(s); }
 std::ostream& operator<<(std::ostream& o, SessionDomain d) { return o << domainName(d); }
 
@@ -101,6 +103,18 @@ nlohmann::json toJson(const Snapshot& s, bool with_scene) {
   j["domain"] = domainName(s.domain);
   if (with_scene) j["car_scene"] = s.car_scene ? carSceneToJson(*s.car_scene) : nlohmann::json();
   j["car_run"] = s.car_run ? carRunToJson(*s.car_run, true) : nlohmann::json();
+  if (s.point_scene) {
+    nlohmann::json runs = nlohmann::json::array();
+    if (s.point_runs)
+      for (const auto& [m, r] : *s.point_runs) {
+        nlohmann::json rj = toJson(r, false);
+        rj["method"] = pointMethodName(m);
+        runs.push_back(rj);
+      }
+    j["point"] = {{"name", s.point_scene_name}, {"scene", toJson(*s.point_scene)}, {"runs", runs}};
+  } else {
+    j["point"] = nullptr;
+  }
   return j;
 }
 

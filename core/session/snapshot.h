@@ -4,6 +4,7 @@
 #include "core/car/car_run.h"
 #include "core/cspace/cspace.h"
 #include "core/exec/engine.h"
+#include "core/point/point_domain.h"
 #include "core/scene/scene.h"
 
 #include <nlohmann/json.hpp>
@@ -19,8 +20,8 @@ namespace lcnp {
 
 /// What the session is doing; the names ("empty", "idle", …) appear only in JSON.
 enum class SessionStatus { Empty, Idle, Building, Planning, Improving, Running, Paused, Succeeded, Failed, Error };
-/// Which scene the session holds: a pushing scene or a car scene (§4.3).
-enum class SessionDomain { Push, Car };
+/// Which scene the session holds: a pushing scene, a car scene (§4.3) or the point robot (§1.2).
+enum class SessionDomain { Push, Car, Point };
 const char* statusName(SessionStatus s);
 const char* domainName(SessionDomain d);
 std::ostream& operator<<(std::ostream& o, SessionStatus s);
@@ -86,6 +87,11 @@ struct Snapshot {
   SessionDomain domain = SessionDomain::Push;
   std::shared_ptr<const CarScene> car_scene;      // the car scene (car domain)
   std::shared_ptr<const CarRunResult> car_run;    // the last car run, null until one ran
+  // the point robot (§1.2): with domain == Point the pushing and car fields are empty
+  std::string point_scene_name;                    // "fig1-3", "fig1-4b"
+  std::shared_ptr<const PointScene> point_scene;
+  /// The last point_run: LCNP, the plain map and the behaviours from one seed (null until one ran).
+  std::shared_ptr<const std::vector<std::pair<PointMethod, PointRun>>> point_runs;
 };
 
 nlohmann::json toJson(const Snapshot& s, bool with_scene = true);

@@ -5,7 +5,9 @@
 // with the scrubber; opens the camera panel; draws the arm from a rig-style status; chooses the
 // backend; presses E-STOP during a run. The car domain: picks a car scene, presses Plan & track,
 // checks the figures and the drawn path, the holonomic toggle, the scrubber and the way back to a
-// pushing scene. Screenshots go to OUT_DIR. LCNP_BROWSER_ONLY=car runs only the car part.
+// pushing scene. The point robot (§1.2): opens Fig. 1-4b, runs it, checks the three traces, the
+// figures and the context at a scrubbed step. Screenshots go to OUT_DIR. LCNP_BROWSER_ONLY=car (or
+// point) runs only that part.
 //
 // With LCNP_RIG_EXECUTABLE (lcnp-rig, the virtual rig) the arm panel and the E-STOP are also checked
 // against a real rig session: the backend chosen in the page, a run, the arm drawn from its status.
@@ -990,6 +992,86 @@ async function securitySection(browser) {
   await page.close();
 }
 
+// ---- the point robot (§1.2): a third domain of the same page ------------------------------------
+async function pointSection(browser) {
+  console.log('point robot');
+  const lists = await api('GET', '/api/scenes');
+  check(Array.isArray(lists.point_scenes) && lists.point_scenes.includes('point:fig1-3') && lists.point_scenes.includes('point:fig1-4b'),
+        'GET /api/scenes lists the point scenes', JSON.stringify(lists.point_scenes));
+  const { id } = await api('POST', '/api/sessions', { scene_id: 'point:fig1-4b' });
+  const page = await browser.newPage({ viewport: { width: 1300, height: 1100 } });
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(e.message));
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  await page.goto(pageUrl(`session=${id}`));
+  await until(() => page.evaluate(() => window.lcnp && window.lcnp.domain === 'point' && window.lcnp.scene && window.lcnp.scene.domain === 'point'),
+              'the point session', 10000);
+  await sleep(150);
+  check(await page.isVisible('#point-run') && !(await page.isVisible('#plan')) && !(await page.isVisible('#car-run')),
+        'the point panels show, the pushing and car ones hide');
+  check((await page.textContent('#domain')) === 'point', 'the domain badge says point');
+  const groups = await page.evaluate(() => [...document.querySelectorAll('#scene optgroup')].map((g) => ({ label: g.label, names: [...g.children].map((o) => o.value) })));
+  check(groups.some((g) => g.label === 'Point robot (§1.2)' && g.names.includes('point:fig1-3')), 'the scene picker has the point robot group', JSON.stringify(groups));
+  const C = await page.evaluate(async () => (await import('/point.js')).POINT_COLOURS);
+  const d0 = await page.evaluate(() => window.lcnp.scene.point_drawing);
+  const colours = { obstacle: hexRgb(C.obstacle), nominal: hexRgb(C.nominal), start: hexRgb(C.start), current: hexRgb(C.current), wall: hexRgb(C.wall),
+                    lcnp: hexRgb('#1f77b4'), plain_map: hexRgb('#ff7f0e'), behaviours: hexRgb('#2ca02c') };
+  const table = page.locator('#table');
+  const p0 = await analyse(page, await shot(table, '20-point-loaded'), colours, 20);
+  check(p0.colours.obstacle.n > 2000, 'point scene: the floor, the hole and the step are drawn', JSON.stringify(p0.colours.obstacle));
+  check(p0.colours.nominal.n > 100, 'point scene: the nominal path is drawn', JSON.stringify(p0.colours.nominal));
+  check(p0.colours.start.n > 60, 'point scene: the start disc is drawn', JSON.stringify(p0.colours.start));
+  check(d0.traces.length === 0 && p0.colours.lcnp.n + p0.colours.plain_map.n + p0.colours.behaviours.n < 20, 'no trace before a run');
+
+  await page.fill('#point-seed', '2');
+  await page.click('#point-run');
+  await until(() => page.evaluate(() => window.lcnp.state.point && window.lcnp.state.point.runs.length === 3 &&
+                                        window.lcnp.scene.point_drawing.traces.length === 3), 'the point runs drawn', 15000);
+  await sleep(150);
+  const runs = await page.evaluate(() => window.lcnp.state.point.runs);
+  const d1 = await page.evaluate(() => window.lcnp.scene.point_drawing);
+  const beh = runs.find((r) => r.method === 'behaviours');
+  check(beh && beh.success && beh.up_and_right >= 1, 'on Fig. 1-4b the behaviours climb the step (MoveUpAndRight fired)', JSON.stringify(beh));
+  const rows = await page.evaluate(() => [...document.querySelectorAll('#point-figures tr[data-method]')].map((r) => [r.dataset.method, r.cells[1].textContent]));
+  check(rows.length === 3 && rows.every(([m, ok]) => ok === (runs.find((r) => r.method === m).success ? 'yes' : 'no')),
+        'the figures table lists the three runs as the state has them', JSON.stringify(rows));
+  const s1 = await shot(table, '21-point-run');
+  const p1 = await analyse(page, s1, colours, 20);
+  for (const m of ['lcnp', 'plain_map', 'behaviours']) {
+    const t = d1.traces.find((x) => x.method === m);
+    const moved = t.points.some(([x, y]) => x !== t.points[0][0] || y !== t.points[0][1]);
+    if (moved) check(p1.colours[m].n > 40, `the ${m} trace is drawn in its colour`, JSON.stringify(p1.colours[m]));
+  }
+  check(p1.colours.current.n > 20, "LCNP's current point is boxed", JSON.stringify(p1.colours.current));
+  // scrub to LCNP's first step whose context has a wall: the wall neighbours are boxed and named
+  const lc = d1.traces.find((t) => t.method === 'lcnp');
+  const k = lc.contexts.findIndex((c) => c > 0);
+  check(k >= 0, "LCNP's run reads a context with a wall", JSON.stringify(lc.contexts));
+  if (k >= 0) {
+    await page.evaluate((k) => { const s = document.getElementById('point-scrub'); s.value = String(k); s.dispatchEvent(new Event('input')); }, k);
+    await until(() => page.evaluate((k) => window.lcnp.pointAt === k, k), 'the scrubber at the step');
+    await sleep(100);
+    const text = await page.textContent('#point-step');
+    check(text.startsWith(`LCNP step ${k}/`) && !text.endsWith('free') && !text.endsWith('—'), 'the scrubbed step and its context are named', text);
+    const shown = await page.evaluate(() => window.lcnp.pointShown.current);
+    check(shown && shown.context === lc.contexts[k] && shown.point[0] === lc.points[k][0] && shown.point[1] === lc.points[k][1],
+          'the drawn context is the one LCNP read there', JSON.stringify(shown));
+    const s2 = await shot(table, '22-point-scrubbed');
+    const p2 = await analyse(page, s2, colours, 20);
+    check(p2.colours.wall.n > 20, "the context's walls are boxed", JSON.stringify(p2.colours.wall));
+    check(await differing(page, s1, s2) > 50, 'scrubbing redraws the traces up to the step');
+  }
+  await shot(page.locator('main'), '23-point-page');
+  // a pushing scene loaded into the same session: the pushing panels return
+  await api('POST', `/api/sessions/${id}/command`, { cmd: 'load', path: 'peg-in-hole' });
+  await until(() => page.evaluate(() => window.lcnp.domain === 'push' && window.lcnp.scene && window.lcnp.scene.drawing && window.lcnp.scene.drawing.shapes),
+              'the pushing scene in the same session', 10000);
+  await sleep(100);
+  check(await page.isVisible('#plan') && !(await page.isVisible('#point-run')), 'a pushing scene brings the pushing panels back');
+  check(errors.length === 0, 'no page errors in the point domain', errors.join(' | '));
+  await page.close();
+}
+
 async function main() {
   const { proc, url, token: t } = await startServer();
   base = url;
@@ -998,9 +1080,10 @@ async function main() {
   const browser = await chromium.launch({ executablePath: CHROMIUM, headless: true, args: ['--no-sandbox'] });
   try {
     await securitySection(browser);
-    const only = process.env.LCNP_BROWSER_ONLY;  // car | layout: only that part (after the security one)
+    const only = process.env.LCNP_BROWSER_ONLY;  // car | point | layout: only that part (after the security one)
     if (!only || only === 'layout') await layoutSection(browser);
-    if (only !== 'layout') await carSection(browser, url);
+    if (!only || only === 'car') await carSection(browser, url);
+    if (!only || only === 'point') await pointSection(browser);
     if (!only) await pushSection(browser, url);
   } finally {
     await browser.close();

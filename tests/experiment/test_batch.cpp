@@ -225,8 +225,13 @@ TEST(BatchStats, MeanAndMedian) {
 }
 
 TEST(BatchMethods, TheBaselinesAreTheThesissOwn) {
-  EXPECT_EQ(batchMethods(), (std::vector<std::string>{kMethodLcnp, kMethodFreeSpace, kMethodLcnpNoReplan, kMethodGeometric}));
+  EXPECT_EQ(batchMethods(), (std::vector<std::string>{kMethodLcnp, kMethodFreeSpace, kMethodLcnpNoReplan, kMethodGeometric,
+                                                      kMethodBehaviours}));
   EXPECT_EQ(methodParams(kMethodGeometric)["geometric_rule"], true);
+  EXPECT_EQ(methodParams(kMethodBehaviours)["behaviours"], true);
+  EXPECT_EQ(methodParams(kMethodBehaviours)["free_space_only"], false) << "the behaviours read the sensed context";
+  EXPECT_EQ(methodParams(kMethodBehaviours)["max_replans"], 0) << "run like free_space";
+  EXPECT_EQ(methodParams(kMethodLcnp)["behaviours"], false);
   EXPECT_EQ(methodParams(kMethodLcnp)["geometric_rule"], false);
   const nlohmann::json f = methodParams(kMethodFreeSpace);
   EXPECT_EQ(f["free_space_only"], true);   // the single free-space table, no context switching
@@ -263,5 +268,27 @@ TEST(BatchRun, UnderTheThesisProfileTheFreeSpaceBaselineNeverReplans) {
     EXPECT_EQ(r.replans, 0) << csvLine(r);
     EXPECT_EQ(r.contexts, 1) << "context 0 only: " << csvLine(r);
     EXPECT_EQ(r.failure.find("limit cycle in segment"), std::string::npos) << csvLine(r);
+  }
+}
+
+// The hand-coded behaviours (§4.2.2's first approach) get the L to the goal of a free-space
+// translation task, with no table built, under the thesis's protocol and under the default one.
+TEST(BatchRun, TheBehavioursReachTheGoalInFreeSpace) {
+  for (const char* profile : {"thesis", "default"}) {
+    BatchSpec spec;
+    spec.scenes = {"open-table"};
+    spec.tasks = "l-translate";
+    spec.seeds = 3;
+    spec.profile = profile;
+    spec.methods = {kMethodBehaviours};
+    BatchRunOptions o;
+    o.jobs = 2;
+    const std::vector<BatchRow> rows = runUnits(batchUnits(enumerateCombos(spec)), spec, o).rows;
+    ASSERT_EQ(rows.size(), 3u);
+    for (const BatchRow& r : rows) {
+      EXPECT_TRUE(r.success) << profile << ": " << csvLine(r);
+      EXPECT_EQ(r.controllers_built, 0) << "no table: " << csvLine(r);
+      EXPECT_GT(r.pushes, 0);
+    }
   }
 }

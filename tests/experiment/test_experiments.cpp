@@ -77,8 +77,9 @@ TEST(Experiment, UnderTheThesisProtocolOnlyLcnpSolvesTheObstacleTasks) {
   EXPECT_GT(a["successes"].get<int>(), b["successes"].get<int>());
   EXPECT_GE(a["success_rate"].get<double>(), 0.85);
   EXPECT_LT(a["idle_pushes"].get<int>() * 3, b["idle_pushes"].get<int>() * 2) << "free space chatters more";
-  EXPECT_EQ(r.rows.size(), 4u);  // LCNP, free space, LCNP without replanning, the geometric rule
+  EXPECT_EQ(r.rows.size(), 5u);  // LCNP, free space, LCNP without replanning, the geometric rule, behaviours
   EXPECT_EQ(r.figures["methods"]["geometric"]["runs"], a["runs"]);
+  EXPECT_EQ(r.figures["methods"]["behaviours"]["runs"], a["runs"]);
   for (const ThesisRow& row : r.rows) EXPECT_FALSE(row.ours.empty() || row.thesis.empty());
 }
 

@@ -34,7 +34,7 @@ TEST(Commands, DescribeListsEveryCommandOnceWithItsDeclaration) {
   for (const json& c : d["commands"]) {
     EXPECT_TRUE(names.insert(c["name"].get<std::string>()).second) << "twice: " << c["name"];
     EXPECT_FALSE(c["help"].get<std::string>().empty()) << c["name"];
-    EXPECT_TRUE(c["domain"] == "push" || c["domain"] == "car" || c["domain"] == "any") << c.dump();
+    EXPECT_TRUE(c["domain"] == "push" || c["domain"] == "car" || c["domain"] == "point" || c["domain"] == "any") << c.dump();
     EXPECT_TRUE(c["lane"] == "immediate" || c["lane"] == "queued" || c["lane"] == "long") << c.dump();
   }
   EXPECT_EQ(names.size(), commandSpecs().size());

@@ -68,6 +68,7 @@ const std::map<std::string, std::function<json(const Built&)>>& readers() {
       {"gray_on_failure", [](const Built& b) { return b.eng.gray_on_failure; }},
       {"free_space_only", [](const Built& b) { return b.eng.free_space_only; }},
       {"geometric_rule", [](const Built& b) { return b.eng.geometric_rule; }},
+      {"behaviours", [](const Built& b) { return b.eng.behaviours; }},
       {"contexts", [](const Built& b) { return contextChoiceName(b.eng.contexts); }},
       {"estimator", [](const Built& b) { return estimatorName(b.eng.estimator); }},
       {"seed", [](const Built& b) { return b.world.seed; }},

@@ -7,11 +7,14 @@
 // (errors stay until dismissed) stay in the viewport.
 // A car scene (state.domain "car", docs/car.md) shows instead the car panels of car.js: Plan & track,
 // the figures, the car parameters and a scrubber along the tracked run; the pushing panels hide.
+// The point robot (state.domain "point", §1.2) shows the panels of point.js: Run, the runs' figures
+// and a scrubber along the runs, with LCNP's context at the scrubbed step.
 import { call, fetchBlob, fetchOk, openStream } from './api.js';
 import { drawArm, describeStatus, hasArm } from './arm.js';
 import { cameraPanel } from './camera.js';
 import { CAR_COLOURS, carCanvasHeight, carFigures, loadCarPalette, carSummary, carView, drawCarScene } from './car.js';
 import { drawBlocked, drawTable, makeView, pickEditable } from './draw.js';
+import { contextName, drawPointScene, pointCanvasHeight, pointSummary, pointView, stepOf, usePalette } from './point.js';
 import { age, count, deg, degDelta, metres, ms } from './format.js';
 import { SLICE_LEGEND, TABLE_LEGEND, cssColour, fillLegend } from './legend.js';
 import { drawPlot, runSeries } from './plot.js';
@@ -36,6 +39,8 @@ let shownBackend = null, plotLayout = null, paramSpecs = null, profiles = null; 
 let carAt = null, carRunKey = '', carPlayTimer = null, carSpecs = null;  // the car domain's view
 const PUSH_CANVAS_HEIGHT = canvas.height;
 const isCar = () => !!(state && state.domain === 'car');
+const isPoint = () => !!(state && state.domain === 'point');
+let pointAt = null, pointRunKey = '', pointShown = null;  // the point domain's view: scrub index, last run, what is drawn
 
 // ---- the error log: each error stays until dismissed (a repeat counts up instead of a new line) ----
 const errorLog = [];  // {text, count, at}
@@ -73,6 +78,10 @@ function fitBar() {
 
 function redraw() {
   if (!scene) return;
+  if (isPoint() || scene.domain === 'point') {
+    if (isPoint() && scene.domain === 'point') pointShown = drawPointScene(canvas, scene.point_drawing, pointAt);
+    return;
+  }
   if (isCar() || scene.domain === 'car') {
     // the scene fetched may be of the other domain for a moment after a load: wait for the new one
     if (isCar() && scene.domain === 'car') carLegend = drawCarScene(canvas, scene, state.car_run, { holonomic: $('car-holonomic').checked, at: carAt });
@@ -91,7 +100,8 @@ function redraw() {
 
 async function refreshScene() {
   scene = await call('GET', `/api/sessions/${sessionId}/scene`);
-  const h = scene.domain === 'car' ? carCanvasHeight(canvas.width, scene.drawing.workspace) : PUSH_CANVAS_HEIGHT;
+  const h = scene.domain === 'car' ? carCanvasHeight(canvas.width, scene.drawing.workspace)
+    : scene.domain === 'point' ? pointCanvasHeight(canvas.width, scene.point_drawing.view) : PUSH_CANVAS_HEIGHT;
   if (canvas.height !== h) canvas.height = h;
   redraw();
 }
@@ -203,11 +213,75 @@ async function emergencyStop() {
 
 // ---- the car domain -----------------------------------------------------------------------------
 
-function setDomain(car) {
+function setDomain(domain) {
+  const car = domain === 'car', point = domain === 'point';
   document.body.classList.toggle('domain-car', car);
-  $('domain').textContent = car ? 'car' : 'push';
-  $('domain').className = 'badge' + (car ? ' car' : '');
-  if (car && replay) backToLive();
+  document.body.classList.toggle('domain-point', point);
+  $('domain').textContent = car ? 'car' : point ? 'point' : 'push';
+  $('domain').className = 'badge' + (car ? ' car' : point ? ' car' : '');
+  if ((car || point) && replay) backToLive();
+}
+
+// ---- the point robot (§1.2) ---------------------------------------------------------------------
+
+async function pointRun() {
+  try {
+    const seed = parseInt($('point-seed').value, 10), budget = parseInt($('point-budget').value, 10);
+    await call('POST', `/api/sessions/${sessionId}/command`, { cmd: 'point_run', seed: Number.isFinite(seed) ? seed : 1, budget: Number.isFinite(budget) ? budget : 60 });
+    if (!ws || ws.readyState !== WebSocket.OPEN) poll();
+  } catch (e) { showError(e); }
+}
+
+function showPointStep() {
+  const d = scene && scene.domain === 'point' ? scene.point_drawing : null;
+  const lc = d && d.traces.find((t) => t.method === 'lcnp');
+  if (!lc) { $('point-step').textContent = ''; return; }
+  const n = stepOf(lc, pointAt), [x, y] = lc.points[n];
+  $('point-step').textContent = `LCNP step ${n}/${lc.points.length - 1}: (${x}, ${y}), context ${contextName(lc.contexts[n])}`;
+}
+
+function showPointFigures(s) {
+  const t = $('point-figures');
+  t.textContent = '';
+  const runs = (s.point && s.point.runs) || [];
+  if (!runs.length) { t.insertRow().insertCell().textContent = 'press Run the point robot'; return; }
+  const head = t.insertRow();
+  for (const h of ['method', 'in the hole', 'actions', 'blocked moves', 'context errors']) { const th = document.createElement('th'); th.textContent = h; head.append(th); }
+  for (const r of runs) {
+    const row = t.insertRow();
+    row.dataset.method = r.method;
+    if (!r.success) row.className = 'bad';
+    for (const v of [r.method, r.success ? 'yes' : 'no', r.steps, r.blocked_moves, r.context_errors]) row.insertCell().textContent = String(v);
+  }
+}
+
+async function onPointState(s) {
+  const name = s.point ? s.point.name : '';
+  $('status').textContent = pointSummary(s, name) + (s.message && !(s.point && s.point.runs.length) ? ' — ' + s.message : '');
+  $('status').classList.toggle('error', s.status === 'error');
+  fitBar();
+  $('state').textContent = JSON.stringify({ ...s, params: undefined }, null, 1);
+  $('point-run').disabled = s.status === 'running';
+  try {
+    const rk = ['point', name, JSON.stringify((s.point && s.point.runs || []).map((r) => [r.method, r.steps, r.start])), s.version];
+    const sk = rk.slice(0, 3).join('|');
+    if (sk !== sceneKey || !scene || scene.domain !== 'point') { sceneKey = sk; await refreshScene(); }
+  } catch (e) { /* transient: the next state retries */ }
+  if (state !== s) return;
+  const d = scene && scene.domain === 'point' ? scene.point_drawing : null;
+  const lc = d && d.traces.find((t) => t.method === 'lcnp');
+  const key = d ? JSON.stringify(d.traces.map((t) => t.points.length)) + sceneKey : '';
+  if (key !== pointRunKey) {
+    pointRunKey = key;
+    pointAt = null;
+    const n = lc ? lc.points.length - 1 : 0;
+    $('point-scrub').max = String(n);
+    $('point-scrub').value = String(n);
+    $('point-scrub').disabled = n < 1;
+  }
+  showPointStep();
+  showPointFigures(s);
+  showScenePicked();
 }
 
 function showCarFigures(s) {
@@ -362,7 +436,12 @@ async function onCarState(s) {
 
 async function onState(s) {
   state = s;
-  setDomain(s.domain === 'car');
+  setDomain(s.domain);
+  if (s.domain === 'point') {
+    await onPointState(s);
+    redraw();
+    return;
+  }
   if (s.domain === 'car') {
     await onCarState(s);
     redraw();
@@ -405,7 +484,8 @@ async function onState(s) {
 // The scene picker shows the session's scene (it is also what "New session" starts from).
 function showScenePicked() {
   if (!scene || document.activeElement === $('scene')) return;
-  const name = scene.domain === 'car' ? scene.car_scene && scene.car_scene.name : scene.scene && scene.scene.name;
+  const name = scene.domain === 'car' ? scene.car_scene && scene.car_scene.name
+    : scene.domain === 'point' ? scene.point_drawing && 'point:' + scene.point_drawing.scene : scene.scene && scene.scene.name;
   if (name && $('scene').value !== name && [...$('scene').options].some((o) => o.value === name)) $('scene').value = name;
 }
 
@@ -658,7 +738,7 @@ function editCommand(d) {
 
 function setupDragging() {
   canvas.addEventListener('pointerdown', (ev) => {
-    if (!scene || !sessionId || replay || isCar() || scene.domain === 'car') return;
+    if (!scene || !sessionId || replay || isCar() || isPoint() || scene.domain !== 'push') return;
     const p = tablePoint(ev);
     const hit = pickEditable(scene, state, p);
     if (!hit) return;
@@ -800,7 +880,7 @@ function setupReplay() {
 let camera = null;
 
 function followCamera(s) {
-  if (s.domain === 'car') return;
+  if (s.domain === 'car' || s.domain === 'point') return;
   if (!camera || !$('camera-panel').open || !$('camera-auto').checked) return;
   const key = [s.version, s.backend].join('|');
   const now = performance.now();
@@ -847,10 +927,18 @@ async function start() {
     redraw();
   };
   $('car-play').onclick = toggleCarPlay;
+  $('point-run').onclick = pointRun;
+  $('point-scrub').oninput = () => {
+    const i = parseInt($('point-scrub').value, 10);
+    pointAt = i >= parseInt($('point-scrub').max, 10) ? null : i;
+    showPointStep();
+    redraw();
+  };
   $('car-params').addEventListener('input', (ev) => { if (ev.target.dataset) ev.target.dataset.dirty = '1'; });
   drawArm($('arm'), null);
   try {
     await loadCarPalette(async (u) => (await fetchOk(u)).json());
+    usePalette(await (await fetchOk('/palette.json')).json());
     const health = await call('GET', '/api/health');
     for (const b of health.backends || []) $('backend-name').add(new Option(b, b));
     const lists = await call('GET', '/api/scenes');
@@ -863,6 +951,7 @@ async function start() {
     };
     group('Pushing scenes', lists.scenes, 'peg-in-hole');
     group('Car scenes', lists.car_scenes, null);
+    group('Point robot (§1.2)', lists.point_scenes, null);
     // ?session=ID follows that session; an unknown one is an error (with the list to choose from),
     // never a silent switch; without one the page makes its own
     const wanted = new URLSearchParams(location.search).get('session');
@@ -887,6 +976,8 @@ window.lcnp = {
   get domain() { return state ? state.domain : null; },
   get carRun() { return state ? state.car_run : null; },
   get carAt() { return carAt; },
+  get pointAt() { return pointAt; },
+  get pointShown() { return pointShown; },
   get replay() { return replay && { index: replay.index, count: replay.records.length, source: replay.source, record: replay.records[replay.index] }; },
   get camera() { return camera && camera.view; },
   get labels() { return labels; },
@@ -900,7 +991,8 @@ window.lcnp = {
   pick(x, y) { return scene ? pickEditable(scene, state, [x, y]) : null; },
   /** Canvas pixel (CSS px from the canvas' top-left) of table point (x, y). */
   toCanvas(x, y) {
-    const v = scene.domain === 'car' ? carView(canvas, scene.drawing.workspace) : makeView(canvas, scene.drawing.workspace);
+    const v = scene.domain === 'car' ? carView(canvas, scene.drawing.workspace)
+      : scene.domain === 'point' ? pointView(canvas, scene.point_drawing.view) : makeView(canvas, scene.drawing.workspace);
     const [px, py] = v.px(x, y);
     const r = canvas.getBoundingClientRect();
     return [px * r.width / canvas.width, py * r.height / canvas.height];
