@@ -1,12 +1,14 @@
 // bench_car [RUNS] [--cold N] [SCENE...]: our car planner (k–δ sequence tables + backchaining, §3.3.2, §4.3.1)
 // against OMPL 1.5 ReedsSheppStateSpace + RRTConnect on every scene of assets/car/ (or the scenes named), with the
 // same collision test (CarCollider: the car polygon against the obstacles and the workspace, checked at the same
-// spacing). Each planner is timed from a loaded scene to a plan: ours is runCarScene's plan_ms (the k–δ table
-// and the free-space cost table when not yet built in the process, + backchaining); OMPL's is the state
-// space's construction, setup() and solve() (its path is then simplified, untimed, for its length and cusps).
-//   cold: the first plan of a fresh process. bench_car re-executes itself (`--cold-one SCENE ours|ompl K`,
-//         which prints one JSON line) N times per scene and planner (default 5, --cold 0: none); median.
-//   warm: in this process, after a first plan of the scene: ours the median of 5 plans, OMPL of RUNS.
+// spacing). Ours is timed by runCarScene's plan_ms (the k–δ table and the free-space cost table when not
+// yet built in the process, + backchaining); OMPL's path is simplified, untimed, for its length and cusps.
+//   cold: the first plan of a fresh process, from a loaded scene to a plan: ours plan_ms (tables built),
+//         OMPL the state space's construction, setup() and solve(). bench_car re-executes itself
+//         (`--cold-one SCENE ours|ompl K`, which prints one JSON line) N times per scene and planner
+//         (default 5, --cold 0: none); median over the processes.
+//   warm: in this process, after a first plan of the scene: ours the median of 5 plans (tables kept),
+//         OMPL solve() alone, median of RUNS.
 // Prints both, with the ratios OMPL / ours, and ends with one JSON line: ours, peer, ratio are the warm
 // medians over scenes (ms), "cold" and "warm" hold both.
 #include "core/car/car_run.h"
@@ -80,8 +82,10 @@ double yawOf(double theta) {
   return y >= kPi - 1e-12 ? -kPi : y;
 }
 
-PeerRun runOmpl(const CarScene& sc, const CarCollider& col, double time_limit) {
-  const auto t0 = std::chrono::steady_clock::now();
+// with_setup: the time includes the state space's construction and setup() (a cold plan); else
+// solve() alone (a warm plan: the per-problem set-up is not what a warm plan repeats)
+PeerRun runOmpl(const CarScene& sc, const CarCollider& col, double time_limit, bool with_setup) {
+  auto t0 = std::chrono::steady_clock::now();
   auto space = std::make_shared<ob::ReedsSheppStateSpace>(sc.car.minTurnRadius());
   ob::RealVectorBounds b(2);
   b.setLow(0, sc.workspace.xmin);
@@ -102,6 +106,7 @@ PeerRun runOmpl(const CarScene& sc, const CarCollider& col, double time_limit) {
   ss.setPlanner(std::make_shared<og::RRTConnect>(ss.getSpaceInformation()));
   ss.setup();
   PeerRun r;
+  if (!with_setup) t0 = std::chrono::steady_clock::now();
   ob::PlannerStatus st = ss.solve(time_limit);
   r.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   r.solved = st == ob::PlannerStatus::EXACT_SOLUTION;
@@ -130,7 +135,7 @@ int coldOne(const std::string& name, const std::string& who, int k) {
   } else if (who == "ompl") {
     ompl::RNG::setSeed(7 + k);  // each process its own sample
     CarCollider col(sc.car, sc.obstaclePolygons(), sc.workspace);
-    const PeerRun p = runOmpl(sc, col, 10.0);
+    const PeerRun p = runOmpl(sc, col, 10.0, true);
     j = {{"ms", p.ms}, {"solved", p.solved}};
   } else {
     std::fprintf(stderr, "bench_car: --cold-one expects ours or ompl, not '%s'\n", who.c_str());
@@ -265,11 +270,11 @@ int main(int argc, char** argv) {
     }
     const double our_ms = median(t);
     CarCollider col(sc.car, sc.obstaclePolygons(), sc.workspace);
-    runOmpl(sc, col, 10.0);  // OMPL's first plan in this process, untimed
+    runOmpl(sc, col, 10.0, false);  // OMPL's first plan in this process, untimed
     std::vector<double> pms, plen, prev;
     int ok = 0;
     for (int i = 0; i < runs; ++i) {
-      PeerRun p = runOmpl(sc, col, 10.0);
+      PeerRun p = runOmpl(sc, col, 10.0, false);
       pms.push_back(p.ms);
       if (p.solved) {
         ++ok;

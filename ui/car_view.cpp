@@ -85,6 +85,7 @@ bool Studio::openCar(const std::string& path, std::string* error) {
     tool_ = Tool::Select;
     drag_ = Drag::None;
     car_mode_ = true;
+    point_mode_ = false;
     car_scene_ = snap->car_scene;
     car_reported_.reset();
     car_waiting_ = false;

@@ -200,6 +200,22 @@ void EngineAdapter::openCar(const std::string& path_or_name) {
   takeSnapshot();
 }
 
+void EngineAdapter::openPoint(const std::string& ref) {
+  running_ = false;
+  session_.cancel();
+  session_.loadPointScene(ref);  // throws before changing anything on bad input
+  pending_ = false;
+  error_.clear();
+  takeSnapshot();
+}
+
+void EngineAdapter::runPoint(int seed, int budget) {
+  running_ = false;
+  error_.clear();
+  session_.post({{"cmd", "point_run"}, {"seed", seed}, {"budget", budget}});
+  takeSnapshot();
+}
+
 void EngineAdapter::runCar() {
   running_ = false;
   error_.clear();

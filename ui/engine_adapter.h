@@ -87,6 +87,13 @@ class EngineAdapter {
   std::shared_ptr<const CarScene> carScene() const { return carDomain() ? snap_->car_scene : nullptr; }
   std::shared_ptr<const CarRunResult> carRun() const { return carDomain() ? snap_->car_run : nullptr; }
 
+  // ---- the point robot (§1.2): "point:fig1-3" / "point:fig1-4b" through the Session
+  /// Loads the point scene (Session::loadPointScene); InputError for an unknown name.
+  void openPoint(const std::string& ref);
+  /// Posts point_run (LCNP, the plain map and the behaviours from `seed`) on the worker.
+  void runPoint(int seed, int budget);
+  bool pointDomain() const { return snap_->domain == SessionDomain::Point; }
+
   /// The Session's latest snapshot (never null).
   std::shared_ptr<const Snapshot> snapshot() const { return snap_; }
   Session& session() { return session_; }

@@ -102,7 +102,9 @@ void Studio::cancelPolygon() {
 
 bool Studio::loadRunLog(const std::string& path, std::string* error) {
   try {
-    if (car_mode_) throw InputError(path, "", "a run log replays a pushing run: open its pushing scene first (this is a car scene)");
+    if (car_mode_ || point_mode_)
+      throw InputError(path, "", std::string("a run log replays a pushing run: open its pushing scene first (this is a ") +
+                                     (car_mode_ ? "car scene)" : "point robot's scene)"));
     std::vector<LogRecord> log = readRunLog(path);
     if (log.empty()) throw InputError(path, "", "the run log has no records");
     startReplay(std::move(log), std::filesystem::absolute(path).string());
@@ -491,8 +493,8 @@ void Studio::emergencyStop() {
 
 void Studio::titleBar() {
   auto snap = engine_.snapshot();
-  const std::string& name = car_mode_ && car_scene_ ? car_scene_->name : scene_.name;
-  std::string t = "LCNP Studio — " + (car_mode_ ? std::string("car: ") : std::string()) +
+  const std::string& name = point_mode_ ? snap->point_scene_name : car_mode_ && car_scene_ ? car_scene_->name : scene_.name;
+  std::string t = "LCNP Studio — " + (point_mode_ ? std::string("point robot: ") : car_mode_ ? std::string("car: ") : std::string()) +
                   (name.empty() ? std::string("(unnamed)") : name) + (dirty_ ? " *" : "") +
                   " — " + (snap->backend == "sim" ? std::string("Sim") : snap->backend == "rig" ? std::string("Rig (hardware)") : snap->backend) +
                   (replay_ ? " — REPLAY" : "");

@@ -35,6 +35,10 @@ const std::map<std::string, Spec>& specs() {
                    "car scene: Plan & track (as the Car panel's button); waits for the result unless wait is false"}},
       {"car_scrub", {{{"pose", T::Num, true}}, "car scene: show pose n of the tracked run (0-based; clamped; -1 = last)"}},
       {"car_play", {{{"on", T::Bool, true}}, "car scene: play or pause the tracked run"}},
+      {"point_run", {{{"seed", T::Num, false}, {"timeout_s", T::Num, false}},
+                     "point robot (load point:fig1-3 or point:fig1-4b): run LCNP, the plain map and the behaviours "
+                     "from a seed (default 1) as the panel's button; waits for the result"}},
+      {"point_scrub", {{{"step", T::Num, true}}, "point robot: show the runs up to action n (clamped; -1 = their ends)"}},
       {"select_view", {{{"view", T::Str, true}}, "layout: tiled, table (editor), slice, facets, free, hardware (camera + arm)"}},
       {"set_theta", {{{"deg", T::Num, true}}, "θ of the slice view and the 3-D slice plane"}},
       {"set_task", {{{"task", T::Any, true}}, "task id or index"}},
@@ -226,6 +230,16 @@ bool ScriptPlayer::beforeFrame(Studio& st) {
     } else if (n == "car_play") {
       if (!st.carMode()) return fail("not a car scene");
       st.setCarPlaying(j["on"].get<bool>());
+    } else if (n == "point_run") {
+      if (!st.pointMode()) return fail("not the point robot: load point:fig1-3 or point:fig1-4b first");
+      st.runPointRobot(j.value("seed", 1));
+      if (!st.engine().waitIdle(j.value("timeout_s", 60.0))) {
+        st.engine().session().cancel();
+        return fail("the point run did not finish in time");
+      }
+    } else if (n == "point_scrub") {
+      if (!st.pointMode()) return fail("not the point robot");
+      st.pointScrubTo(j["step"].get<int>());
     } else if (n == "select_view") {
       Layout l;
       if (!parseLayout(j["view"], l)) return fail("unknown view \"" + j["view"].get<std::string>() + "\"");

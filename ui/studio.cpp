@@ -51,6 +51,7 @@ void Studio::applyScene(Scene s, const std::string& file, bool clean) {
 
 bool Studio::open(const std::string& path, std::string* error) {
   if (isCarSceneRef(path)) return openCar(path, error);
+  if (isPointSceneRef(path)) return openPoint(path, error);
   try {
     std::string resolved = resolveScenePath(path);
     Scene s = loadScene(resolved);
@@ -63,6 +64,7 @@ bool Studio::open(const std::string& path, std::string* error) {
     if (car_mode_ && (tab_ == PanelTab::Car || tab_request_ == int(PanelTab::Car))) tab_request_ = int(PanelTab::Scene);
     car_mode_ = false;  // the Session turns back to the pushing domain with this scene
     car_scene_.reset();
+    point_mode_ = false;
     applyScene(std::move(s), abs, true);
     // a new scene shows the slice of its start; reopening the last scene keeps the persisted θ
     const bool keep_theta = first_open_ && abs == settings_.last_scene;
@@ -87,6 +89,7 @@ bool Studio::save(const std::string& path, std::string* error) {
     return false;
   }
   try {
+    if (point_mode_) throw InputError(target, "", "the point robot's scenes are built in (point:fig1-3, point:fig1-4b): nothing to save");
     if (car_mode_ && car_scene_) saveCarScene(*car_scene_, target);  // writeFileAtomic inside
     else {
       validateScene(scene_);
@@ -361,7 +364,7 @@ void Studio::menuBar() {
     if (ImGui::MenuItem("Quit", "Ctrl+Q")) requestQuit();
     ImGui::EndMenu();
   }
-  if (ImGui::BeginMenu("Edit", !car_mode_)) {
+  if (ImGui::BeginMenu("Edit", !car_mode_ && !point_mode_)) {
     if (ImGui::MenuItem("Undo", "Ctrl+Z", false, history_.canUndo())) undo();
     if (ImGui::MenuItem("Redo", "Ctrl+Y", false, history_.canRedo())) redo();
     ImGui::Separator();
@@ -391,7 +394,11 @@ void Studio::menuBar() {
     if (ImGui::MenuItem("Play the tracked run", "Space", car_play_, bool(engine_.carRun()))) car_play_ = !car_play_;
     ImGui::EndMenu();
   }
-  if (!car_mode_ && ImGui::BeginMenu("Run")) {
+  if (point_mode_ && ImGui::BeginMenu("Run")) {
+    if (ImGui::MenuItem("Run the point robot")) runPointRobot(point_seed_);
+    ImGui::EndMenu();
+  }
+  if (!car_mode_ && !point_mode_ && ImGui::BeginMenu("Run")) {
     if (ImGui::MenuItem("Plan (breadth-first)")) plan(SearchKind::BreadthFirst);
     if (ImGui::MenuItem("Plan (best-first)")) plan(SearchKind::BestFirst);
     ImGui::Separator();
@@ -437,6 +444,13 @@ void Studio::shortcuts() {
   }
   if (pressed(GLFW_KEY_F1)) show_help_ = !show_help_;
   if (ctrl) return;
+  if (point_mode_) {  // no editor, no pushing run: ← / → scrub the runs
+    if (pressed(GLFW_KEY_LEFT, true)) pointScrubTo(pointScrub() - 1);
+    if (pressed(GLFW_KEY_RIGHT, true)) pointScrubTo(pointScrub() + 1);
+    if (pressed(GLFW_KEY_HOME)) pointScrubTo(0);
+    if (pressed(GLFW_KEY_END)) pointScrubTo(-1);
+    return;
+  }
   if (car_mode_) {
     carShortcuts();  // no editor, no pushing run: the car's own keys
     return;
@@ -519,7 +533,10 @@ void Studio::frame() {
   layoutWindow("Scene", {vp->WorkPos.x, top}, {pw, H});
   sidePanel();
   const Layout L = settings_.layout;
-  if (car_mode_) {
+  if (point_mode_) {
+    layoutWindow("Point robot", {x0, top}, {w, H});
+    pointView();
+  } else if (car_mode_) {
     // a car scene has no C-space slices, facets, camera or arm: the car view takes the whole area
     layoutWindow("Car scene", {x0, top}, {w, H});
     carView();
@@ -564,6 +581,10 @@ void Studio::sidePanel() {
     return;
   }
   if (settings_.layout != Layout::Free) settings_.panel_width = ImGui::GetWindowWidth();
+  if (point_mode_) {
+    pointSceneHeader();
+    return;  // pointSceneHeader ends the window
+  }
   if (car_mode_) {
     carSceneHeader();
     return;  // carSceneHeader draws the car tabs and ends the window
@@ -828,6 +849,13 @@ void Studio::modals() {
       }
     } catch (...) {
     }
+    // the point robot of chapter 1 (§1.2)
+    ImGui::Separator();
+    ImGui::TextDisabled("Point robot (§1.2):");
+    for (const char* p : {"point:fig1-3", "point:fig1-4b"}) {
+      open_choices_.push_back(p);
+      if (ImGui::Selectable(p)) std::snprintf(path_buf_, sizeof path_buf_, "%s", p);
+    }
     ImGui::SetNextItemWidth(480);
     bool enter = ImGui::InputText("##path", path_buf_, sizeof path_buf_, ImGuiInputTextFlags_EnterReturnsTrue);
     if (!modal_error_.empty()) ImGui::TextColored({1, 0.4f, 0.3f, 1}, "%s", modal_error_.c_str());
@@ -982,8 +1010,9 @@ nlohmann::json Studio::viewGeometry() const {
     r["neighbours"] = nb;
     j["run"] = r;
   }
-  j["domain"] = car_mode_ ? "car" : "push";
+  j["domain"] = point_mode_ ? "point" : car_mode_ ? "car" : "push";
   j["car"] = carGeometry();
+  j["point"] = pointGeometry();
   j["scene"] = {{"file", file_}, {"dirty", dirty_}, {"obstacles", scene_.obstacles.size()}, {"selected", selected_}};
   {
     nlohmann::json ids = nlohmann::json::array();

@@ -17,6 +17,7 @@
 #include "core/view/scene_view.h"
 #include "ui/camera_feed.h"
 #include "core/view/car_drawing.h"
+#include "core/view/point_drawing.h"
 #include "ui/editor.h"
 #include "ui/engine_adapter.h"
 #include "ui/facet_renderer.h"
@@ -97,6 +98,14 @@ class Studio {
   void setCarPlaying(bool on) { car_play_ = on; }
   /// Turns a car view layer on or off: path, outlines, track, holonomic, plain. False when unknown.
   bool showCarLayer(const std::string& what, bool on);
+
+  // ---- the point robot (§1.2): "point:fig1-3" / "point:fig1-4b" open in the point view
+  bool pointMode() const { return point_mode_; }
+  /// Posts point_run from `seed` (LCNP, the plain map and the behaviours). False outside a point scene.
+  bool runPointRobot(int seed);
+  /// The action index shown by the point scrubber (clamped; -1 = the runs' ends).
+  void pointScrubTo(int step);
+  int pointScrub() const;
 
   // ---- one frame
   void frame();
@@ -222,6 +231,13 @@ class Studio {
   /// The found path to draw, or null.
   std::shared_ptr<const PlannedPath> shownPath() const;
   void runPanel();
+  // point_view.cpp
+  bool openPoint(const std::string& ref, std::string* error);
+  void pointView();
+  void pointSceneHeader();
+  nlohmann::json pointGeometry() const;
+  int pointSteps() const;  // the longest run's actions (0 before a run)
+
   // car_view.cpp
   bool openCar(const std::string& path, std::string* error);
   void carView();
@@ -336,6 +352,15 @@ class Studio {
   char address_buf_[256] = "";  // rigDefaultAddress() until edited (set in the constructor)
   std::string backend_error_;
   std::string title_shown_;
+
+  // the point robot
+  bool point_mode_ = false;
+  View2D point_view_;
+  int point_frame_ = -1;
+  int point_scrub_ = -1;  // -1: the runs' ends
+  int point_seed_ = 1, point_budget_ = 60;
+  PointDrawing point_drawing_;
+  const void* point_drawing_runs_ = nullptr;
 
   // the car domain
   bool car_mode_ = false;

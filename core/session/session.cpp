@@ -493,6 +493,14 @@ CarRunResult Session::runCar() {
 
 void Session::postRunCar() { post({{"cmd", "car_run"}}); }
 
+void Session::loadPointScene(const std::string& ref) {
+  callSync([&] { doSetPointScene(ref); });
+}
+
+std::vector<std::pair<PointMethod, PointRun>> Session::runPoint(uint64_t seed, int budget) {
+  return callSync([&] { return doRunPoint(seed, budget); });
+}
+
 void Session::setScene(const Scene& scene) {
   callSync([&] { doSetScene(scene); });
 }

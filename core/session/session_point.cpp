@@ -61,12 +61,4 @@ std::vector<std::pair<PointMethod, PointRun>> Session::doRunPoint(uint64_t seed,
   return runs;
 }
 
-void Session::loadPointScene(const std::string& ref) {
-  callSync([&] { doSetPointScene(ref); });
-}
-
-std::vector<std::pair<PointMethod, PointRun>> Session::runPoint(uint64_t seed, int budget) {
-  return callSync([&] { return doRunPoint(seed, budget); });
-}
-
 } // namespace lcnp
