@@ -88,7 +88,7 @@ if(TARGET lcnp-studio)
     LCNP_BINARY_DIR="${CMAKE_BINARY_DIR}" LCNP_STUDIO="$<TARGET_FILE:lcnp-studio>")
   add_dependencies(test_ui lcnp-studio)
   foreach(group StudioShots StudioCli StudioEditor StudioSettings StudioRun StudioPerformance
-                StudioPolygon StudioReplay StudioParams StudioBackend StudioHardware StudioShortcuts StudioFiles StudioCar
+                StudioPolygon StudioReplay StudioParams StudioBackend StudioHardware StudioShortcuts StudioFiles StudioCar StudioPoint
                 StudioReadable)
     add_test(NAME ui.${group} COMMAND test_ui --gtest_filter=${group}.*)
     set_tests_properties(ui.${group} PROPERTIES ENVIRONMENT "${LCNP_TEST_ENV}" TIMEOUT 180)

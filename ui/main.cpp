@@ -183,7 +183,8 @@ int main(int argc, char** argv) {
     opt = parseArgs(argc, argv);
     if (!opt.script.empty()) script = loadScript(opt.script);
     if (!opt.scene.empty()) {  // bad input fails before any window
-      if (isCarSceneRef(opt.scene)) loadCarScene(resolveCarScenePath(opt.scene));
+      if (isPointSceneRef(opt.scene)) pointSceneNamed(opt.scene.substr(6));  // point:fig1-3, point:fig1-4b (§1.2)
+      else if (isCarSceneRef(opt.scene)) loadCarScene(resolveCarScenePath(opt.scene));
       else loadScene(resolveScenePath(opt.scene));
     }
   } catch (const std::exception& e) {

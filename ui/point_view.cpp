@@ -106,6 +106,7 @@ void Studio::pointView() {
     point_drawing_ = drawPointScene(snap->point_scene_name, *snap->point_scene, snap->point_runs ? *snap->point_runs : none);
     point_drawing_runs_ = snap->point_runs.get();
     point_view_.scale = 0;
+    if (snap->point_runs) status_ = "point robot (" + snap->point_scene_name + ", seed " + std::to_string(point_seed_) + "): " + snap->message;
   }
   const PointDrawing& d = point_drawing_;
   ImDrawList* dl = ImGui::GetWindowDrawList();

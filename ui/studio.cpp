@@ -445,8 +445,8 @@ void Studio::shortcuts() {
   if (pressed(GLFW_KEY_F1)) show_help_ = !show_help_;
   if (ctrl) return;
   if (point_mode_) {  // no editor, no pushing run: ← / → scrub the runs
-    if (pressed(GLFW_KEY_LEFT, true)) pointScrubTo(pointScrub() - 1);
-    if (pressed(GLFW_KEY_RIGHT, true)) pointScrubTo(pointScrub() + 1);
+    if (ImGui::IsKeyPressed(GLFW_KEY_LEFT, true)) pointScrubTo(pointScrub() - 1);
+    if (ImGui::IsKeyPressed(GLFW_KEY_RIGHT, true)) pointScrubTo(pointScrub() + 1);
     if (pressed(GLFW_KEY_HOME)) pointScrubTo(0);
     if (pressed(GLFW_KEY_END)) pointScrubTo(-1);
     return;
