@@ -23,7 +23,7 @@ export function usePalette(p) {
   });
 }
 
-const LEGEND_H = 44;
+const LEGEND_H = 62;  // px strip under the scene for the legend (three rows)
 
 /** Canvas height fitting the drawing's view at the canvas' width (plus the legend strip). */
 export function pointCanvasHeight(width, view) {
