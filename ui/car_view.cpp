@@ -73,17 +73,21 @@ nlohmann::json poseJson(const Pose2& p) { return {p.x, p.y, radToDeg(p.theta)}; 
 
 // ---------------------------------------------------------------- [SECTION] opening and running
 
+void Studio::leaveEditor() {
+  if (replay_) stopReplay();
+  history_.clear();
+  selected_.clear();
+  polygon_pts_.clear();
+  tool_ = Tool::Select;
+  drag_ = Drag::None;
+}
+
 bool Studio::openCar(const std::string& path, std::string* error) {
   try {
     engine_.openCar(path);  // through the Session: validated there, nothing changes on bad input
     auto snap = engine_.snapshot();
     if (snap->domain != SessionDomain::Car || !snap->car_scene) throw InputError(path, "", "the Session did not take the car scene");
-    if (replay_) stopReplay();
-    history_.clear();
-    selected_.clear();
-    polygon_pts_.clear();
-    tool_ = Tool::Select;
-    drag_ = Drag::None;
+    leaveEditor();
     car_mode_ = true;
     point_mode_ = false;
     car_scene_ = snap->car_scene;

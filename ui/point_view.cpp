@@ -40,12 +40,7 @@ bool Studio::openPoint(const std::string& ref, std::string* error) {
     engine_.openPoint(ref);
     auto snap = engine_.snapshot();
     if (snap->domain != SessionDomain::Point || !snap->point_scene) throw InputError(ref, "", "the Session did not take the point scene");
-    if (replay_) stopReplay();
-    history_.clear();
-    selected_.clear();
-    polygon_pts_.clear();
-    tool_ = Tool::Select;
-    drag_ = Drag::None;
+    leaveEditor();
     car_mode_ = false;
     car_scene_.reset();
     point_mode_ = true;

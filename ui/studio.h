@@ -239,6 +239,8 @@ class Studio {
   int pointSteps() const;  // the longest run's actions (0 before a run)
 
   // car_view.cpp
+  /// A car or point scene replaces the pushing scene: no replay, no editing history, selection or tool.
+  void leaveEditor();
   bool openCar(const std::string& path, std::string* error);
   void carView();
   void carPanel();

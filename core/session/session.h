@@ -196,6 +196,8 @@ class Session {
   void doSetPointScene(const std::string& ref);                                         // session_point.cpp
   std::vector<std::pair<PointMethod, PointRun>> doRunPoint(uint64_t seed, int budget);  // session_point.cpp
   void clearPointScene();                                                               // session_point.cpp
+  /// Drops the pushing scene, its run and its C-space (a car or point scene replaces it).
+  void dropPushScene();                                                                 // session_car.cpp
   void ensureEngine(const char* what);  // what: "step" or "run" (named when a pose refuses it)
   /// BlockedPoseError when the start or goal is not free and not accepted (session_poses.cpp).
   void refuseBlockedPose(const char* what) const;

@@ -5,9 +5,7 @@
 
 namespace lcnp {
 
-void Session::doSetCarScene(CarScene sc) {
-  // parseCarScene has validated it; a scene built in code is checked the same way
-  sc = parseCarScene(carSceneToJson(sc), sc.source_file.empty() ? "<car scene>" : sc.source_file);
+void Session::dropPushScene() {
   State& s = *st_;
   dropLiveWorld();
   s.engine.reset();
@@ -21,6 +19,13 @@ void Session::doSetCarScene(CarScene sc) {
   s.task = Task{};
   s.object = Object{};
   ++s.scene_rev;
+}
+
+void Session::doSetCarScene(CarScene sc) {
+  // parseCarScene has validated it; a scene built in code is checked the same way
+  sc = parseCarScene(carSceneToJson(sc), sc.source_file.empty() ? "<car scene>" : sc.source_file);
+  State& s = *st_;
+  dropPushScene();
   s.domain = SessionDomain::Car;
   s.car_scene = std::make_shared<const CarScene>(std::move(sc));
   s.car_run.reset();

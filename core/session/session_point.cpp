@@ -17,20 +17,9 @@ void Session::doSetPointScene(const std::string& ref) {
   const std::string name = isPointSceneRef(ref) ? ref.substr(6) : ref;
   PointScene sc = pointSceneNamed(name);  // InputError naming the scenes for another name
   State& s = *st_;
-  dropLiveWorld();
-  s.engine.reset();
-  s.world.reset();
-  s.trail.clear();
-  s.sensed_trail.clear();
-  invalidate(true, true);
-  s.scene.reset();
-  s.scene_view.reset();
-  s.task_id.clear();
-  s.task = Task{};
-  s.object = Object{};
+  dropPushScene();
   s.car_scene.reset();
   s.car_run.reset();
-  ++s.scene_rev;
   s.domain = SessionDomain::Point;
   s.point_scene_name = name;
   s.point_scene = std::make_shared<const PointScene>(sc);
