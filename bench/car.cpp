@@ -237,7 +237,7 @@ int main(int argc, char** argv) {
   const std::string self = selfPath();
   std::vector<double> ours_ms, peer_ms, ours_cold, peer_cold;
   int solved_ours = 0, solved_peer = 0, length_ok = 0, reversals_ok = 0, faster = 0, faster_cold = 0, scenes = 0;
-  std::printf("%-15s | %-6s %8s %4s | %-6s %8s %4s | %9s %9s %6s | %9s %9s %6s\n", "scene", "ours", "length", "rev",
+  std::printf("%-17s | %-6s %8s %4s | %-6s %8s %4s | %9s %9s %6s | %9s %9s %6s\n", "scene", "ours", "length", "rev",
               "ompl", "length", "rev", "ours cold", "ompl cold", "ratio", "ours warm", "ompl warm", "ratio");
   if (names.empty()) names = listCarScenes();
   for (const std::string& name : names) {
@@ -298,7 +298,7 @@ int main(int argc, char** argv) {
       peer_cold.push_back(pc.ms);
       faster_cold += oc.ms < pc.ms;
     }
-    std::printf("%-15s | %-6s %8.2f %4d | %2d/%-3d %8.2f %4.1f | %9.2f %9.2f %6.2f | %9.2f %9.2f %6.2f\n",
+    std::printf("%-17s | %-6s %8.2f %4d | %2d/%-3d %8.2f %4.1f | %9.2f %9.2f %6.2f | %9.2f %9.2f %6.2f\n",
                 sc.name.c_str(), found ? "solved" : "FAILED", ours.path_length, ours.reversals, ok, runs, peer_len,
                 peer_rev, oc.ms, pc.ms, pc.ms / oc.ms, our_ms, peer, peer / our_ms);
   }

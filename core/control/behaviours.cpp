@@ -42,9 +42,13 @@ std::optional<PushAction> rotatePush(const Polygon& objectLocal, const Pose2& at
     const Vec2 a = l[i], b = l[(i + 1) % l.size()];
     if (norm(b - a) < 1e-9) continue;
     const Vec2 in = normalized(Vec2{-(b - a).y, (b - a).x});  // inward for a counter-clockwise loop
-    const Vec2 mid = 0.5 * (a + b);
-    const double moment = sign * cross(mid, in);
-    if (moment > best_moment) best_moment = moment, best = int(i), best_mid = mid, best_in = in;
+    // a fifth of the edge in from either end (off the vertices; the midpoint of a symmetric edge has
+    // no moment)
+    for (double s : {0.2, 0.8}) {
+      const Vec2 q = a + s * (b - a);
+      const double moment = sign * cross(q, in);
+      if (moment > best_moment) best_moment = moment, best = int(i), best_mid = q, best_in = in;
+    }
   }
   if (best < 0) return std::nullopt;
   return PushAction{transformPoint(at, best_mid - p.standoff * best_in),
@@ -117,11 +121,12 @@ BehaviourChoice chooseBehaviour(const Polygon& objectLocal, const BehaviourInput
   if (rotate_wanted) {
     c.why = std::string("rotate ") + (dtheta > 0 ? "counter-clockwise" : "clockwise") + " toward the waypoint";
     c.push = rotatePush(objectLocal, in.at, dtheta > 0 ? 1 : -1, std::abs(dtheta) * r, p);
+    if (!c.push) c.why += ": no edge turns it that way";
   } else {
     c.why = "translate toward the waypoint";
     c.push = translatePush(objectLocal, in.at, want, norm(want), p);
+    if (!c.push) c.why += ": at the waypoint, nothing to do";
   }
-  if (!c.push) c.why += ": at the waypoint, nothing to do";
   return c;
 }
 

@@ -60,8 +60,9 @@ BehaviourChoice chooseBehaviour(const Polygon& objectLocal, const BehaviourInput
 /// contact moving `len` metres (capped at p.d); nullopt for a zero direction.
 std::optional<PushAction> translatePush(const Polygon& objectLocal, const Pose2& at, Vec2 dir, double len,
                                         const BehaviourParams& p);
-/// A push along the inward normal of the edge whose midpoint has the largest moment about the centre
-/// in the sense wanted (sign > 0: counter-clockwise), the contact moving `len` (capped at p.d).
+/// A push along an edge's inward normal, at the point a fifth of an edge in from either end that has
+/// the largest moment about the centre in the sense wanted (sign > 0: counter-clockwise), the
+/// contact moving `len` (capped at p.d).
 std::optional<PushAction> rotatePush(const Polygon& objectLocal, const Pose2& at, int sign, double len,
                                      const BehaviourParams& p);
 

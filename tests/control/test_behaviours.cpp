@@ -44,16 +44,17 @@ TEST(Behaviours, FollowPathTranslatesThroughTheCentreFromTheFarSide) {
 }
 
 TEST(Behaviours, FollowPathRotatesTheWayWantedWhenTheTurnDominates) {
-  const Polygon L = loadShape("l-shape");
-  for (double dtheta : {0.8, -0.8}) {
-    BehaviourInput in = onPath();
-    in.target = {0.201, 0.2, dtheta};
-    in.path = {{0.2, 0.2, 0.0}, in.target};
-    const BehaviourChoice c = chooseBehaviour(L, in, {});
-    EXPECT_EQ(c.active, Behaviour::FollowPath);
-    ASSERT_TRUE(c.push.has_value());
-    EXPECT_GT(turn(*c.push, in.at) * dtheta, 0) << "turns toward " << dtheta;
-  }
+  for (const char* shape : {"l-shape", "square-2", "rect-1x2"})  // symmetric edges too
+    for (double dtheta : {0.8, -0.8}) {
+      const Polygon L = loadShape(shape);
+      BehaviourInput in = onPath();
+      in.target = {0.201, 0.2, dtheta};
+      in.path = {{0.2, 0.2, 0.0}, in.target};
+      const BehaviourChoice c = chooseBehaviour(L, in, {});
+      EXPECT_EQ(c.active, Behaviour::FollowPath);
+      ASSERT_TRUE(c.push.has_value()) << shape << ": " << c.why;
+      EXPECT_GT(turn(*c.push, in.at) * dtheta, 0) << shape << " turns toward " << dtheta;
+    }
 }
 
 TEST(Behaviours, ReturnToPathInhibitsFollowPathOnceStrayed) {
