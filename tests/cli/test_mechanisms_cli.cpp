@@ -19,10 +19,19 @@ TEST(PointCli, RunsBothMethodsAndDrawsTheTraces) {
   Result clean = runLcnp("point --seeds 20 --budget 200 --position-error 0 --control-error 0 --no-context-error --json");
   ASSERT_EQ(clean.code, 0) << clean.err;
   EXPECT_EQ(nlohmann::json::parse(clean.out)["lcnp"]["successes"], 20);
+  // The behaviours (§1.2.3) beside them; on Fig. 1-4b's step, with Blocked exact, Fig. 1-8's pair is
+  // stuck and the set with MoveUpAndRight gets in.
+  EXPECT_EQ(j["behaviours"]["runs"], 100);
+  Result step = runLcnp("point --scene fig1-4b --seeds 20 --no-context-error --json");
+  ASSERT_EQ(step.code, 0) << step.err;
+  const nlohmann::json s = nlohmann::json::parse(step.out);
+  EXPECT_EQ(s["move_down_right"]["successes"], 0);
+  EXPECT_GE(s["behaviours"]["successes"].get<int>(), 19);
 }
 
 TEST(PointCli, BadInputIsExitTwo) {
   EXPECT_EQ(runLcnp("point --seeds 0").code, 2);
   EXPECT_EQ(runLcnp("point --control-error 2").code, 2);
   EXPECT_EQ(runLcnp("point extra").code, 2);
+  EXPECT_EQ(runLcnp("point --scene fig1-9").code, 2);
 }
