@@ -23,7 +23,7 @@ ExperimentResult lcnpVsFreeSpace(const ExperimentOptions& o) {
   BatchSpec spec;
   spec.seeds = seedsOr(o, kSeeds, 1);
   spec.profile = o.profile;
-  spec.methods = {kMethodLcnp, kMethodFreeSpace, kMethodLcnpNoReplan, kMethodGeometric};
+  spec.methods = {kMethodLcnp, kMethodFreeSpace, kMethodLcnpNoReplan, kMethodGeometric, kMethodBehaviours};
   const std::vector<std::pair<std::string, std::string>> sample =
       librarySample(kTasksPerLabel, o.quick ? std::vector<std::string>{"wall-sequence", "gap"} : std::vector<std::string>{});
   const std::vector<BatchCombo> combos = sampleCombos(spec, sample);
@@ -90,8 +90,9 @@ ExperimentResult lcnpVsFreeSpace(const ExperimentOptions& o) {
   };
   const std::string lc = text("LCNP", methods[kMethodLcnp]), fs = text("free space", methods[kMethodFreeSpace]),
                     nr = text("LCNP without replanning", methods[kMethodLcnpNoReplan]),
-                    gr = text("geometric rule", methods[kMethodGeometric]);
-  r.headline = lc + " vs " + fs + "; " + nr + "; " + gr;
+                    gr = text("geometric rule", methods[kMethodGeometric]),
+                    hb = text("hand-coded behaviours", methods[kMethodBehaviours]);
+  r.headline = lc + " vs " + fs + "; " + nr + "; " + gr + "; " + hb;
   const std::string claim = "only LCNP solves the tasks without significant limit cycling and chatter";
   r.rows.push_back({"§4.2.5", "obstacle tasks solved, LCNP", claim, lc, spec.seeds,
                     std::to_string(sample.size()) + " library tasks, the first " + std::to_string(kTasksPerLabel) +
@@ -100,7 +101,10 @@ ExperimentResult lcnpVsFreeSpace(const ExperimentOptions& o) {
                     "gets stuck and limit-cycles near obstacles", fs, spec.seeds, ""});
   r.rows.push_back({"§4.2.5", "obstacle tasks solved, LCNP without replanning", "(not reported)", nr, spec.seeds, ""});
   r.rows.push_back({"§4.2.2, Fig. 4-11", "obstacle tasks solved, the geometric rule",
-                    "better than hand-coded behaviours, trouble with rotations; cannot handle every shape", gr, spec.seeds, ""});
+                    "better than hand-coded behaviours, trouble with rotations; cannot handle every shape", gr + " vs " + hb,
+                    spec.seeds, ""});
+  r.rows.push_back({"§4.2.2", "obstacle tasks solved, hand-coded behaviours (follow-path, return-to-path, slide-along-contact)",
+                    "no single set of behaviours handled all the shapes", hb, spec.seeds, ""});
   // Per label: LCNP against the free-space controller alone.
   for (const std::string& l : taskLabels()) {
     if (!labels.contains(l)) continue;

@@ -5,9 +5,7 @@
 
 namespace lcnp {
 
-void Session::doSetCarScene(CarScene sc) {
-  // parseCarScene has validated it; a scene built in code is checked the same way
-  sc = parseCarScene(carSceneToJson(sc), sc.source_file.empty() ? "<car scene>" : sc.source_file);
+void Session::dropPushScene() {
   State& s = *st_;
   dropLiveWorld();
   s.engine.reset();
@@ -21,9 +19,17 @@ void Session::doSetCarScene(CarScene sc) {
   s.task = Task{};
   s.object = Object{};
   ++s.scene_rev;
+}
+
+void Session::doSetCarScene(CarScene sc) {
+  // parseCarScene has validated it; a scene built in code is checked the same way
+  sc = parseCarScene(carSceneToJson(sc), sc.source_file.empty() ? "<car scene>" : sc.source_file);
+  State& s = *st_;
+  dropPushScene();
   s.domain = SessionDomain::Car;
   s.car_scene = std::make_shared<const CarScene>(std::move(sc));
   s.car_run.reset();
+  clearPointScene();
   publish(SessionStatus::Idle);
 }
 
@@ -49,6 +55,9 @@ CarRunResult Session::doRunCar() {
 }
 
 void Session::requirePushDomain(const char* what) const {
+  if (st_->domain == SessionDomain::Point)
+    throw DomainError("", "/cmd", "the session holds the point robot's scene ('" + st_->point_scene_name + "'): " + what +
+                                     " is for pushing scenes; use point_run, or load a pushing scene");
   if (st_->domain == SessionDomain::Car)
     throw DomainError("", "/cmd", std::string("the session holds a car scene ('") +
                                      (st_->car_scene ? st_->car_scene->name : std::string()) + "'): " + what +

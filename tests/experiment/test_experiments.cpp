@@ -78,14 +78,15 @@ TEST(Experiment, UnderTheThesisProtocolOnlyLcnpSolvesTheObstacleTasks) {
   EXPECT_GT(a["successes"].get<int>(), b["successes"].get<int>());
   EXPECT_GE(a["success_rate"].get<double>(), 0.85);
   EXPECT_LT(a["idle_pushes"].get<int>() * 3, b["idle_pushes"].get<int>() * 2) << "free space chatters more";
-  // LCNP, free space, LCNP without replanning, the geometric rule; then one row per label met.
+  // LCNP, free space, LCNP without replanning, the geometric rule, behaviours; then one row per label met.
   ASSERT_TRUE(r.figures["labels"].is_object());
-  EXPECT_EQ(r.rows.size(), 4u + r.figures["labels"].size());
+  EXPECT_EQ(r.rows.size(), 5u + r.figures["labels"].size());
   for (const auto& [label, by] : r.figures["labels"].items()) {
     EXPECT_TRUE(isTaskLabel(label)) << label;
     EXPECT_EQ(by["lcnp"]["runs"], by["free_space"]["runs"]) << label;
   }
   EXPECT_EQ(r.figures["methods"]["geometric"]["runs"], a["runs"]);
+  EXPECT_EQ(r.figures["methods"]["behaviours"]["runs"], a["runs"]);
   for (const ThesisRow& row : r.rows) EXPECT_FALSE(row.ours.empty() || row.thesis.empty());
 }
 
