@@ -33,6 +33,10 @@ int improve(const cli::Args& a) {
   o.accessibility = a.has("--accessibility");
   if (auto m = a.opt("--mode"); m && !parseImproveMode(*m, o.mode))
     throw InputError("", "", "--mode expects avoid, wall or both (got '" + *m + "')");
+  if (auto w = a.opt("--way"); w && !parseImproveWay(*w, o.way))
+    throw InputError("", "", "--way expects marks, deform or multigrid (got '" + *w + "')");
+  if (o.way != ImproveWay::Marks && (a.has("--mode") || a.has("--accessibility")))
+    throw InputError("", "", "--mode and --accessibility go with --way marks (ways 1 and 2)");
   Session s;
   s.loadScene(cli::sceneArgument(a));
   if (auto t = a.opt("--task")) s.selectTask(*t);
@@ -54,19 +58,31 @@ int improve(const cli::Args& a) {
   out["scene"] = snap->scene ? snap->scene->name : "";
   out["task"] = snap->task_id;
   out["mode"] = improveModeName(o.mode);
+  out["way"] = improveWayName(o.way);
   out["seeds"] = o.seeds;
   out.update(cli::profileFields(s));
   if (quiet) {
     cli::printJson(out);
     return 0;
   }
-  std::printf("%s / %s, mode %s, %d seeds per round, %s\n", out["scene"].get<std::string>().c_str(),
-              snap->task_id.c_str(), improveModeName(o.mode), o.seeds, cli::profileLine(s).c_str());
+  std::printf("%s / %s, %s, %d seeds per round, %s\n", out["scene"].get<std::string>().c_str(), snap->task_id.c_str(),
+              o.way == ImproveWay::Marks ? (std::string("mode ") + improveModeName(o.mode)).c_str() : improveWayName(o.way),
+              o.seeds, cli::profileLine(s).c_str());
   std::printf("%-5s %-8s %-9s %-7s %-8s %-6s %-6s %s\n", "round", "success", "pushes", "length", "segments", "gray",
               "pass", "trouble segments");
   for (const ImproveRound& x : r.rounds)
     std::printf("%-5d %6.0f %% %9.1f %7.3f %8zu %6d %6d %s\n", x.round, 100 * x.success_rate, x.mean_pushes,
                 x.path_length, x.segments.size(), x.gray_cells, x.passable_cells, listText(x.trouble_segments).c_str());
+  for (const ImproveRound& x : r.rounds) {  // ways 3 and 4: what each round changed
+    for (const DeformedPiece& d : x.deformed)
+      std::printf("round %d deformed cells %zu-%zu (segments %s): %d -> %d cells, clearance %.2f -> %.2f cells, "
+                  "%.2f cells off the trouble segment\n",
+                  x.round, d.from, d.to, listText(d.segments).c_str(), d.old_cells, d.new_cells, d.old_clearance,
+                  d.new_clearance, d.shift);
+    if (x.grid)
+      std::printf("round %d on the %dx%dx%d composite grid: %d coarse cells refined, %s\n", x.round, x.grid->spec.nx,
+                  x.grid->spec.ny, x.grid->spec.nt, x.refined_cells, x.how.c_str());
+  }
   std::printf("stopped: %s%s; final path from round %d\n", r.stop_reason.c_str(), r.converged ? " (converged)" : "",
               r.final_round);
   for (size_t i = 0; i < r.final_path.waypoints.size(); ++i) {
@@ -81,7 +97,8 @@ int improve(const cli::Args& a) {
 }
 
 cli::Register reg({"improve", "improve a task's nominal path around trouble spots by verification in simulation",
-                   "usage: lcnp improve SCENE [--task ID] [--rounds N] [--seeds N] [--mode avoid|wall|both] [--accessibility]\n"
+                   "usage: lcnp improve SCENE [--task ID] [--rounds N] [--seeds N] [--way marks|deform|multigrid]\n"
+                   "                    [--mode avoid|wall|both] [--accessibility]\n"
                    "                    [--holdout N] [--seed S] [--grid NXxNYxNT] [--profile NAME] [--params JSON] [--json]\n\n"
                    "Round 0 plans the task and verifies the path: the local controllers run along it in the\n"
                    "simulator under the error models for N seeds (default 8, seeds S … S+N−1), keeping per\n"
@@ -92,6 +109,12 @@ cli::Register reg({"improve", "improve a task's nominal path around trouble spot
                    "  wall   C-obstacle cells near them become passable (sliding along the wall is welcome)\n"
                    "  both   both at once\n"
                    "Default avoid (it gave the held-out gains on the library tasks, see docs/path-improvement.md).\n"
+                   "--way picks how (default marks: the two above, with --mode):\n"
+                   "  deform     way 3: the path is deformed locally about its trouble segments, within a tube\n"
+                   "             of free cells, toward more room and off the segment; the rest is kept\n"
+                   "  multigrid  way 4: the x-y resolution is doubled about the trouble segments (or, with no\n"
+                   "             coarse path, where the coarse grid lost free space), the pieces there planned\n"
+                   "             again on the fine grid and spliced into the coarse path; runs use that grid\n"
                    "Up to --rounds (default 5) replans; stops early when no segment is tight or the path stops\n"
                    "changing. Prints per round the success rate, mean pushes, path length and trouble\n"
                    "segments, then the final path: the best verified round, where a later round must beat the\n"
@@ -107,6 +130,7 @@ cli::Register reg({"improve", "improve a task's nominal path around trouble spot
                     {"--seeds", 1},
                     {"--holdout", 1},
                     {"--mode", 1},
+                    {"--way", 1},
                     {"--accessibility", 0},
                     {"--seed", 1},
                     {"--grid", 1},

@@ -28,6 +28,7 @@ int run(const cli::Args& a) {
     cli::setParamFromFlag(s, "--grid", "grid_ny", v[1]);
     cli::setParamFromFlag(s, "--grid", "grid_nt", v[2]);
   }
+  if (a.has("--intermediate-points")) cli::setParamFromFlag(s, "--intermediate-points", "intermediate_points", true);
   s.buildCSpace();
   PlannedPath p = s.plan();
   auto snap = s.snapshot();
@@ -65,12 +66,14 @@ int run(const cli::Args& a) {
 }
 
 cli::Register reg({"plan", "plan the nominal path of a scene's task on the C-space grid",
-                   "usage: lcnp plan SCENE [--task ID] [--search bfs|best] [--grid NXxNYxNT] [--json]\n\n"
+                   "usage: lcnp plan SCENE [--task ID] [--search bfs|best] [--grid NXxNYxNT] [--intermediate-points] [--json]\n\n"
                    "Builds the 2+1D C-space of the task's object and searches it (6 neighbours, θ wraps).\n"
                    "SCENE is a scene file or a library name (see lcnp tasks). --task defaults to the scene's\n"
                    "first task. Prints found, cells, segments, plan_ms, cspace_ms and the waypoints\n"
-                   "[x, y, theta_deg] (metres, degrees).",
-                   {{"--task", 1}, {"--search", 1}, {"--grid", 1}, {"--json", 0}},
+                   "[x, y, theta_deg] (metres, degrees). --intermediate-points post-processes the path with §3.4's\n"
+                   "intermediate points (long segments split, an approach point before each turn, no two\n"
+                   "waypoints closer than the sensing ball's diameter), as `lcnp run --intermediate-points` does.",
+                   {{"--task", 1}, {"--search", 1}, {"--grid", 1}, {"--intermediate-points", 0}, {"--json", 0}},
                    run});
 
 } // namespace

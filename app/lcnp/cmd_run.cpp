@@ -74,6 +74,7 @@ int run(const cli::Args& a) {
   cli::setIntParamIfGiven(s, a, "--seed", "seed");
   cli::setIntParamIfGiven(s, a, "--max-steps", "max_steps");
   if (a.has("--free-space-only")) s.setParam("free_space_only", true);
+  if (a.has("--intermediate-points")) s.setParam("intermediate_points", true);
   // --backend sim|rig, --rig HOST:PORT: the same engine on the virtual or a real rig (docs/rig-protocol.md)
   const std::string backend = a.str("--backend", a.has("--rig") ? "rig" : "sim");
   if (backend != "sim" && backend != "rig") throw InputError("", "", "--backend expects sim or rig, got '" + backend + "'");
@@ -124,12 +125,15 @@ int run(const cli::Args& a) {
 
 cli::Register reg({"run", "run LCNP on a scene's task in the simulator with the thesis error models",
                    "usage: lcnp run SCENE [--task ID|all] [--seed S] [--seeds N] [--max-steps N] [--log FILE]\n"
-                   "                [--profile default|thesis|calibrated] [--free-space-only] [--params JSON]\n"
-                   "                [--backend sim|rig] [--rig HOST:PORT] [--json]\n\n"
+                   "                [--profile default|thesis|calibrated] [--free-space-only] [--intermediate-points]\n"
+                   "                [--params JSON] [--backend sim|rig] [--rig HOST:PORT] [--json]\n\n"
                    "Plans the nominal path, learns context controllers on demand and pushes the object to the\n"
                    "goal under the error models (±10° push direction, 1 cm position ball, ±10° angle unless the\n"
                    "scene says otherwise). --free-space-only runs the free-space controller alone along the\n"
-                   "same path (the thesis's baseline). --log writes one JSON record per cycle (JSON Lines).\n"
+                   "same path (the thesis's baseline). --intermediate-points adds §3.4's intermediate points to\n"
+                   "every plan: long segments split, an approach point before each turn, no two waypoints\n"
+                   "closer than the sensing ball's diameter (param intermediate_spacing: the longest gap).\n"
+                   "--log writes one JSON record per cycle (JSON Lines).\n"
                    "--profile starts the parameters from a named set (thesis: the thesis's own protocol;\n"
                    "calibrated: the simulator fitted to the real pushes; default: today's); --params sets\n"
                    "engine parameters on top, e.g. '{\"k\": 5, \"push_levels\": 1}'. The answer and the\n"
@@ -146,7 +150,7 @@ cli::Register reg({"run", "run LCNP on a scene's task in the simulator with the 
                    "failed (no path, gave up, out of steps); 2 bad input; 3 a rig fault stopped a run (lost\n"
                    "link, stale camera, a refused or rejected push, e-stop); 4 an internal error.",
                    {{"--task", 1}, {"--seed", 1}, {"--seeds", 1}, {"--max-steps", 1}, {"--log", 1}, {"--free-space-only", 0},
-                    {"--params", 1}, {"--profile", 1}, {"--backend", 1}, {"--rig", 1}, {"--json", 0}},
+                    {"--intermediate-points", 0}, {"--params", 1}, {"--profile", 1}, {"--backend", 1}, {"--rig", 1}, {"--json", 0}},
                    run});
 
 } // namespace

@@ -120,6 +120,12 @@ bool Engine::plan(const Pose2& from, bool replanning) {
     plan_failure_ = pp.reason;
     return false;
   }
+  if (p_.intermediate.enabled) {
+    IntermediateOptions io = p_.intermediate;
+    if (io.min_spacing <= 0 && p_.sensing.position > 0) io.min_spacing = 2 * p_.sensing.position;
+    io.d_max = lib_->dMax();
+    pp = withIntermediatePoints(grid_->spec, pp, io);
+  }
   path_ = std::move(pp);
   seg_ = 0;
   return true;

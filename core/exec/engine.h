@@ -8,6 +8,7 @@
 #include "core/exec/metrics.h"
 #include "core/exec/runlog.h"
 #include "core/exec/world.h"
+#include "core/plan/intermediate.h"
 #include "core/plan/planner.h"
 
 #include <chrono>
@@ -56,6 +57,10 @@ struct EngineParams {
   ErrorModel sensing;              // the world's error models as the engine assumes them
   double knowledge_slack = 0.5;    // forward projection grows the set by this fraction of the predicted motion
   uint64_t choice_seed = 1;        // the random context choice's generator
+  // §3.4's intermediate points (core/plan/intermediate.h) on every plan the engine makes (not on a
+  // given nominal_path): min_spacing ≤ 0 takes the sensing ball's diameter (2 × sensing.position),
+  // d_max the object's.
+  IntermediateOptions intermediate;
 };
 
 enum class EngineState { Idle, Running, Succeeded, Failed };

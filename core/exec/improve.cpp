@@ -21,6 +21,21 @@ bool parseImproveMode(const std::string& s, ImproveMode& out) {
   return false;
 }
 
+const char* improveWayName(ImproveWay w) {
+  switch (w) {
+    case ImproveWay::Deform: return "deform";
+    case ImproveWay::Multigrid: return "multigrid";
+    default: return "marks";
+  }
+}
+
+bool parseImproveWay(const std::string& s, ImproveWay& out) {
+  if (s == "marks") { out = ImproveWay::Marks; return true; }
+  if (s == "deform") { out = ImproveWay::Deform; return true; }
+  if (s == "multigrid") { out = ImproveWay::Multigrid; return true; }
+  return false;
+}
+
 double pathLength(const PlannedPath& path, double d_max) {
   double L = 0;
   for (size_t i = 1; i < path.waypoints.size(); ++i) L += normalizedLength(path.waypoints[i - 1], path.waypoints[i], d_max);
@@ -86,8 +101,9 @@ bool anyMark(const std::vector<uint8_t>& m) {
   return std::any_of(m.begin(), m.end(), [](uint8_t v) { return v != kMarkNone; });
 }
 
-// Whether verified round a is a better path than b (both on the same seeds, see improve.h).
-bool better(const ImproveRound& a, const ImproveRound& b, double significance) {
+} // namespace
+
+bool betterRound(const ImproveRound& a, const ImproveRound& b, double significance) {
   const VerifyReport &va = a.verify, &vb = b.verify;
   if (va.successes != vb.successes) return va.successes > vb.successes;
   const size_t n = std::min(va.run_pushes.size(), vb.run_pushes.size());
@@ -104,9 +120,8 @@ bool better(const ImproveRound& a, const ImproveRound& b, double significance) {
   return mean < 0 && -mean > significance * se;
 }
 
-} // namespace
-
 ImproveReport improvePath(const ImproveInputs& in, const ImproveOptions& opt, const ImproveProgress& progress) {
+  if (opt.way != ImproveWay::Marks) return improveLocally(in, opt, progress);
   if (!in.grid || (!in.library && !in.make_library) || !in.world) throw InputError("", "", "path improvement needs a grid, a controller library and a world");
   if (opt.rounds < 0) throw InputError("", "/rounds", "rounds must be 0 or more");
   if (opt.seeds < 1) throw InputError("", "/seeds", "seeds must be 1 or more");
@@ -202,7 +217,7 @@ ImproveReport improvePath(const ImproveInputs& in, const ImproveOptions& opt, co
   if (!rep.rounds.empty()) {
     size_t b = 0;
     for (size_t i = 1; i < rep.rounds.size(); ++i)
-      if (better(rep.rounds[i], rep.rounds[b], opt.significance)) b = i;
+      if (betterRound(rep.rounds[i], rep.rounds[b], opt.significance)) b = i;
     rep.final_round = rep.rounds[b].round;
     rep.final_path = rep.rounds[b].path;
     if (opt.holdout_seeds > 0 && !opt.cancel.cancelled()) {
@@ -245,6 +260,16 @@ nlohmann::json toJson(const ImproveRound& r, bool with_path) {
                       {"passable_cells", r.passable_cells},
                       {"used_gray", r.used_gray},
                       {"segments", segs}};
+  if (!r.deformed.empty()) {
+    nlohmann::json d = nlohmann::json::array();
+    for (const DeformedPiece& p : r.deformed) d.push_back(toJson(p));
+    j["deformed"] = d;
+  }
+  if (r.grid) {
+    j["grid"] = {{"nx", r.grid->spec.nx}, {"ny", r.grid->spec.ny}, {"nt", r.grid->spec.nt}};
+    j["refined_cells"] = r.refined_cells;
+    j["how"] = r.how;
+  }
   if (r.access_checked) j["access"] = {{"pairs", r.access_pairs}, {"accessible", r.access_accessible}};
   if (with_path) j["path"] = pathJson(r.path);
   return j;
@@ -257,7 +282,10 @@ nlohmann::json toJson(const ImproveReport& r) {
           {"final_round", r.final_round},
           {"final_path", pathJson(r.final_path)},
           {"converged", r.converged},
-          {"stop_reason", r.stop_reason}};
+          {"stop_reason", r.stop_reason},
+          {"way", improveWayName(r.way)}};
+  if (r.final_grid)
+    j["final_grid"] = {{"nx", r.final_grid->spec.nx}, {"ny", r.final_grid->spec.ny}, {"nt", r.final_grid->spec.nt}};
   if (r.holdout.seeds > 0) {
     auto brief = [](const VerifyReport& v) {
       return nlohmann::json{{"runs", v.runs}, {"success_rate", v.success_rate}, {"mean_pushes", v.mean_pushes},

@@ -15,6 +15,8 @@
 // taken for a better path).
 #include "core/exec/accessibility.h"
 #include "core/exec/verify.h"
+#include "core/plan/deform.h"
+#include "core/plan/multigrid.h"
 
 #include <functional>
 #include <string>
@@ -26,6 +28,15 @@ enum class ImproveMode { AvoidTrouble, AllowWallContact, Both };
 const char* improveModeName(ImproveMode m);  // "avoid", "wall", "both"
 /// Parses "avoid" / "wall" / "both"; false when unknown.
 bool parseImproveMode(const std::string& s, ImproveMode& out);
+
+/// How the trouble is fed back (§4.2.7): Marks = ways 1 and 2 (ImproveMode), Deform = way 3 (the
+/// path deformed locally about its trouble segments, core/plan/deform.h), Multigrid = way 4 (a finer
+/// grid about them, or where the coarse grid has no path, core/plan/multigrid.h); the last two are
+/// in core/exec/improve_local.cpp.
+enum class ImproveWay { Marks, Deform, Multigrid };
+const char* improveWayName(ImproveWay w);  // "marks", "deform", "multigrid"
+/// Parses "marks" / "deform" / "multigrid"; false when unknown.
+bool parseImproveWay(const std::string& s, ImproveWay& out);
 
 struct ImproveOptions {
   int rounds = 5;           // verification rounds after the first (round 0 verifies the plain plan)
@@ -53,6 +64,9 @@ struct ImproveOptions {
   /// segment's trouble is not the planner's accessibility assumption and nothing is marked for it.
   bool accessibility = false;
   AccessOptions access;
+  ImproveWay way = ImproveWay::Marks;
+  DeformOptions deform;        // ImproveWay::Deform
+  MultigridOptions multigrid;  // ImproveWay::Multigrid
   CancelToken cancel;
 };
 
@@ -66,6 +80,9 @@ struct ImproveInputs {
   SeededWorldFactory world;
   Task task;
   EngineParams params;
+  /// The occupancy grid of the task's object and obstacles at a given spec (ImproveWay::Multigrid
+  /// builds the fine grid with it).
+  std::function<std::shared_ptr<const OccupancyGrid>(const GridSpec&)> occupancy;
 };
 
 struct ImproveRound {
@@ -83,6 +100,12 @@ struct ImproveRound {
   std::vector<uint8_t> marks;         // the marks the round's path was planned and verified with
   std::vector<SegmentVerdict> segments;
   VerifyReport verify;                // the whole verification (runs, replans, rates)
+  /// The grid the path lies on and was verified on when not the input grid (ImproveWay::Multigrid:
+  /// the composite grid), else null.
+  std::shared_ptr<const OccupancyGrid> grid;
+  std::vector<DeformedPiece> deformed;  // ImproveWay::Deform: the pieces deformed to make this round's path
+  int refined_cells = 0;                // ImproveWay::Multigrid: coarse cells refined
+  std::string how;                      // ImproveWay::Multigrid: "spliced" or "composite search"
 };
 
 /// The held-out comparison of the first and the final path (ImproveOptions::holdout_seeds).
@@ -101,13 +124,28 @@ struct ImproveReport {
   /// "no path with the marks: …", "round limit", "cancelled"
   std::string stop_reason;
   std::vector<uint8_t> marks; // the accumulated marks (kMarkGray / kMarkPassable), GridSpec::index order
+  ImproveWay way = ImproveWay::Marks;
+  std::shared_ptr<const OccupancyGrid> final_grid;  // the grid final_path lies on when not the input grid
 };
 
 /// Called after each verified round (on the caller's thread).
 using ImproveProgress = std::function<void(const ImproveRound& round)>;
 
-/// The improvement loop. The first round plans with no marks (the planner's own path).
+/// The improvement loop. The first round plans with no marks (the planner's own path). Ways 3 and 4
+/// (opt.way) go to improveLocally.
 ImproveReport improvePath(const ImproveInputs& in, const ImproveOptions& opt, const ImproveProgress& progress = {});
+
+/// Ways 3 and 4 of §4.2.7 (core/exec/improve_local.cpp): round 0 verifies the planner's path (for
+/// the multigrid with no coarse path, round 0 is the first fine path); each later round deforms the
+/// previous round's path about its trouble segments (Deform) or refines the grid about them, the
+/// region growing over the rounds, and splices the fine pieces into the coarse path (Multigrid), then
+/// verifies it on the same seeds. Stops on no trouble segments, an unchanged path, or the round
+/// limit; the final path is chosen as in improvePath (betterRound), held out likewise.
+ImproveReport improveLocally(const ImproveInputs& in, const ImproveOptions& opt, const ImproveProgress& progress = {});
+
+/// Whether verified round a beats b on the same seeds: more successes, or as many and fewer pushes
+/// by more than `significance` standard errors of the per-seed differences.
+bool betterRound(const ImproveRound& a, const ImproveRound& b, double significance);
 
 /// Marks for one round's trouble segments, added to `marks` (spec.cellCount() entries); returns the
 /// number of cells newly marked. Exposed for tests and the studio's overlay.

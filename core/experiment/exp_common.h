@@ -40,5 +40,6 @@ ExperimentResult accessibilityStudy(const ExperimentOptions& o);   // §4.2.7, F
 ExperimentResult contextsBound(const ExperimentOptions& o);        // §4.2.6, the O(2^{n/2}) contexts
 ExperimentResult forwardChaining(const ExperimentOptions& o);      // §3.3.1 with the simulator
 ExperimentResult sensorResolution(const ExperimentOptions& o);     // §3.4, Fig. 3-13
+ExperimentResult localPathImprovement(const ExperimentOptions& o); // §4.2.7 ways 3 and 4
 
 } // namespace lcnp::exp

@@ -53,6 +53,10 @@ const std::vector<Experiment>& experiments() {
        "turns and intermediate points of the nominal path, and geometry, below the sensor resolution make the "
        "trajectory controller believe it passed waypoints it has not; they can be checked geometrically",
        exp::sensorResolution},
+      {"deform-multigrid", "Path deformation and multigrid about trouble segments", "§4.2.7, ways 3 and 4",
+       "the trouble spots can also be fed back by deforming the path locally about them or by planning on a "
+       "finer grid around them (proposed, not implemented in the thesis)",
+       exp::localPathImprovement},
   };
   return list;
 }

@@ -52,7 +52,8 @@ void addRunCommands(std::vector<CommandSpec>& out) {
                  {{"rounds", ArgType::Integer, false, "verify–mark–replan rounds", 1, 1000},
                   {"seeds", ArgType::Integer, false, "simulated runs per round", 1, 100000},
                   {"holdout", ArgType::Integer, false, "held-out seeds for the final check", 0, 100000},
-                  {"mode", ArgType::String, false, "avoid, wall or both"}},
+                  {"mode", ArgType::String, false, "avoid, wall or both"},
+                  {"way", ArgType::String, false, "marks (ways 1, 2 with mode), deform (way 3) or multigrid (way 4)"}},
                  "§4.2.7 path improvement on the selected task (docs/path-improvement.md)",
                  [](Session& s, const nlohmann::json& c) -> nlohmann::json {
                    ImproveOptions o;
@@ -61,6 +62,8 @@ void addRunCommands(std::vector<CommandSpec>& out) {
                    o.holdout_seeds = c.value("holdout", o.holdout_seeds);
                    if (c.contains("mode") && !parseImproveMode(c["mode"].get<std::string>(), o.mode))
                      throw InputError("", "/mode", "mode must be avoid, wall or both");
+                   if (c.contains("way") && !parseImproveWay(c["way"].get<std::string>(), o.way))
+                     throw InputError("", "/way", "way must be marks, deform or multigrid");
                    nlohmann::json r = toJson(s.doImprove(o, {}));
                    r["ok"] = true;
                    return r;

@@ -100,6 +100,12 @@ std::vector<ParamSpec> declaredSpecs() {
         "Build the controllers of the contexts in the tube before the run (else only on demand)."),
       B("gray_on_failure", "Gray cells on failure", eng.gray_on_failure, "engine",
         "Cells of a failed segment turn gray for the replan (§4.2.7)."),
+      B("intermediate_points", "Intermediate points", eng.intermediate.enabled, "engine",
+        "Split long segments and add an approach point before each turn (§3.4, Fig. 3-12), no two waypoints "
+        "closer than the sensing ball's diameter."),
+      D("intermediate_spacing", "Intermediate spacing", eng.intermediate.max_spacing, 0, 1, "m", "engine",
+        "Longest gap between waypoints with intermediate points (normalized metres; 0: 4 x the sensing ball's "
+        "diameter)."),
       B("free_space_only", "Free-space controller only", eng.free_space_only, "engine",
         "Baseline: the context-0 controller everywhere."),
       B("geometric_rule", "Geometric rule (Fig. 4-11)", eng.geometric_rule, "engine",
@@ -282,6 +288,8 @@ EngineParams engineParamsOf(const Params& p) {
   e.goal_margin = p.num("goal_margin");
   e.prebuild_contexts = p.flag("prebuild_contexts");
   e.gray_on_failure = p.flag("gray_on_failure");
+  e.intermediate.enabled = p.flag("intermediate_points");
+  e.intermediate.max_spacing = p.num("intermediate_spacing");
   e.limit_cycle_replan = p.flag("limit_cycle_replan");
   e.thesis_goal = p.choice("goal_rule") == "thesis";
   e.skip_refused = p.flag("skip_refused");

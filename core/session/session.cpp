@@ -390,6 +390,12 @@ PlannedPath Session::doPlan() {
   o.cancel = cancel_;
   publish(SessionStatus::Planning);
   PlannedPath p = planPath(*s.grid, s.task.start, s.task.goal, o);
+  if (p.found && s.params.flag("intermediate_points")) {  // §3.4, as the engine does on its plans
+    IntermediateOptions io = engineParamsOf(s.params).intermediate;
+    io.min_spacing = 2 * errorModelOf(s.params).position;
+    io.d_max = maxRadius(s.object.polygon);
+    p = withIntermediatePoints(s.grid->spec, p, io);
+  }
   s.path = std::make_shared<const PlannedPath>(p);
   s.plan_message = p.found ? "" : p.reason;
   publish(SessionStatus::Idle, s.plan_message);

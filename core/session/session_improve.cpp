@@ -5,6 +5,7 @@
 #include "core/session/session.h"
 #include "core/session/session_state.h"
 
+#include "core/cspace/cspace.h"
 #include "core/util/error.h"
 
 namespace lcnp {
@@ -27,6 +28,11 @@ ImproveReport Session::doImprove(const ImproveOptions& opt, const ImproveProgres
   };
   in.task = s.task;
   in.params = engineParamsOf(s.params);
+  // Way 4 (multigrid): the fine grid of the same object and obstacles (core/plan/multigrid.h).
+  in.occupancy = [poly = s.object.polygon, obstacles = obstaclePolygons(s.scene->obstacles),
+                  cancel = cancel_](const GridSpec& spec) {
+    return std::make_shared<const OccupancyGrid>(buildOccupancy(poly, obstacles, spec, {}, cancel));
+  };
   ImproveOptions o = opt;
   o.cancel = cancel_;
   progress_ = 0;

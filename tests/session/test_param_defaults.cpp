@@ -66,6 +66,8 @@ const std::map<std::string, std::function<json(const Built&)>>& readers() {
       {"goal_margin", [](const Built& b) { return b.eng.goal_margin; }},
       {"prebuild_contexts", [](const Built& b) { return b.eng.prebuild_contexts; }},
       {"gray_on_failure", [](const Built& b) { return b.eng.gray_on_failure; }},
+      {"intermediate_points", [](const Built& b) { return b.eng.intermediate.enabled; }},
+      {"intermediate_spacing", [](const Built& b) { return b.eng.intermediate.max_spacing; }},
       {"free_space_only", [](const Built& b) { return b.eng.free_space_only; }},
       {"geometric_rule", [](const Built& b) { return b.eng.geometric_rule; }},
       {"contexts", [](const Built& b) { return contextChoiceName(b.eng.contexts); }},

@@ -1,0 +1,89 @@
+// §4.2.7 ways 3 and 4 in the improvement loop (core/exec/improve_local.cpp) with the real simulator,
+// and §3.4's intermediate points on the engine's plans.
+#include "core/exec/improve.h"
+#include "core/plan/path_edit.h"
+#include "tests/exec/scene_rig.h"
+
+#include <gtest/gtest.h>
+
+using namespace lcnp;
+using namespace lcnp::testing;
+
+namespace {
+
+std::function<std::shared_ptr<const OccupancyGrid>(const GridSpec&)> occupancyOf(const SceneRig& r) {
+  const Polygon poly = r.object.polygon;
+  const std::vector<Polygon> obstacles = obstaclePolygons(r.scene.obstacles);
+  return [poly, obstacles](const GridSpec& spec) {
+    return std::make_shared<const OccupancyGrid>(buildOccupancy(poly, obstacles, spec));
+  };
+}
+
+} // namespace
+
+// Way 3: the triangle's path through the gap has trouble; the next round's path is the old one
+// deformed about it — connected, collision-free, from the task's start to its goal — and verified.
+TEST(ImproveLocal, DeformationVerifiesAConnectedCollisionFreePathDeformedAboutTheTrouble) {
+  SceneRig r = makeSceneRig("gap", "tri-through-gap", GridSpec{96, 96, 36});
+  ImproveOptions o;
+  o.way = ImproveWay::Deform;
+  o.rounds = 1;
+  o.seeds = 4;
+  const ImproveReport rep = improvePath(r.inputs(), o);
+  ASSERT_FALSE(rep.rounds.empty());
+  ASSERT_FALSE(rep.rounds[0].trouble_segments.empty()) << "the triangle through the gap should have trouble";
+  ASSERT_EQ(rep.rounds.size(), 2u) << rep.stop_reason;
+  const ImproveRound& d = rep.rounds[1];
+  EXPECT_EQ(d.grid, nullptr);  // the same grid
+  EXPECT_EQ(pathProblem(*r.grid, d.path, r.task.start, r.task.goal), "");
+  EXPECT_NE(d.path.cells, rep.rounds[0].path.cells);
+  ASSERT_FALSE(d.deformed.empty());
+  bool moved = false;
+  for (const DeformedPiece& p : d.deformed) moved |= p.changed && p.shift > 0;
+  EXPECT_TRUE(moved);
+  EXPECT_EQ(d.verify.runs, o.seeds);
+  EXPECT_EQ(rep.way, ImproveWay::Deform);
+}
+
+// Way 4 with no coarse path: detour's gaps leave the 2 in square 0.4 in of play, less than a cell of
+// a 32 × 32 grid; refined where the coarse grid lost free space, the path threads them and runs.
+TEST(ImproveLocal, MultigridFindsAndRunsAPathTheCoarseGridHasNot) {
+  SceneRig r = makeSceneRig("detour", "gap-or-round", GridSpec{32, 32, 36});
+  ASSERT_FALSE(planPath(*r.grid, r.task.start, r.task.goal).found);
+  ImproveInputs in = r.inputs();
+  in.occupancy = occupancyOf(r);
+  ImproveOptions o;
+  o.way = ImproveWay::Multigrid;
+  o.rounds = 0;
+  o.seeds = 2;
+  const ImproveReport rep = improvePath(in, o);
+  ASSERT_EQ(rep.rounds.size(), 1u) << rep.stop_reason;
+  const ImproveRound& m = rep.rounds[0];
+  ASSERT_NE(m.grid, nullptr);
+  EXPECT_EQ(m.grid->spec.nx, 64);
+  EXPECT_EQ(pathProblem(*m.grid, m.path, r.task.start, r.task.goal), "");
+  EXPECT_GT(m.refined_cells, 0);
+  EXPECT_EQ(m.verify.runs, 2);
+  EXPECT_GT(m.verify.successes, 0) << "the engine follows the fine path through the gaps";
+  ASSERT_NE(rep.final_grid, nullptr);
+}
+
+// §3.4: with intermediate_points on, the engine's plan has the same cells and more waypoints, none
+// farther apart than the spacing allows.
+TEST(IntermediatePoints, TheEnginesPlanCarriesThemAndKeepsThePathsCells) {
+  SceneRig r = makeSceneRig("wall-sequence", "wall-2", GridSpec{96, 96, 36});
+  const PlannedPath plain = planPath(*r.grid, r.task.start, r.task.goal);
+  ASSERT_TRUE(plain.found);
+  EngineParams p = r.params;
+  p.intermediate.enabled = true;
+  p.sensing = r.scene.errors;
+  Engine e(r.grid, r.make_library(), r.world(1), r.task, p);
+  ASSERT_TRUE(e.setup());
+  EXPECT_EQ(e.path().cells, plain.cells);
+  EXPECT_GT(e.path().waypoints.size(), plain.waypoints.size());
+  IntermediateOptions io;
+  io.min_spacing = 2 * r.scene.errors.position;
+  io.d_max = r.d_max;
+  EXPECT_GT(waypointSpacing(r.grid->spec, plain, io).long_gaps, 0);
+  EXPECT_EQ(waypointSpacing(r.grid->spec, e.path(), io).long_gaps, 0);
+}
