@@ -21,7 +21,7 @@ void setGrid(Session& s, const LocalTask& t) {
 }
 
 struct WayTotals {
-  int tasks = 0, trouble_before = 0, trouble_after = 0, changed = 0;
+  int tasks = 0, trouble_before = 0, trouble_after = 0, changed = 0, segments_before = 0, segments_after = 0;
   double success_before = 0, success_after = 0, pushes_before = 0, pushes_after = 0;
 };
 
@@ -42,8 +42,9 @@ ExperimentResult localPathImprovement(const ExperimentOptions& o) {
   // gap, and the two gaps of the detour scene on the 96 × 96 × 36 grid where they are tight.
   std::vector<LocalTask> tasks = {{"gap", "tri-through-gap"}};
   if (!o.quick) tasks.push_back({"detour", "gap-or-round", 96, 96, 36});
-  // The coarse grid with no path: detour's 0.4 in of play in its gaps is less than a 32 × 32 cell.
-  const LocalTask blocked{"detour", "gap-or-round", 32, 32, 36};
+  // The coarse grid with no path: on 20 × 20 × 36 (2.3 cm cells) no free cell leads the triangle
+  // through the 3 in gap (`lcnp plan gap --task tri-through-gap --grid 20x20x36`: no path).
+  const LocalTask blocked{"gap", "tri-through-gap", 20, 20, 36};
   ImproveOptions io;
   io.rounds = o.quick ? 1 : 2;
   io.seeds = seedsOr(o, 6, 3);
@@ -88,6 +89,8 @@ ExperimentResult localPathImprovement(const ExperimentOptions& o) {
       ++T.tasks;
       T.trouble_before += int(first.trouble_segments.size());
       T.trouble_after += int(last.trouble_segments.size());
+      T.segments_before += int(first.segments.size());
+      T.segments_after += int(last.segments.size());
       T.changed += rep.rounds.size() > 1;
       T.success_before += first.success_rate;
       T.success_after += last.success_rate;
@@ -152,15 +155,18 @@ ExperimentResult localPathImprovement(const ExperimentOptions& o) {
     ways[names[w]] = {{"tasks", T.tasks},
                       {"trouble_before", T.trouble_before},
                       {"trouble_after", T.trouble_after},
+                      {"segments_before", T.segments_before},
+                      {"segments_after", T.segments_after},
                       {"tasks_changed", T.changed},
                       {"success_before", T.success_before / n},
                       {"success_after", T.success_after / n},
                       {"pushes_before", T.pushes_before / n},
                       {"pushes_after", T.pushes_after / n}};
     char ours[220];
-    std::snprintf(ours, sizeof ours, "%s: %d -> %d trouble segments over %d tasks; success %.2f -> %.2f, %.1f -> %.1f pushes",
-                  w == 0 ? "deformed" : "refined", T.trouble_before, T.trouble_after, T.tasks, T.success_before / n, T.success_after / n,
-                  T.pushes_before / n, T.pushes_after / n);
+    std::snprintf(ours, sizeof ours,
+                  "%s: %d of %d -> %d of %d segments in trouble over %d tasks; success %.2f -> %.2f, %.1f -> %.1f pushes",
+                  w == 0 ? "deformed" : "refined", T.trouble_before, T.segments_before, T.trouble_after, T.segments_after,
+                  T.tasks, T.success_before / n, T.success_after / n, T.pushes_before / n, T.pushes_after / n);
     head += std::string(head.empty() ? "" : "; ") + names[w] + ": " + ours;
     r.rows.push_back({"§4.2.7, way " + std::to_string(w + 3),
                       w == 0 ? "trouble segments before -> after deforming the path locally about them"

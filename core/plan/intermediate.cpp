@@ -38,10 +38,13 @@ PlannedPath withIntermediatePoints(const GridSpec& spec, const PlannedPath& path
     if (steps < 2) continue;
     const Pose2 pa = s == 0 ? path.waypoints.front() : spec.cellCentre(path.cells[a]);
     const Pose2 pb = s + 1 == path.segments.size() ? path.waypoints.back() : spec.cellCentre(path.cells[b]);
-    const double len = gapOf(pa, pb, opt.d_max), per = len / double(steps);
+    // The longest gap counts θ (normalized); the shortest is the sensor's, in x–y (a turn in place
+    // has no x–y length and is not split: the position sensor cannot tell its pieces apart).
+    const double len = gapOf(pa, pb, opt.d_max), xy = std::hypot(pa.x - pb.x, pa.y - pb.y);
+    const double per = xy / double(steps);
     // Equal pieces no longer than hi, none shorter than lo.
     int pieces = int(std::ceil(len / sp.hi - 1e-9));
-    pieces = std::min(pieces, int(std::floor(len / sp.lo + 1e-9)));
+    pieces = std::min(pieces, int(std::floor(xy / sp.lo + 1e-9)));
     pieces = std::min(std::max(pieces, 1), int(steps));
     for (int q = 1; q < pieces; ++q) breaks.insert(a + size_t(std::lround(double(q) * double(steps) / pieces)));
     // The approach point before a turn.
@@ -73,10 +76,10 @@ SpacingCount waypointSpacing(const GridSpec& spec, const PlannedPath& path, cons
   const Spacings sp = spacings(spec, opt);
   SpacingCount c;
   for (size_t i = 1; i < path.waypoints.size(); ++i) {
-    const double g = gapOf(path.waypoints[i - 1], path.waypoints[i], opt.d_max);
+    const Pose2 &a = path.waypoints[i - 1], &b = path.waypoints[i];
     ++c.gaps;
-    c.long_gaps += g > sp.hi + 1e-9;
-    c.short_gaps += g < sp.lo - 1e-9;
+    c.long_gaps += gapOf(a, b, opt.d_max) > sp.hi + 1e-9;
+    c.short_gaps += std::hypot(a.x - b.x, a.y - b.y) < sp.lo - 1e-9;
   }
   return c;
 }

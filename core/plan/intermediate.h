@@ -4,8 +4,9 @@
 // controller can stall against a wall (Fig. 3-12: "if we introduce an intermediate point like R,
 // this problem disappears"), and a turn taken from a sensed state within the sensing error of the
 // corner lets the controller aim past the corner over the obstacle (Fig. 3-13). The post-process
-// splits every segment longer than `max_spacing` into equal straight pieces no shorter than
-// `min_spacing` (the sensing ball's diameter: points any closer could not be told apart), and with
+// splits every segment longer than `max_spacing` (normalized, θ counted) into equal straight pieces
+// no shorter than `min_spacing` in x–y (the sensing ball's diameter: points any closer could not be
+// told apart; so a turn in place is never split), and with
 // `turns` adds an approach point `min_spacing` before each turn (when the segment is long enough to
 // keep both of its pieces at least `min_spacing` long), so the corner is reached along the path.
 // Every new waypoint is the centre of a path cell, so the path's cells, and with them its
@@ -25,8 +26,8 @@ struct IntermediateOptions {
 /// The path with intermediate points (a path with fewer than two cells comes back as it is).
 PlannedPath withIntermediatePoints(const GridSpec& spec, const PlannedPath& path, const IntermediateOptions& opt);
 
-/// Waypoint gaps (normalized metres) longer than max_spacing, and shorter than min_spacing, along a
-/// path (the same defaults as withIntermediatePoints).
+/// Waypoint gaps longer than max_spacing (normalized metres), and shorter than min_spacing (x–y, the
+/// sensor-resolution check's measure), along a path (the same defaults as withIntermediatePoints).
 struct SpacingCount {
   int gaps = 0, long_gaps = 0, short_gaps = 0;
 };

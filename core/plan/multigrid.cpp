@@ -60,7 +60,7 @@ std::vector<uint8_t> lostRegion(const OccupancyGrid& coarse, const OccupancyGrid
     if (coarse.occ[p]) lost[p] = 1;
   }
   for (size_t p = 0; p < lost.size(); ++p)
-    if (lost[p]) dilateInto(cs, cs.cellOfIndex(p), opt.margin_cells, opt.margin_slices, mask);
+    if (lost[p]) dilateInto(cs, cs.cellOfIndex(p), opt.lost_margin_cells, opt.lost_margin_slices, mask);
   return mask;
 }
 

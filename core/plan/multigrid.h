@@ -24,6 +24,8 @@ struct MultigridOptions {
   int factor = 2;           // fine cells per coarse cell along x and along y
   int margin_cells = 2;     // the region: coarse cells within this many cells (x–y) of a trouble cell …
   int margin_slices = 1;    // … and this many θ slices (−1: every slice)
+  int lost_margin_cells = 1;   // with no coarse path: the lost cells and those this many cells (x–y) about them
+  int lost_margin_slices = 0;  // … and θ slices
   int clearance_cap = 6;    // fine re-plan cost: clearance counted up to this many fine cells
   double clearance_weight = 3;
 };
@@ -37,7 +39,7 @@ inline Cell coarseParent(Cell fine, int factor) { return {fine.i / factor, fine.
 /// Coarse cells (mask, GridSpec::index order) within margin of the cells of the given segments.
 std::vector<uint8_t> troubleRegion(const GridSpec& coarse, const PlannedPath& path, const std::vector<int>& trouble,
                                    const MultigridOptions& opt);
-/// Coarse cells that are occupied but hold a free fine sub-cell, and those within margin of them.
+/// Coarse cells that are occupied but hold a free fine sub-cell, and those within the lost margins of them.
 std::vector<uint8_t> lostRegion(const OccupancyGrid& coarse, const OccupancyGrid& fine, const MultigridOptions& opt);
 
 /// The composite grid (fine spec): fine occupancy where region[parent] is set, coarse elsewhere.

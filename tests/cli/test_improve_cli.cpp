@@ -54,3 +54,31 @@ TEST(CliImprove, TextTableAndBadInput) {
   EXPECT_EQ(h.code, 0);
   EXPECT_NE(h.out.find("--mode avoid|wall|both"), std::string::npos);
 }
+
+// Ways 3 and 4 through the CLI: --way deform / multigrid, their per-round fields, and bad input.
+TEST(CliImprove, DeformAndMultigridWays) {
+  Result d = runLcnp("improve gap --task tri-through-gap --way deform --rounds 1 --seeds 2 --grid 96x96x36 --json");
+  ASSERT_EQ(d.code, 0) << d.err;
+  json j = json::parse(d.out);
+  EXPECT_EQ(j["way"], "deform");
+  ASSERT_GE(j["rounds"].size(), 1u);
+  for (size_t i = 1; i < j["rounds"].size(); ++i) {
+    ASSERT_TRUE(j["rounds"][i].contains("deformed")) << "round " << i << " says what it deformed";
+    EXPECT_GT(j["rounds"][i]["deformed"].size(), 0u);
+  }
+  // No path on the coarse 20 × 20 × 36 grid; the multigrid finds one on the refined grid.
+  Result m = runLcnp("improve gap --task tri-through-gap --way multigrid --rounds 0 --seeds 1 --grid 20x20x36 --json");
+  ASSERT_EQ(m.code, 0) << m.err;
+  json k = json::parse(m.out);
+  EXPECT_EQ(k["way"], "multigrid");
+  ASSERT_EQ(k["rounds"].size(), 1u) << k["stop_reason"];
+  EXPECT_EQ(k["rounds"][0]["grid"]["nx"], 40);
+  EXPECT_GT(k["rounds"][0]["refined_cells"].get<int>(), 0);
+  EXPECT_EQ(k["final_grid"]["ny"], 40);
+  EXPECT_TRUE(k["final_path"]["found"].get<bool>());
+  Result bad = runLcnp("improve gap --way sideways");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--way"), std::string::npos);
+  Result mixed = runLcnp("improve gap --way deform --mode wall");
+  EXPECT_EQ(mixed.code, 2);
+}

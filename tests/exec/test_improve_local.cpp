@@ -45,10 +45,11 @@ TEST(ImproveLocal, DeformationVerifiesAConnectedCollisionFreePathDeformedAboutTh
   EXPECT_EQ(rep.way, ImproveWay::Deform);
 }
 
-// Way 4 with no coarse path: detour's gaps leave the 2 in square 0.4 in of play, less than a cell of
-// a 32 × 32 grid; refined where the coarse grid lost free space, the path threads them and runs.
+// Way 4 with no coarse path: on a 20 × 20 × 36 grid (2.3 cm cells) the triangle finds no free cells
+// through the gap scene's 3 in gap; refined where the coarse grid lost free space, the path threads
+// the gap and the engine runs it.
 TEST(ImproveLocal, MultigridFindsAndRunsAPathTheCoarseGridHasNot) {
-  SceneRig r = makeSceneRig("detour", "gap-or-round", GridSpec{32, 32, 36});
+  SceneRig r = makeSceneRig("gap", "tri-through-gap", GridSpec{20, 20, 36});
   ASSERT_FALSE(planPath(*r.grid, r.task.start, r.task.goal).found);
   ImproveInputs in = r.inputs();
   in.occupancy = occupancyOf(r);
@@ -60,7 +61,7 @@ TEST(ImproveLocal, MultigridFindsAndRunsAPathTheCoarseGridHasNot) {
   ASSERT_EQ(rep.rounds.size(), 1u) << rep.stop_reason;
   const ImproveRound& m = rep.rounds[0];
   ASSERT_NE(m.grid, nullptr);
-  EXPECT_EQ(m.grid->spec.nx, 64);
+  EXPECT_EQ(m.grid->spec.nx, 40);
   EXPECT_EQ(pathProblem(*m.grid, m.path, r.task.start, r.task.goal), "");
   EXPECT_GT(m.refined_cells, 0);
   EXPECT_EQ(m.verify.runs, 2);
@@ -84,6 +85,12 @@ TEST(IntermediatePoints, TheEnginesPlanCarriesThemAndKeepsThePathsCells) {
   IntermediateOptions io;
   io.min_spacing = 2 * r.scene.errors.position;
   io.d_max = r.d_max;
-  EXPECT_GT(waypointSpacing(r.grid->spec, plain, io).long_gaps, 0);
-  EXPECT_EQ(waypointSpacing(r.grid->spec, e.path(), io).long_gaps, 0);
+  // The engine plans from its (averaged) first reading, not the task's start.
+  const PlannedPath expected =
+      withIntermediatePoints(r.grid->spec, planPath(*r.grid, e.path().waypoints.front(), r.task.goal), io);
+  ASSERT_EQ(e.path().waypoints.size(), expected.waypoints.size());
+  for (size_t i = 0; i < expected.waypoints.size(); ++i) EXPECT_EQ(e.path().waypoints[i].x, expected.waypoints[i].x);
+  const SpacingCount before = waypointSpacing(r.grid->spec, plain, io), after = waypointSpacing(r.grid->spec, e.path(), io);
+  EXPECT_LT(after.long_gaps, before.long_gaps);
+  EXPECT_EQ(after.short_gaps, before.short_gaps);  // none added under the sensing ball's diameter
 }

@@ -97,7 +97,8 @@ TEST(Multigrid, PassesAGapNarrowerThanACoarseCellThatTheFineGridResolves) {
   const MultigridResult m = multigridPlan(coarse, fine, region, nullptr, start, goal, o);
   ASSERT_TRUE(m.path.found) << m.path.reason;
   EXPECT_GT(m.region_cells, 0);
-  EXPECT_LT(m.region_cells, int(cs.cellCount()) / 4);  // local: not the whole grid
+  // Local: the cells about the C-obstacles' boundaries, not the whole grid.
+  EXPECT_LT(m.region_cells, int(cs.cellCount()) / 4) << m.region_cells;
   EXPECT_EQ(pathProblem(*m.grid, m.path, start, goal), "");
   int in_wall = 0;
   for (Cell c : m.path.cells) {
@@ -195,6 +196,14 @@ TEST(IntermediatePoints, SplitLongSegmentsKeepTheCellsAndAddAnApproachBeforeTheT
   bool approach = false;
   for (const Pose2& w : q.waypoints) approach |= std::abs(w.x - sp.cellCentre({33, 5, 0}).x) < 1e-9 && std::abs(w.y - start.y) < 1e-9;
   EXPECT_TRUE(approach);
+  // A turn in place (θ only) is not split: its pieces would lie within the sensing ball.
+  std::vector<Cell> turn = runs({{5, 5, 0}, {15, 5, 0}});
+  for (int k = 1; k < 4; ++k) turn.push_back({15, 5, k});
+  const PlannedPath t = pathFromCells(sp, turn, start, sp.cellCentre({15, 5, 3}));
+  IntermediateOptions ot = o;
+  ot.d_max = 0.5;  // 3 slices of 90° at 0.5 m: 2.4 normalized metres of turning
+  const PlannedPath tq = withIntermediatePoints(sp, t, ot);
+  EXPECT_EQ(waypointSpacing(sp, tq, ot).short_gaps, waypointSpacing(sp, t, ot).short_gaps);
   // Without turns and with spacing beyond the path nothing changes.
   o.turns = false;
   o.max_spacing = 1.0;
