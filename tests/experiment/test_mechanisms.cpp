@@ -106,3 +106,19 @@ TEST(MechanismExperiment, SensorResolutionCheckCountsThePathsFeatures) {
   // The gap scene's tasks pass through a gap narrower than the sensing ball: some cells are below it.
   EXPECT_GT(f["cells_below"].get<int>(), 0);
 }
+
+TEST(MechanismExperiment, DeformationAndMultigridReportTroubleBeforeAndAfter) {
+  ExperimentResult r = runQuickMechanism("deform-multigrid");
+  const json& w = r.figures["ways"];
+  for (const char* way : {"deform", "multigrid"}) {
+    ASSERT_TRUE(w.contains(way)) << way;
+    EXPECT_EQ(w[way]["tasks"], 1);  // the quick task, gap/tri-through-gap
+    EXPECT_GE(w[way]["trouble_before"].get<int>(), 1) << "the triangle through the gap has trouble";
+    EXPECT_EQ(w[way]["tasks_changed"], 1) << way << " made a new path and verified it";
+  }
+  bool multigrid_grid = false;
+  for (const json& t : r.figures["tasks"])
+    if (t["way"] == "multigrid" && t["rounds"].size() > 1) multigrid_grid = t["rounds"][1].contains("grid");
+  EXPECT_TRUE(multigrid_grid) << "the refined round lies on the composite grid";
+  EXPECT_EQ(r.rows.size(), 3u);
+}
