@@ -1,4 +1,5 @@
 #include "core/exec/improve.h"
+#include "core/exec/improve_choice.h"
 #include "core/util/error.h"
 
 #include <algorithm>
@@ -120,6 +121,13 @@ bool betterRound(const ImproveRound& a, const ImproveRound& b, double significan
   return mean < 0 && -mean > significance * se;
 }
 
+size_t bestRound(const std::vector<ImproveRound>& rounds, double significance) {
+  size_t b = 0;
+  for (size_t i = 1; i < rounds.size(); ++i)
+    if (betterRound(rounds[i], rounds[b], significance)) b = i;
+  return b;
+}
+
 ImproveReport improvePath(const ImproveInputs& in, const ImproveOptions& opt, const ImproveProgress& progress) {
   if (opt.way != ImproveWay::Marks) return improveLocally(in, opt, progress);
   if (!in.grid || (!in.library && !in.make_library) || !in.world) throw InputError("", "", "path improvement needs a grid, a controller library and a world");
@@ -215,9 +223,7 @@ ImproveReport improvePath(const ImproveInputs& in, const ImproveOptions& opt, co
     prev_cells = path.cells;
   }
   if (!rep.rounds.empty()) {
-    size_t b = 0;
-    for (size_t i = 1; i < rep.rounds.size(); ++i)
-      if (betterRound(rep.rounds[i], rep.rounds[b], opt.significance)) b = i;
+    const size_t b = bestRound(rep.rounds, opt.significance);
     rep.final_round = rep.rounds[b].round;
     rep.final_path = rep.rounds[b].path;
     if (opt.holdout_seeds > 0 && !opt.cancel.cancelled()) {

@@ -2,6 +2,7 @@
 // segments, and a finer grid about them (or where the coarse grid has no path), each verified in
 // simulation round by round like ways 1 and 2.
 #include "core/exec/improve.h"
+#include "core/exec/improve_choice.h"
 #include "core/util/error.h"
 
 #include <algorithm>
@@ -146,9 +147,7 @@ ImproveReport improveLocally(const ImproveInputs& in, const ImproveOptions& opt,
     if (progress) progress(rep.rounds.back());
   }
   if (!rep.rounds.empty()) {
-    size_t b = 0;
-    for (size_t i = 1; i < rep.rounds.size(); ++i)
-      if (betterRound(rep.rounds[i], rep.rounds[b], opt.significance)) b = i;
+    const size_t b = bestRound(rep.rounds, opt.significance);
     rep.final_round = rep.rounds[b].round;
     rep.final_path = rep.rounds[b].path;
     rep.final_grid = rep.rounds[b].grid;

@@ -3,25 +3,13 @@
 // Reported per round: trouble segments, success rate and mean pushes of the verification runs,
 // path length; plotted: the first and the final path over the scene with the trouble spots.
 #include "core/experiment/exp_common.h"
+#include "core/experiment/path_series.h"
 #include "core/scene/scene_io.h"
 #include "core/session/session.h"
 
 #include <cstdio>
 
 namespace lcnp::exp {
-
-namespace {
-
-PlotSeries pathSeries(const PlannedPath& p, const std::string& name, Rgb3 rgb) {
-  PlotSeries s;
-  s.name = name;
-  s.rgb = rgb;
-  s.style = SeriesStyle::LineMarkers;
-  for (const Pose2& w : p.waypoints) s.x.push_back(w.x), s.y.push_back(w.y);
-  return s;
-}
-
-} // namespace
 
 ExperimentResult pathImprovement(const ExperimentOptions& o) {
   ExperimentResult r;

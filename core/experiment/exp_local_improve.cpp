@@ -3,6 +3,7 @@
 // grid about them, each verified in simulation; and a task the coarse grid has no path for, planned on
 // the grid refined where the coarse resolution lost free space.
 #include "core/experiment/exp_common.h"
+#include "core/experiment/path_series.h"
 #include "core/session/session.h"
 
 #include <cstdio>
@@ -24,15 +25,6 @@ struct WayTotals {
   int tasks = 0, trouble_before = 0, trouble_after = 0, changed = 0, segments_before = 0, segments_after = 0;
   double success_before = 0, success_after = 0, pushes_before = 0, pushes_after = 0;
 };
-
-PlotSeries waypointsSeries(const PlannedPath& p, const std::string& name, Rgb3 rgb) {
-  PlotSeries s;
-  s.name = name;
-  s.rgb = rgb;
-  s.style = SeriesStyle::LineMarkers;
-  for (const Pose2& w : p.waypoints) s.x.push_back(w.x), s.y.push_back(w.y);
-  return s;
-}
 
 } // namespace
 
@@ -106,10 +98,10 @@ ExperimentResult localPathImprovement(const ExperimentOptions& o) {
       if (w == 0) {
         auto snap = s.snapshot();
         paths.series = sceneSeries(*snap->scene);
-        paths.series.push_back(waypointsSeries(first.path, "round 0 path", {31, 119, 180}));
+        paths.series.push_back(pathSeries(first.path, "round 0 path", {31, 119, 180}));
       }
       if (rep.rounds.size() > 1)
-        paths.series.push_back(waypointsSeries(last.path, std::string(w == 0 ? "deformed" : "multigrid") + " path (round " +
+        paths.series.push_back(pathSeries(last.path, std::string(w == 0 ? "deformed" : "multigrid") + " path (round " +
                                                               std::to_string(last.round) + ")",
                                                w == 0 ? Rgb3{214, 39, 40} : Rgb3{44, 160, 44}));
     }
