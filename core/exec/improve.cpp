@@ -121,6 +121,29 @@ bool betterRound(const ImproveRound& a, const ImproveRound& b, double significan
   return mean < 0 && -mean > significance * se;
 }
 
+VerifyOptions roundVerifyOptions(const ImproveOptions& opt) {
+  VerifyOptions vo;
+  vo.seeds = opt.seeds;
+  vo.first_seed = opt.first_seed;  // the same seeds every round: the rounds differ only by their path
+  vo.rule = opt.rule;
+  vo.cancel = opt.cancel;
+  return vo;
+}
+
+ImproveRound verifiedRound(int round, PlannedPath path, VerifyReport v, double d_max) {
+  ImproveRound r;
+  r.round = round;
+  r.trouble_segments = v.trouble;
+  r.path_length = pathLength(path, d_max);
+  r.path_cells = int(path.cells.empty() ? 0 : path.cells.size() - 1);
+  r.mean_pushes = v.mean_pushes;
+  r.success_rate = v.success_rate;
+  r.segments = v.segments;
+  r.path = std::move(path);
+  r.verify = std::move(v);
+  return r;
+}
+
 size_t bestRound(const std::vector<ImproveRound>& rounds, double significance) {
   size_t b = 0;
   for (size_t i = 1; i < rounds.size(); ++i)
@@ -142,11 +165,7 @@ ImproveReport improvePath(const ImproveInputs& in, const ImproveOptions& opt, co
     return verifyPath(vin, p, m, o);
   };
   const double dm = (in.library ? in.library : in.make_library())->dMax();  // d_max is the object's, not the table's
-  VerifyOptions vo;
-  vo.seeds = opt.seeds;
-  vo.first_seed = opt.first_seed;  // the same seeds every round: the rounds differ only by their path
-  vo.rule = opt.rule;
-  vo.cancel = opt.cancel;
+  const VerifyOptions vo = roundVerifyOptions(opt);
 
   ImproveReport rep;
   std::vector<uint8_t> marks(grid.spec.cellCount(), kMarkNone);
@@ -182,22 +201,13 @@ ImproveReport improvePath(const ImproveInputs& in, const ImproveOptions& opt, co
     }
     VerifyReport v = verify(path, marked ? &marks : nullptr, vo);
     if (v.cancelled) { rep.stop_reason = "cancelled"; break; }
-    ImproveRound r;
-    r.round = round;
-    r.trouble_segments = v.trouble;
-    r.path_length = pathLength(path, dm);
-    r.path_cells = int(path.cells.empty() ? 0 : path.cells.size() - 1);
-    r.mean_pushes = v.mean_pushes;
-    r.success_rate = v.success_rate;
+    ImproveRound r = verifiedRound(round, path, std::move(v), dm);
     for (uint8_t m : marks) {
       r.gray_cells += m == kMarkGray;
       r.passable_cells += m == kMarkPassable;
     }
     r.used_gray = path.used_gray;
     r.marks = marks;
-    r.segments = v.segments;
-    r.path = path;
-    r.verify = std::move(v);
     rep.rounds.push_back(std::move(r));
     const ImproveRound& cur = rep.rounds.back();
     if (progress) progress(cur);

@@ -44,11 +44,7 @@ ImproveReport improveLocally(const ImproveInputs& in, const ImproveOptions& opt,
     throw InputError("", "/multigrid/factor", "the refinement factor must be 2, 3 or 4");
   const OccupancyGrid& coarse = *in.grid;
   const double dm = (in.library ? in.library : in.make_library())->dMax();
-  VerifyOptions vo;
-  vo.seeds = opt.seeds;
-  vo.first_seed = opt.first_seed;
-  vo.rule = opt.rule;
-  vo.cancel = opt.cancel;
+  const VerifyOptions vo = roundVerifyOptions(opt);
   auto verify = [&](const std::shared_ptr<const OccupancyGrid>& g, const PlannedPath& p, const VerifyOptions& o) {
     VerifyInputs vin{g ? g : in.grid, in.library, in.make_library, in.world, in.task, in.params};
     return verifyPath(vin, p, nullptr, o);
@@ -58,17 +54,8 @@ ImproveReport improveLocally(const ImproveInputs& in, const ImproveOptions& opt,
   auto record = [&](int round, PlannedPath path, std::shared_ptr<const OccupancyGrid> g) -> const ImproveRound* {
     VerifyReport v = verify(g, path, vo);
     if (v.cancelled) return nullptr;
-    ImproveRound r;
-    r.round = round;
-    r.trouble_segments = v.trouble;
-    r.path_length = pathLength(path, dm);
-    r.path_cells = int(path.cells.empty() ? 0 : path.cells.size() - 1);
-    r.mean_pushes = v.mean_pushes;
-    r.success_rate = v.success_rate;
-    r.segments = v.segments;
-    r.path = std::move(path);
+    ImproveRound r = verifiedRound(round, std::move(path), std::move(v), dm);
     r.grid = std::move(g);
-    r.verify = std::move(v);
     rep.rounds.push_back(std::move(r));
     return &rep.rounds.back();
   };
