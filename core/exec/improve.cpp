@@ -1,4 +1,5 @@
 #include "core/exec/improve.h"
+#include "core/exec/improve_choice.h"
 #include "core/util/error.h"
 
 #include <algorithm>
@@ -18,6 +19,21 @@ bool parseImproveMode(const std::string& s, ImproveMode& out) {
   if (s == "avoid") { out = ImproveMode::AvoidTrouble; return true; }
   if (s == "wall") { out = ImproveMode::AllowWallContact; return true; }
   if (s == "both") { out = ImproveMode::Both; return true; }
+  return false;
+}
+
+const char* improveWayName(ImproveWay w) {
+  switch (w) {
+    case ImproveWay::Deform: return "deform";
+    case ImproveWay::Multigrid: return "multigrid";
+    default: return "marks";
+  }
+}
+
+bool parseImproveWay(const std::string& s, ImproveWay& out) {
+  if (s == "marks") { out = ImproveWay::Marks; return true; }
+  if (s == "deform") { out = ImproveWay::Deform; return true; }
+  if (s == "multigrid") { out = ImproveWay::Multigrid; return true; }
   return false;
 }
 
@@ -86,8 +102,9 @@ bool anyMark(const std::vector<uint8_t>& m) {
   return std::any_of(m.begin(), m.end(), [](uint8_t v) { return v != kMarkNone; });
 }
 
-// Whether verified round a is a better path than b (both on the same seeds, see improve.h).
-bool better(const ImproveRound& a, const ImproveRound& b, double significance) {
+} // namespace
+
+bool betterRound(const ImproveRound& a, const ImproveRound& b, double significance) {
   const VerifyReport &va = a.verify, &vb = b.verify;
   if (va.successes != vb.successes) return va.successes > vb.successes;
   const size_t n = std::min(va.run_pushes.size(), vb.run_pushes.size());
@@ -104,9 +121,38 @@ bool better(const ImproveRound& a, const ImproveRound& b, double significance) {
   return mean < 0 && -mean > significance * se;
 }
 
-} // namespace
+VerifyOptions roundVerifyOptions(const ImproveOptions& opt) {
+  VerifyOptions vo;
+  vo.seeds = opt.seeds;
+  vo.first_seed = opt.first_seed;  // the same seeds every round: the rounds differ only by their path
+  vo.rule = opt.rule;
+  vo.cancel = opt.cancel;
+  return vo;
+}
+
+ImproveRound verifiedRound(int round, PlannedPath path, VerifyReport v, double d_max) {
+  ImproveRound r;
+  r.round = round;
+  r.trouble_segments = v.trouble;
+  r.path_length = pathLength(path, d_max);
+  r.path_cells = int(path.cells.empty() ? 0 : path.cells.size() - 1);
+  r.mean_pushes = v.mean_pushes;
+  r.success_rate = v.success_rate;
+  r.segments = v.segments;
+  r.path = std::move(path);
+  r.verify = std::move(v);
+  return r;
+}
+
+size_t bestRound(const std::vector<ImproveRound>& rounds, double significance) {
+  size_t b = 0;
+  for (size_t i = 1; i < rounds.size(); ++i)
+    if (betterRound(rounds[i], rounds[b], significance)) b = i;
+  return b;
+}
 
 ImproveReport improvePath(const ImproveInputs& in, const ImproveOptions& opt, const ImproveProgress& progress) {
+  if (opt.way != ImproveWay::Marks) return improveLocally(in, opt, progress);
   if (!in.grid || (!in.library && !in.make_library) || !in.world) throw InputError("", "", "path improvement needs a grid, a controller library and a world");
   if (opt.rounds < 0) throw InputError("", "/rounds", "rounds must be 0 or more");
   if (opt.seeds < 1) throw InputError("", "/seeds", "seeds must be 1 or more");
@@ -119,11 +165,7 @@ ImproveReport improvePath(const ImproveInputs& in, const ImproveOptions& opt, co
     return verifyPath(vin, p, m, o);
   };
   const double dm = (in.library ? in.library : in.make_library())->dMax();  // d_max is the object's, not the table's
-  VerifyOptions vo;
-  vo.seeds = opt.seeds;
-  vo.first_seed = opt.first_seed;  // the same seeds every round: the rounds differ only by their path
-  vo.rule = opt.rule;
-  vo.cancel = opt.cancel;
+  const VerifyOptions vo = roundVerifyOptions(opt);
 
   ImproveReport rep;
   std::vector<uint8_t> marks(grid.spec.cellCount(), kMarkNone);
@@ -159,22 +201,13 @@ ImproveReport improvePath(const ImproveInputs& in, const ImproveOptions& opt, co
     }
     VerifyReport v = verify(path, marked ? &marks : nullptr, vo);
     if (v.cancelled) { rep.stop_reason = "cancelled"; break; }
-    ImproveRound r;
-    r.round = round;
-    r.trouble_segments = v.trouble;
-    r.path_length = pathLength(path, dm);
-    r.path_cells = int(path.cells.empty() ? 0 : path.cells.size() - 1);
-    r.mean_pushes = v.mean_pushes;
-    r.success_rate = v.success_rate;
+    ImproveRound r = verifiedRound(round, path, std::move(v), dm);
     for (uint8_t m : marks) {
       r.gray_cells += m == kMarkGray;
       r.passable_cells += m == kMarkPassable;
     }
     r.used_gray = path.used_gray;
     r.marks = marks;
-    r.segments = v.segments;
-    r.path = path;
-    r.verify = std::move(v);
     rep.rounds.push_back(std::move(r));
     const ImproveRound& cur = rep.rounds.back();
     if (progress) progress(cur);
@@ -200,9 +233,7 @@ ImproveReport improvePath(const ImproveInputs& in, const ImproveOptions& opt, co
     prev_cells = path.cells;
   }
   if (!rep.rounds.empty()) {
-    size_t b = 0;
-    for (size_t i = 1; i < rep.rounds.size(); ++i)
-      if (better(rep.rounds[i], rep.rounds[b], opt.significance)) b = i;
+    const size_t b = bestRound(rep.rounds, opt.significance);
     rep.final_round = rep.rounds[b].round;
     rep.final_path = rep.rounds[b].path;
     if (opt.holdout_seeds > 0 && !opt.cancel.cancelled()) {
@@ -245,6 +276,16 @@ nlohmann::json toJson(const ImproveRound& r, bool with_path) {
                       {"passable_cells", r.passable_cells},
                       {"used_gray", r.used_gray},
                       {"segments", segs}};
+  if (!r.deformed.empty()) {
+    nlohmann::json d = nlohmann::json::array();
+    for (const DeformedPiece& p : r.deformed) d.push_back(toJson(p));
+    j["deformed"] = d;
+  }
+  if (r.grid) {
+    j["grid"] = {{"nx", r.grid->spec.nx}, {"ny", r.grid->spec.ny}, {"nt", r.grid->spec.nt}};
+    j["refined_cells"] = r.refined_cells;
+    j["how"] = r.how;
+  }
   if (r.access_checked) j["access"] = {{"pairs", r.access_pairs}, {"accessible", r.access_accessible}};
   if (with_path) j["path"] = pathJson(r.path);
   return j;
@@ -257,7 +298,10 @@ nlohmann::json toJson(const ImproveReport& r) {
           {"final_round", r.final_round},
           {"final_path", pathJson(r.final_path)},
           {"converged", r.converged},
-          {"stop_reason", r.stop_reason}};
+          {"stop_reason", r.stop_reason},
+          {"way", improveWayName(r.way)}};
+  if (r.final_grid)
+    j["final_grid"] = {{"nx", r.final_grid->spec.nx}, {"ny", r.final_grid->spec.ny}, {"nt", r.final_grid->spec.nt}};
   if (r.holdout.seeds > 0) {
     auto brief = [](const VerifyReport& v) {
       return nlohmann::json{{"runs", v.runs}, {"success_rate", v.success_rate}, {"mean_pushes", v.mean_pushes},

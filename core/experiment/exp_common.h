@@ -54,5 +54,6 @@ ExperimentResult contextsBound(const ExperimentOptions& o);        // §4.2.6, t
 ExperimentResult forwardChaining(const ExperimentOptions& o);      // §3.3.1 with the simulator
 ExperimentResult sensorResolution(const ExperimentOptions& o);     // §3.4, Fig. 3-13
 ExperimentResult hardwareRuns(const ExperimentOptions& o);         // §5.4 on the virtual rig, vision in the loop
+ExperimentResult localPathImprovement(const ExperimentOptions& o); // §4.2.7 ways 3 and 4
 
 } // namespace lcnp::exp

@@ -58,6 +58,10 @@ const std::vector<Experiment>& experiments() {
        "between objects worked but met more controllers than the simulator (5 mm pixels), and 3 of 10 peg-in-hole "
        "attempts were stopped after 100 failed pushes",
        exp::hardwareRuns},
+      {"deform-multigrid", "Path deformation and multigrid about trouble segments", "§4.2.7, ways 3 and 4",
+       "the trouble spots can also be fed back by deforming the path locally about them or by planning on a "
+       "finer grid around them (proposed, not implemented in the thesis)",
+       exp::localPathImprovement},
   };
   return list;
 }
