@@ -16,7 +16,7 @@ if(NOT LCNP_FUZZ OR NOT EXISTS "${LCNP_FUZZ_CXX}" OR NOT EXISTS "${fuzz_rt}")
 endif()
 
 set(fuzz_targets scene car_scene runlog support push_record rig_line api ws model)
-set(fuzz_libs lcnp_web lcnp_experiment lcnp_session lcnp_render lcnp_view lcnp_robot lcnp_arm lcnp_vision lcnp_car
+set(fuzz_libs lcnp_web lcnp_experiment lcnp_session lcnp_render lcnp_view lcnp_robot lcnp_arm lcnp_vision lcnp_car lcnp_point
   lcnp_exec lcnp_control lcnp_plan lcnp_push lcnp_cspace lcnp_scene lcnp_geom lcnp_util)
 set(fuzz_archives "")
 foreach(l ${fuzz_libs})
