@@ -79,7 +79,6 @@ bool Studio::openCar(const std::string& path, std::string* error) {
     auto snap = engine_.snapshot();
     if (snap->domain != SessionDomain::Car || !snap->car_scene) throw InputError(path, "", "the Session did not take the car scene");
     if (replay_) stopReplay();
-    history_.clear();
     selected_.clear();
     polygon_pts_.clear();
     tool_ = Tool::Select;

@@ -13,11 +13,11 @@ double nowSeconds() {
   return duration<double>(steady_clock::now().time_since_epoch()).count();
 }
 
-constexpr double kDebounceSeconds = 0.25;  // a drag hands over its scene when it settles
-
 } // namespace
 
-EngineAdapter::EngineAdapter() : snap_(session_.snapshot()) {}
+EngineAdapter::EngineAdapter() : snap_(session_.snapshot()) {
+  session_.keepCSpace(true);  // the views show the C-space of the scene as it is edited
+}
 
 EngineAdapter::~EngineAdapter() { session_.cancel(); }
 
@@ -26,25 +26,33 @@ void EngineAdapter::postCSpace() {
   session_.post({{"cmd", "facets"}, {"mesh", false}});  // the mesh comes in the snapshot
 }
 
-void EngineAdapter::setScene(const Scene& s, int task) {
-  scene_ = s;
-  task_ = (task >= 0 && task < int(s.tasks.size())) ? task : 0;
+void EngineAdapter::load(const Scene& s) {
   running_ = false;
-  changed_at_ = nowSeconds();
-  pending_ = true;
-}
-
-void EngineAdapter::pushScene() {
-  pending_ = false;
   error_.clear();
   session_.cancel();
+  session_.setScene(s);  // throws before changing anything on bad input
+  postCSpace();          // now, not once edits settle
+  takeSnapshot();
+}
+
+std::string EngineAdapter::edit(const nlohmann::json& cmd) {
+  running_ = false;  // an edit ends the run
+  std::string why;
   try {
-    session_.setScene(scene_);
-    if (!scene_.tasks.empty()) session_.selectTask(scene_.tasks[size_t(task_)].id);
-    postCSpace();
+    session_.execute(cmd);
+    error_.clear();
   } catch (const std::exception& e) {
-    error_ = e.what();
+    why = e.what();
   }
+  takeSnapshot();
+  return why;
+}
+
+int EngineAdapter::task() const {
+  if (!snap_->scene) return 0;
+  for (size_t t = 0; t < snap_->scene->tasks.size(); ++t)
+    if (snap_->scene->tasks[t].id == snap_->task_id) return int(t);
+  return 0;
 }
 
 // The C-space the views draw is the snapshot's: its grid and, once the facets command ran, its mesh.
@@ -69,7 +77,6 @@ void EngineAdapter::takeSnapshot() {
 }
 
 void EngineAdapter::poll() {
-  if (pending_ && nowSeconds() - changed_at_ >= kDebounceSeconds) pushScene();
   takeSnapshot();
   // paced runs: one step at a time, at `speed` steps per second
   if (running_) {
@@ -85,7 +92,6 @@ void EngineAdapter::poll() {
 
 bool EngineAdapter::waitIdle(double timeout_s) {
   const double until = nowSeconds() + timeout_s;
-  if (pending_) pushScene();
   while (session_.busy() && nowSeconds() < until) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   poll();
   return !session_.busy();
@@ -93,7 +99,6 @@ bool EngineAdapter::waitIdle(double timeout_s) {
 
 bool EngineAdapter::waitCSpace(double timeout_s) {
   const double until = nowSeconds() + timeout_s;
-  if (pending_) pushScene();
   while (nowSeconds() < until) {
     poll();
     if ((!error_.empty() || snap_->status == SessionStatus::Error) && !session_.busy()) return false;
@@ -108,7 +113,7 @@ CSpaceStatus EngineAdapter::status() const {
   CSpaceStatus s;
   s.error = error_;
   if (snap_->status == SessionStatus::Error && s.error.empty()) s.error = snap_->message;
-  if (pending_) {
+  if (session_.rebuildPending()) {
     s.building = true;
     s.phase = "waiting";
   } else if (snap_->status == SessionStatus::Building) {
@@ -124,7 +129,6 @@ CSpaceStatus EngineAdapter::status() const {
 }
 
 void EngineAdapter::plan(SearchKind kind) {
-  if (pending_) pushScene();
   running_ = false;
   try {
     session_.post({{"cmd", "set_param"}, {"name", "search"}, {"value", searchKindName(kind)}});
@@ -137,13 +141,11 @@ void EngineAdapter::plan(SearchKind kind) {
 std::shared_ptr<const PlannedPath> EngineAdapter::path() const { return snap_->path; }
 
 void EngineAdapter::step() {
-  if (pending_) pushScene();
   running_ = false;
   if (!session_.busy()) session_.postStep();
 }
 
 void EngineAdapter::run() {
-  if (pending_) pushScene();
   running_ = true;
   last_step_ = 0;
   if (speed <= 0) session_.postRun();
@@ -175,7 +177,7 @@ std::string EngineAdapter::command(const nlohmann::json& cmd, double timeout_s) 
       takeSnapshot();
       return "";
     }
-    if (!waitIdle(timeout_s)) return "the engine stayed busy";  // hands over a pending edit too
+    if (!waitIdle(timeout_s)) return "the engine stayed busy";
     const uint64_t before = session_.snapshot()->version;
     session_.submit(cmd);
     if (!waitIdle(timeout_s)) {
@@ -195,7 +197,6 @@ void EngineAdapter::openCar(const std::string& path_or_name) {
   running_ = false;
   session_.cancel();
   session_.loadCarScene(path_or_name);  // throws before changing anything on bad input
-  pending_ = false;                     // the pushing scene's edits do not follow it
   error_.clear();
   takeSnapshot();
 }

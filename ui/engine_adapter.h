@@ -1,9 +1,10 @@
 #pragma once
-// The studio's one door to the engine: a thin layer over lcnp::Session (core/session/). It keeps the
-// editor's scene, hands it to the Session a moment after the last edit, and reads the Session's
-// snapshots. Planning and runs are posted to the Session's worker, so the UI never waits on them.
-// The facet mesh for the 3-D view is the Session's (the facets command, on the worker after the
-// C-space build; the snapshot carries it).
+// The studio's one door to the engine: a thin layer over lcnp::Session (core/session/). The scene
+// is the Session's: the editor changes it by the Session's scene-edit commands (edit()), as the
+// browser does, and draws the latest snapshot's. Planning and runs are posted to the Session's
+// worker, so the UI never waits on them. The Session keeps the C-space of the edited scene
+// (Session::keepCSpace: rebuilt, with its facet mesh, a moment after the last edit; the snapshot
+// carries both).
 #include "core/cspace/cspace.h"
 #include "core/plan/planner.h"
 #include "core/scene/scene.h"
@@ -38,14 +39,18 @@ class EngineAdapter {
   EngineAdapter(const EngineAdapter&) = delete;
   EngineAdapter& operator=(const EngineAdapter&) = delete;
 
-  /// Takes the editor's scene after a load or an edit; the Session gets it once edits settle.
-  void setScene(const Scene& s, int task);
-  /// Hands a pending scene to the Session now (after a load, before a plan or a run).
-  void flush() { if (pending_) pushScene(); }
-  const Scene& scene() const { return scene_; }
-  int task() const { return task_; }
+  /// Opens a pushing scene (validated by the Session; InputError leaves it as it was) and starts
+  /// its C-space build.
+  void load(const Scene& s);
+  /// Runs a scene-edit command (core/session/command_scene.cpp) on the Session now: it supersedes
+  /// a C-space build or a run going on, and the C-space is rebuilt once edits settle. Returns ""
+  /// or why the Session refused it (the scene is unchanged then).
+  std::string edit(const nlohmann::json& cmd);
+  /// The Session's scene (null before one is loaded) and the index of its selected task.
+  std::shared_ptr<const Scene> scene() const { return snap_->scene; }
+  int task() const;
 
-  /// Once per frame: hands over a settled scene, reads the latest snapshot, paces runs.
+  /// Once per frame: reads the latest snapshot, paces runs.
   void poll();
   /// Blocks until the C-space (and its facets) of the current scene are ready (scripts).
   bool waitCSpace(double timeout_s);
@@ -71,14 +76,14 @@ class EngineAdapter {
   void reset();
   bool running() const { return running_; }
   float speed = 8.0f;
-  /// Runs a Session command (core/session/command.h) as the script's engine actions do: a pending
-  /// edit is handed over first, the command is queued on the worker once it is free and waited for
-  /// (at most timeout_s; a run still going is paused then). Returns "" or why it failed.
+  /// Runs a Session command (core/session/command.h) as the script's engine actions do: the
+  /// command is queued on the worker once it is free and waited for (at most timeout_s; a run
+  /// still going is paused then). Returns "" or why it failed.
   std::string command(const nlohmann::json& cmd, double timeout_s);
 
   // ---- the car domain (§4.3): a car scene is loaded through the Session, which turns to "car"
   /// Loads a car scene file or name (Session::loadScene); throws InputError on bad input, leaving
-  /// the Session as it was. Pending pushing edits are dropped (the car scene replaces the scene).
+  /// the Session as it was (the car scene replaces the pushing scene).
   void openCar(const std::string& path_or_name);
   /// Posts the car run (Session::postRunCar): planning and tracking on the worker.
   void runCar();
@@ -92,15 +97,10 @@ class EngineAdapter {
   Session& session() { return session_; }
 
  private:
-  void pushScene();
   void postCSpace();  // the C-space build, then its facets
   void takeSnapshot();
   Session session_;
   std::shared_ptr<const Snapshot> snap_;
-  Scene scene_;
-  int task_ = 0;
-  bool pending_ = false;       // the Session has not seen the latest edit
-  double changed_at_ = 0;
   std::string error_;
   std::shared_ptr<const OccupancyGrid> grid_seen_;
   std::shared_ptr<const CSpaceData> cspace_;

@@ -81,15 +81,14 @@ void Studio::addPolygonVertex(Vec2 p) {
 
 bool Studio::closePolygon() {
   Loop outline = polygon_pts_;
-  if (auto why = checkDrawnPolygon(outline, scene_.workspace)) {
+  if (auto why = checkDrawnPolygon(outline, scene().workspace)) {
     status_ = "polygon refused: " + *why;
     return false;
   }
-  std::string id;
-  edit([&](Scene& s) { id = addPolygonObstacle(s, outline); });
-  selected_ = id;
+  const Obstacle o = polygonObstacle(scene(), outline);
+  if (!addObstacle(o)) return false;
   polygon_pts_.clear();
-  status_ = "added " + id + " (" + std::to_string(outline.size()) + " vertices)";
+  status_ = "added " + o.id + " (" + std::to_string(outline.size()) + " vertices)";
   return true;
 }
 
@@ -491,7 +490,7 @@ void Studio::emergencyStop() {
 
 void Studio::titleBar() {
   auto snap = engine_.snapshot();
-  const std::string& name = car_mode_ && car_scene_ ? car_scene_->name : scene_.name;
+  const std::string& name = car_mode_ && car_scene_ ? car_scene_->name : scene().name;
   std::string t = "LCNP Studio — " + (car_mode_ ? std::string("car: ") : std::string()) +
                   (name.empty() ? std::string("(unnamed)") : name) + (dirty_ ? " *" : "") +
                   " — " + (snap->backend == "sim" ? std::string("Sim") : snap->backend == "rig" ? std::string("Rig (hardware)") : snap->backend) +

@@ -125,11 +125,13 @@ int keyCode(const std::string& k) {
   return -1;
 }
 
-// The engine actions: the Session's commands that leave the scene alone (the studio's editor makes
-// scene edits itself) and that no UI action of the same name shadows. They run through the table.
+// The engine actions: the Session's commands that no UI action of the same name shadows (load,
+// undo, redo, accept_snap are the editor's own), save load_car and select_task, which the script's
+// load and set_task do with the studio's state. They run through the table; the scene edits among
+// them through the studio's editor (Studio::edit), as its tools send them.
 const CommandSpec* forwardedCommand(const std::string& name) {
   const CommandSpec* c = findCommand(name);
-  return c && !c->edits_scene && !specs().count(name) ? c : nullptr;
+  return c && !specs().count(name) && name != "load_car" && name != "select_task" ? c : nullptr;
 }
 
 // The action as its command: {"cmd": name, args…} without the script's own keys.
@@ -240,6 +242,8 @@ bool ScriptPlayer::beforeFrame(Studio& st) {
           if (st.scene().tasks[t].id == j["task"].get<std::string>()) idx = int(t);
       if (idx < 0 || idx >= int(st.scene().tasks.size())) return fail("no such task");
       st.setTask(idx);
+    } else if (const CommandSpec* c = forwardedCommand(n); c && c->edits_scene) {
+      if (!st.edit(commandArgs(j))) return fail(st.statusText());
     } else if (const CommandSpec* c = forwardedCommand(n)) {
       // a pushing command waits for the studio's C-space (its slices and facets) as the views do
       if (c->domain == CommandDomain::Push && c->lane == CommandLane::Long && !st.carMode() &&
@@ -282,9 +286,7 @@ bool ScriptPlayer::beforeFrame(Studio& st) {
     } else if (n == "wall") {
       Vec2 f{j["from"][0].get<double>(), j["from"][1].get<double>()}, t{j["to"][0].get<double>(), j["to"][1].get<double>()};
       double th = j.value("thickness", kDefaultWallThickness);
-      std::string id;
-      st.edit([&](Scene& s) { id = addWall(s, f, t, th); });
-      st.select(id);
+      if (!st.addObstacle(wallObstacle(st.scene(), f, t, th))) return fail(st.statusText());
     } else if (n == "delete") {
       st.deleteSelected();
     } else if (n == "duplicate") {

@@ -40,13 +40,17 @@ void Studio::saveSettingsNow() {
 
 // ---------------------------------------------------------------- [SECTION] files
 
-void Studio::applyScene(Scene s, const std::string& file, bool clean) {
-  scene_ = std::move(s);
-  if (task_ >= int(scene_.tasks.size())) task_ = 0;
-  engine_.setScene(scene_, task_);
-  engine_.flush();
-  if (!file.empty()) file_ = file;
-  if (clean) dirty_ = false;
+const Scene& Studio::scene() const {
+  static const Scene kNone;
+  return drag_scene_ ? *drag_scene_ : shown_ ? *shown_ : kNone;
+}
+
+void Studio::syncScene() {
+  if (engine_.scene() != shown_) {
+    shown_before_ = std::move(shown_);
+    shown_ = engine_.scene();
+  }
+  task_ = engine_.task();
 }
 
 bool Studio::open(const std::string& path, std::string* error) {
@@ -54,20 +58,21 @@ bool Studio::open(const std::string& path, std::string* error) {
   try {
     std::string resolved = resolveScenePath(path);
     Scene s = loadScene(resolved);
-    history_.clear();
+    engine_.load(s);  // the Session's scene from now on (its edit history starts again)
+    syncScene();
     selected_.clear();
     polygon_pts_.clear();
     if (replay_) stopReplay();  // a replayed log belongs to the scene it was recorded in
-    task_ = 0;
     std::string abs = std::filesystem::absolute(resolved).string();
     if (car_mode_ && (tab_ == PanelTab::Car || tab_request_ == int(PanelTab::Car))) tab_request_ = int(PanelTab::Scene);
     car_mode_ = false;  // the Session turns back to the pushing domain with this scene
     car_scene_.reset();
-    applyScene(std::move(s), abs, true);
+    file_ = abs;
+    dirty_ = false;
     // a new scene shows the slice of its start; reopening the last scene keeps the persisted θ
     const bool keep_theta = first_open_ && abs == settings_.last_scene;
     first_open_ = false;
-    if (!scene_.tasks.empty() && !keep_theta) setTheta(radToDeg(scene_.tasks[0].start.theta));
+    if (!scene().tasks.empty() && !keep_theta) setTheta(radToDeg(scene().tasks[0].start.theta));
     addRecent(settings_, abs);
     settings_.last_scene = abs;
     fitViews();
@@ -89,8 +94,8 @@ bool Studio::save(const std::string& path, std::string* error) {
   try {
     if (car_mode_ && car_scene_) saveCarScene(*car_scene_, target);  // writeFileAtomic inside
     else {
-      validateScene(scene_);
-      saveScene(scene_, target);  // writeFileAtomic inside
+      validateScene(scene());
+      saveScene(scene(), target);  // writeFileAtomic inside
     }
     file_ = std::filesystem::absolute(target).string();
     dirty_ = false;
@@ -158,23 +163,28 @@ bool Studio::setView2D(const std::string& which, Vec2 centre, double scale) {
 }
 
 void Studio::setTask(int t) {
-  if (t < 0 || t >= int(scene_.tasks.size())) return;
-  task_ = t;
-  engine_.setScene(scene_, task_);
-  setTheta(radToDeg(scene_.tasks[size_t(t)].start.theta));
+  if (t < 0 || t >= int(scene().tasks.size())) return;
+  const Task task = scene().tasks[size_t(t)];
+  const std::string why = engine_.edit({{"cmd", "select_task"}, {"id", task.id}});  // not a change of the scene
+  syncScene();
+  if (!why.empty()) {
+    status_ = "task not selected: " + why;
+    return;
+  }
+  setTheta(radToDeg(task.start.theta));
 }
 
 std::optional<Studio::BlockedPose> Studio::blockedPose() const {
   auto cs = engine_.cspace();  // without it the overlap is said; the snapped pose waits for it
-  if (car_mode_ || scene_.tasks.empty()) return std::nullopt;
+  if (car_mode_ || scene().tasks.empty()) return std::nullopt;
   const OccupancyGrid* g = cs && cs->grid ? cs->grid.get() : nullptr;
-  const Task& t = scene_.tasks[size_t(task_)];
+  const Task& t = scene().tasks[size_t(task_)];
   const Polygon& object = engine_.snapshot()->object;
   if (object.outer.empty()) return std::nullopt;
   for (const auto& [which, pose] : {std::pair<const char*, Pose2>{"start", t.start}, {"goal", t.goal}}) {
     // the object there overlaps an obstacle (touching counts, as for the library's tasks); a goal
     // merely in an occupied cell of a coarse grid (a peg in its hole) is the planner's business
-    std::vector<std::string> hit = collidingObstacles(scene_, object, pose);
+    std::vector<std::string> hit = collidingObstacles(scene(), object, pose);
     if (hit.empty()) continue;
     BlockedPose b{which, pose, hit, std::nullopt};
     const auto c = g ? g->spec.cellOf(pose) : std::nullopt;
@@ -203,13 +213,7 @@ bool Studio::refuseBlocked(const char* what) {
 void Studio::acceptSnap() {
   const auto b = blockedPose();
   if (!b || !b->snapped) return;
-  const Pose2 p = *b->snapped;
-  const bool goal = b->which == "goal";
-  edit([&](Scene& s) {
-    Task& t = s.tasks[size_t(task_)];
-    (goal ? t.goal : t.start) = p;
-  });
-  status_ = std::string("the ") + b->which + " moved to its snapped pose";
+  if (edit({{"cmd", "accept_snap"}})) status_ = std::string("the ") + b->which + " moved to its snapped pose";
 }
 
 void Studio::stepChecked() {
@@ -226,96 +230,90 @@ void Studio::plan(SearchKind kind) {
   status_ = std::string("planning (") + searchKindName(kind) + ")";
 }
 
-void Studio::edit(const std::function<void(Scene&)>& change) {
+bool Studio::edit(const nlohmann::json& cmd) {
   // the edit drops the run (the engine starts anew on the edited scene): keep its log for replay
-  if (engine_.snapshot()->has_run && !replay_) {
-    std::vector<LogRecord> log = engine_.session().runLogSoFar();
-    if (!log.empty()) {
-      last_run_log_ = std::move(log);
-      status_ = "the edit ended the run; its log is kept: Run > Replay > Replay the run before the edit";
-    }
+  std::vector<LogRecord> log;
+  if (engine_.snapshot()->has_run && !replay_) log = engine_.session().runLogSoFar();
+  const std::string why = engine_.edit(cmd);
+  syncScene();
+  if (!why.empty()) {
+    status_ = "edit refused: " + why;
+    return false;
   }
-  Scene before = scene_;
-  change(scene_);
-  history_.push(before);
   dirty_ = true;
-  engine_.setScene(scene_, task_);
+  if (!log.empty() && !engine_.snapshot()->has_run) {
+    last_run_log_ = std::move(log);
+    status_ = "the edit ended the run; its log is kept: Run > Replay > Replay the run before the edit";
+  }
+  return true;
+}
+
+bool Studio::addObstacle(const Obstacle& o) {
+  if (!edit({{"cmd", "add_obstacle"}, {"obstacle", obstacleToJson(o)}})) return false;
+  selected_ = o.id;
+  return true;
 }
 
 void Studio::undo() {
-  if (history_.undo(scene_)) {
-    dirty_ = true;
-    engine_.setScene(scene_, task_);
-    status_ = "undo";
-  }
+  if (engine_.snapshot()->undo_depth > 0 && edit({{"cmd", "undo"}})) status_ = "undo";
 }
 
 void Studio::redo() {
-  if (history_.redo(scene_)) {
-    dirty_ = true;
-    engine_.setScene(scene_, task_);
-    status_ = "redo";
-  }
+  if (engine_.snapshot()->redo_depth > 0 && edit({{"cmd", "redo"}})) status_ = "redo";
 }
 
 void Studio::deleteSelected() {
   if (selected_.empty()) return;
-  std::string id = selected_;
-  Scene probe = scene_;
-  if (!deleteById(probe, id)) return;
-  edit([&](Scene& s) { deleteById(s, id); });
-  if (task_ >= int(scene_.tasks.size())) task_ = 0;
+  const std::string id = selected_;
+  const Scene& sc = scene();
+  const bool obstacle = std::any_of(sc.obstacles.begin(), sc.obstacles.end(), [&](const Obstacle& o) { return o.id == id; });
+  if (!obstacle && !sc.findObject(id)) return;
+  if (!edit({{"cmd", obstacle ? "remove_obstacle" : "remove_object"}, {"id", id}})) return;
   selected_.clear();
   status_ = "deleted " + id;
 }
 
 void Studio::duplicateSelected() {
-  std::string id = selected_, copy;
-  Scene probe = scene_;
-  if (duplicateObstacle(probe, id).empty()) return;
-  edit([&](Scene& s) { copy = duplicateObstacle(s, id); });
-  selected_ = copy;
-  status_ = "duplicated " + id + " as " + copy;
+  const std::optional<Obstacle> copy = duplicateOf(scene(), selected_);
+  if (!copy) return;
+  const std::string id = selected_;
+  if (addObstacle(*copy)) status_ = "duplicated " + id + " as " + copy->id;
 }
 
 void Studio::rotateSelected(double dtheta) {
-  for (size_t i = 0; i < scene_.obstacles.size(); ++i)
-    if (scene_.obstacles[i].id == selected_) {
-      edit([&](Scene& s) { rotateObstacle(s, int(i), dtheta); });
+  const Scene& sc = scene();
+  for (const Obstacle& o : sc.obstacles)
+    if (o.id == selected_) {
+      edit({{"cmd", "rotate_obstacle"}, {"id", o.id}, {"deg", radToDeg(dtheta)}});
       return;
     }
-  for (size_t t = 0; t < scene_.tasks.size(); ++t)
-    if (scene_.tasks[t].object == selected_ && int(t) == task_) {
-      edit([&](Scene& s) { s.tasks[t].start.theta = wrapTwoPi(s.tasks[t].start.theta + dtheta); });
-      return;
-    }
+  if (task_ < int(sc.tasks.size()) && sc.tasks[size_t(task_)].object == selected_) {
+    const Pose2 p = sc.tasks[size_t(task_)].start;
+    edit({{"cmd", "set_start"}, {"x", p.x}, {"y", p.y}, {"theta_deg", radToDeg(wrapTwoPi(p.theta + dtheta))}});
+  }
 }
 
 bool Studio::moveTo(const std::string& id, const Pose2& pose, bool goal) {
-  for (size_t i = 0; i < scene_.obstacles.size(); ++i)
-    if (scene_.obstacles[i].id == id) {
-      Vec2 c = areaCentroid(scene_.obstacles[i].polygon);
-      edit([&](Scene& s) {
-        translateObstacle(s, int(i), Vec2{pose.x, pose.y} - c);
-      });
+  const Scene& sc = scene();
+  for (const Obstacle& o : sc.obstacles)
+    if (o.id == id) {
+      const Vec2 d = Vec2{pose.x, pose.y} - areaCentroid(o.polygon);
+      edit({{"cmd", "move_obstacle"}, {"id", id}, {"dx", d.x}, {"dy", d.y}});
       return true;
     }
-  for (size_t t = 0; t < scene_.tasks.size(); ++t)
-    if (scene_.tasks[t].object == id) {
-      edit([&](Scene& s) { (goal ? s.tasks[t].goal : s.tasks[t].start) = pose; });
+  for (const Task& t : sc.tasks)
+    if (t.object == id) {
+      edit({{"cmd", goal ? "set_goal" : "set_start"}, {"task", t.id}, {"x", pose.x}, {"y", pose.y},
+            {"theta_deg", radToDeg(pose.theta)}});
       return true;
     }
   return false;
 }
 
 void Studio::placeShape(const std::string& shape, const Pose2& pose) {
-  std::string id;
   try {
-    Scene probe = scene_;
-    addShapeObstacle(probe, shape, pose);  // throws on an unknown shape before touching the scene
-    edit([&](Scene& s) { id = addShapeObstacle(s, shape, pose); });
-    selected_ = id;
-    status_ = "placed " + id;
+    const Obstacle o = shapeObstacle(scene(), shape, pose);  // throws on an unknown shape
+    if (addObstacle(o)) status_ = "placed " + o.id;
   } catch (const std::exception& e) {
     status_ = std::string("cannot place: ") + e.what();
   }
@@ -362,8 +360,8 @@ void Studio::menuBar() {
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("Edit", !car_mode_)) {
-    if (ImGui::MenuItem("Undo", "Ctrl+Z", false, history_.canUndo())) undo();
-    if (ImGui::MenuItem("Redo", "Ctrl+Y", false, history_.canRedo())) redo();
+    if (ImGui::MenuItem("Undo", "Ctrl+Z", false, engine_.snapshot()->undo_depth > 0)) undo();
+    if (ImGui::MenuItem("Redo", "Ctrl+Y", false, engine_.snapshot()->redo_depth > 0)) redo();
     ImGui::Separator();
     if (ImGui::MenuItem("Delete", "Del", false, !selected_.empty())) deleteSelected();
     if (ImGui::MenuItem("Duplicate", "Ctrl+D", false, !selected_.empty())) duplicateSelected();
@@ -471,8 +469,8 @@ void Studio::shortcuts() {
   for (int n = 0; n < 6; ++n)
     if (pressed(GLFW_KEY_1 + n)) setLayout(Layout(n));
   if (pressed(GLFW_KEY_P)) setTool(tool_ == Tool::Polygon ? Tool::Select : Tool::Polygon);
-  if (pressed(GLFW_KEY_LEFT_BRACKET)) setTheta(settings_.theta_deg - 360.0 / std::max(1, scene_.grid.nt));
-  if (pressed(GLFW_KEY_RIGHT_BRACKET)) setTheta(settings_.theta_deg + 360.0 / std::max(1, scene_.grid.nt));
+  if (pressed(GLFW_KEY_LEFT_BRACKET)) setTheta(settings_.theta_deg - 360.0 / std::max(1, scene().grid.nt));
+  if (pressed(GLFW_KEY_RIGHT_BRACKET)) setTheta(settings_.theta_deg + 360.0 / std::max(1, scene().grid.nt));
 }
 
 // ---------------------------------------------------------------- [SECTION] layout and frame
@@ -487,6 +485,7 @@ void Studio::layoutWindow(const char* name, ImVec2 pos, ImVec2 size) {
 
 void Studio::frame() {
   ++frame_no_;
+  syncScene();
   // during a run the slice follows the current cell (unless turned off in the Run panel)
   {
     auto snap = engine_.snapshot();
@@ -494,7 +493,7 @@ void Studio::frame() {
     const uint64_t key = replay_ ? (1ull << 62) + uint64_t(replay_index_) : snap->version;
     if (settings_.follow && rf.has && rf.context >= 0 && key != followed_)
       if (auto c = currentCell()) {
-        setTheta(360.0 * c->k / std::max(1, scene_.grid.nt));
+        setTheta(360.0 * c->k / std::max(1, scene().grid.nt));
         followed_ = key;
       }
   }
@@ -568,13 +567,13 @@ void Studio::sidePanel() {
     carSceneHeader();
     return;  // carSceneHeader draws the car tabs and ends the window
   }
-  ImGui::Text("%s%s", scene_.name.empty() ? "(unnamed)" : scene_.name.c_str(), dirty_ ? "  *modified*" : "");
+  ImGui::Text("%s%s", scene().name.empty() ? "(unnamed)" : scene().name.c_str(), dirty_ ? "  *modified*" : "");
   ImGui::TextDisabled("%s", file_.empty() ? "not saved yet" : std::filesystem::path(file_).filename().c_str());
-  if (!scene_.tasks.empty()) {
-    const Task& t = scene_.tasks[size_t(task_)];
+  if (!scene().tasks.empty()) {
+    const Task& t = scene().tasks[size_t(task_)];
     if (ImGui::BeginCombo("task", t.id.c_str())) {
-      for (size_t i = 0; i < scene_.tasks.size(); ++i)
-        if (ImGui::Selectable(scene_.tasks[i].id.c_str(), int(i) == task_)) setTask(int(i));
+      for (size_t i = 0; i < scene().tasks.size(); ++i)
+        if (ImGui::Selectable(scene().tasks[i].id.c_str(), int(i) == task_)) setTask(int(i));
       ImGui::EndCombo();
     }
     ImGui::Text("object %s", t.object.c_str());
@@ -646,7 +645,7 @@ void Studio::sceneTab() {
   if (ImGui::CollapsingHeader("C-space", ImGuiTreeNodeFlags_DefaultOpen)) {
     CSpaceStatus st = engine_.status();
     auto cs = engine_.cspace();
-    ImGui::Text("grid %d × %d × %d", scene_.grid.nx, scene_.grid.ny, scene_.grid.nt);
+    ImGui::Text("grid %d × %d × %d", scene().grid.nx, scene().grid.ny, scene().grid.nt);
     if (!st.error.empty()) {
       ImGui::PushStyleColor(ImGuiCol_Text, ImVec4{1, 0.4f, 0.3f, 1});
       ImGui::TextWrapped("engine: %s", st.error.c_str());
@@ -664,9 +663,9 @@ void Studio::sceneTab() {
     ImGui::SetNextItemWidth(-110);
     if (ImGui::SliderFloat("θ deg", &th, 0, 360, "%.1f")) setTheta(th);
     ImGui::SameLine();
-    if (ImGui::SmallButton("start") && !scene_.tasks.empty())
-      setTheta(radToDeg(scene_.tasks[size_t(task_)].start.theta));
-    ImGui::Text("slice k = %d of %d ([ and ] step)", shownSlice(), scene_.grid.nt);
+    if (ImGui::SmallButton("start") && !scene().tasks.empty())
+      setTheta(radToDeg(scene().tasks[size_t(task_)].start.theta));
+    ImGui::Text("slice k = %d of %d ([ and ] step)", shownSlice(), scene().grid.nt);
   }
 
   if (ImGui::CollapsingHeader("Plan", ImGuiTreeNodeFlags_DefaultOpen)) {
@@ -721,17 +720,8 @@ void Studio::sceneTab() {
         tool_ = Tool::Place;
       }
       if (ImGui::BeginPopupContextItem()) {
-        if (ImGui::MenuItem("Use as the task's object") && !scene_.tasks.empty()) {
-          std::string shape = s;
-          int t = task_;
-          try {
-            Scene probe = scene_;
-            setObjectShape(probe, t, shape);
-            edit([&](Scene& sc) { setObjectShape(sc, t, shape); });
-          } catch (const std::exception& e) {
-            status_ = e.what();
-          }
-        }
+        if (ImGui::MenuItem("Use as the task's object") && task_ < int(scene().tasks.size()))
+          edit({{"cmd", "set_object_shape"}, {"id", scene().tasks[size_t(task_)].object}, {"shape", s}});
         ImGui::EndPopup();
       }
     }
@@ -984,10 +974,19 @@ nlohmann::json Studio::viewGeometry() const {
   }
   j["domain"] = car_mode_ ? "car" : "push";
   j["car"] = carGeometry();
-  j["scene"] = {{"file", file_}, {"dirty", dirty_}, {"obstacles", scene_.obstacles.size()}, {"selected", selected_}};
+  j["scene"] = {{"file", file_}, {"dirty", dirty_}, {"obstacles", scene().obstacles.size()}, {"selected", selected_}};
+  // the Session's own scene (the drawn one is a drag's preview while a drag goes)
+  if (auto sc = engine_.scene()) {
+    nlohmann::json c = nlohmann::json::object();
+    for (const Obstacle& o : sc->obstacles) {
+      const Vec2 m = areaCentroid(o.polygon);
+      c[o.id] = {m.x, m.y};
+    }
+    j["session"] = {{"obstacle_centroids", c}, {"undo", snap->undo_depth}, {"redo", snap->redo_depth}, {"task", snap->task_id}};
+  }
   {
     nlohmann::json ids = nlohmann::json::array();
-    for (const Obstacle& o : scene_.obstacles) ids.push_back(o.id);
+    for (const Obstacle& o : scene().obstacles) ids.push_back(o.id);
     j["scene"]["obstacle_ids"] = ids;
   }
   j["modal"] = open_modal_name_;

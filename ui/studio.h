@@ -107,7 +107,8 @@ class Studio {
   // ---- state that scripts and menus drive
   EngineAdapter& engine() { return engine_; }
   Settings& settings() { return settings_; }
-  const Scene& scene() const { return scene_; }
+  /// The scene shown: the Session's (its latest snapshot), or a drag's local preview while a drag goes.
+  const Scene& scene() const;
   void setTheta(double deg);
   void setLayout(Layout l) { settings_.layout = l; relayout_ = true; }
   void setTask(int t);
@@ -129,8 +130,13 @@ class Studio {
   std::string statusText() const { return status_; }
   void select(const std::string& id) { selected_ = id; }
   const std::string& selected() const { return selected_; }
-  /// Applies an edit: records the undo snapshot, marks dirty, hands the scene to the engine.
-  void edit(const std::function<void(Scene&)>& change);
+  /// Sends a scene-edit command to the Session (its scene is the one shown: no copy here): marks
+  /// the scene modified and keeps the log of a run the edit ends. False, with the reason in the
+  /// status bar, when the Session refuses it.
+  bool edit(const nlohmann::json& cmd);
+  /// Adds an obstacle the editor made (add_obstacle) and selects it.
+  bool addObstacle(const Obstacle& o);
+  /// The Session's undo / redo of scene edits.
   void undo();
   void redo();
   void deleteSelected();
@@ -191,7 +197,9 @@ class Studio {
 
  private:
   // studio.cpp
-  void applyScene(Scene s, const std::string& file, bool clean);
+  /// Takes the Session's latest scene (each frame, and after an edit); the one before stays alive
+  /// until the next call, so references taken before an edit stay valid.
+  void syncScene();
   void menuBar();
   void shortcuts();
   void sidePanel();
@@ -250,9 +258,9 @@ class Studio {
   bool scripted_;
   Settings settings_;
   EngineAdapter engine_;
-  EditHistory history_;
-  Scene scene_;
-  int task_ = 0;
+  std::shared_ptr<const Scene> shown_, shown_before_;  // the Session's scene (syncScene)
+  std::optional<Scene> drag_scene_;  // a drag's preview: the Session's scene as the drag would leave it
+  int task_ = 0;                     // the Session's selected task (syncScene)
   std::string file_;
   bool dirty_ = false;
   std::string status_;
@@ -284,6 +292,7 @@ class Studio {
   int drag_obstacle_ = -1;   // what a Move/Rotate drag changes: an obstacle, or a task's start/goal
   int drag_task_ = -1;
   bool drag_goal_ = false;
+  bool drag_moved_ = false;  // the drag changed its preview (a click alone does not)
   Vec2 drag_offset_;         // grabbed point → the dragged thing's reference point
   Vec2 drag_last_;
   Vec2 wall_from_;
@@ -294,6 +303,8 @@ class Studio {
   void panZoom(View2D& v, bool hovered, bool allow_wheel_zoom);
   void applyDragPose(Vec2 target);
   void applyDragRotation(double dtheta);
+  /// Sends the drag's result as one command (set_obstacle, set_start or set_goal) on release.
+  void commitDrag();
 
   // views
   View2D table_view_, slice_view_;

@@ -186,12 +186,12 @@ void Studio::panZoom(View2D& v, bool hovered, bool allow_wheel_zoom) {
 
 std::optional<Cell> Studio::currentCell() const {
   auto cs = engine_.cspace();
-  if (!cs || scene_.tasks.empty()) return std::nullopt;
+  if (!cs || scene().tasks.empty()) return std::nullopt;
   const RunFrame f = shownRun();
   if (f.has && f.context >= 0 && cs->grid->spec.inRange(f.cell)) return f.cell;
   // a replayed record, or a run that ended (its last cycle sensed nothing): the cell of its last pose
   if (f.has && (f.replay || !f.trail.empty() || f.true_pose)) return cs->grid->spec.cellOf(f.pose());
-  return cs->grid->spec.cellOf(scene_.tasks[size_t(task_)].start);
+  return cs->grid->spec.cellOf(scene().tasks[size_t(task_)].start);
 }
 
 std::shared_ptr<const PlannedPath> Studio::shownPath() const {
@@ -208,30 +208,54 @@ std::optional<Pose2> Studio::currentPose() const {
 }
 
 int Studio::shownSlice() const {
-  const int nt = std::max(1, scene_.grid.nt);
+  const int nt = std::max(1, scene().grid.nt);
   return int(std::lround(settings_.theta_deg / 360.0 * nt)) % nt;
 }
 
 // ---------------------------------------------------------------- [SECTION] table view
 
+// A drag changes a local preview of the Session's scene (drag_scene_, drawn while the drag goes);
+// the release sends the result to the Session as one command (commitDrag).
 void Studio::applyDragPose(Vec2 target) {
+  if (!drag_scene_) return;
+  Scene& sc = *drag_scene_;
   if (settings_.snap) target = {snapTo(target.x, kSnap), snapTo(target.y, kSnap)};
-  if (drag_obstacle_ >= 0 && drag_obstacle_ < int(scene_.obstacles.size())) {
-    Vec2 c = areaCentroid(scene_.obstacles[size_t(drag_obstacle_)].polygon);
-    translateObstacle(scene_, drag_obstacle_, target - c);
-  } else if (drag_task_ >= 0 && drag_task_ < int(scene_.tasks.size())) {
-    Pose2& p = drag_goal_ ? scene_.tasks[size_t(drag_task_)].goal : scene_.tasks[size_t(drag_task_)].start;
+  if (drag_obstacle_ >= 0 && drag_obstacle_ < int(sc.obstacles.size())) {
+    Obstacle& o = sc.obstacles[size_t(drag_obstacle_)];
+    translateObstacle(o, target - areaCentroid(o.polygon));
+  } else if (drag_task_ >= 0 && drag_task_ < int(sc.tasks.size())) {
+    Pose2& p = drag_goal_ ? sc.tasks[size_t(drag_task_)].goal : sc.tasks[size_t(drag_task_)].start;
     p.x = target.x;
     p.y = target.y;
   }
+  drag_moved_ = true;
 }
 
 void Studio::applyDragRotation(double dtheta) {
-  if (drag_obstacle_ >= 0 && drag_obstacle_ < int(scene_.obstacles.size())) {
-    rotateObstacle(scene_, drag_obstacle_, dtheta);
-  } else if (drag_task_ >= 0 && drag_task_ < int(scene_.tasks.size())) {
-    Pose2& p = drag_goal_ ? scene_.tasks[size_t(drag_task_)].goal : scene_.tasks[size_t(drag_task_)].start;
+  if (!drag_scene_) return;
+  Scene& sc = *drag_scene_;
+  if (drag_obstacle_ >= 0 && drag_obstacle_ < int(sc.obstacles.size())) {
+    rotateObstacle(sc.obstacles[size_t(drag_obstacle_)], dtheta);
+  } else if (drag_task_ >= 0 && drag_task_ < int(sc.tasks.size())) {
+    Pose2& p = drag_goal_ ? sc.tasks[size_t(drag_task_)].goal : sc.tasks[size_t(drag_task_)].start;
     p.theta = wrapTwoPi(p.theta + dtheta);
+  }
+  drag_moved_ = true;
+}
+
+void Studio::commitDrag() {
+  if (!drag_scene_) return;
+  const Scene preview = std::move(*drag_scene_);
+  drag_scene_.reset();
+  if (!drag_moved_) return;  // a click selects; it changes nothing
+  drag_moved_ = false;
+  if (drag_obstacle_ >= 0 && drag_obstacle_ < int(preview.obstacles.size())) {
+    edit({{"cmd", "set_obstacle"}, {"obstacle", obstacleToJson(preview.obstacles[size_t(drag_obstacle_)])}});
+  } else if (drag_task_ >= 0 && drag_task_ < int(preview.tasks.size())) {
+    const Task& t = preview.tasks[size_t(drag_task_)];
+    const Pose2 p = drag_goal_ ? t.goal : t.start;
+    edit({{"cmd", drag_goal_ ? "set_goal" : "set_start"}, {"task", t.id}, {"x", p.x}, {"y", p.y},
+          {"theta_deg", radToDeg(p.theta)}});
   }
 }
 
@@ -255,8 +279,8 @@ void Studio::tableInput(const SceneDrawing& d, bool hovered) {
     handle = {r.x, v.toScreen({ref.x, b.ymax}).y - 22};
   }
   auto beginEdit = [&](const DrawShape& s) {
-    history_.push(scene_);
-    dirty_ = true;
+    drag_scene_ = scene();  // the preview starts as the Session's scene
+    drag_moved_ = false;
     drag_obstacle_ = s.obstacle;
     drag_task_ = s.task;
     drag_goal_ = s.role == Role::GoalGhost;
@@ -268,7 +292,8 @@ void Studio::tableInput(const SceneDrawing& d, bool hovered) {
     wheel_turns = true;
     beginEdit(d.shapes[size_t(sel)]);
     applyDragRotation(degToRad((io.KeyShift ? 1.0 : 5.0) * io.MouseWheel));
-    engine_.setScene(scene_, task_);
+    commitDrag();  // each wheel notch is an edit
+    drag_obstacle_ = drag_task_ = -1;
   }
   panZoom(v, hovered, !wheel_turns);
 
@@ -312,14 +337,12 @@ void Studio::tableInput(const SceneDrawing& d, bool hovered) {
     if (drag_ == Drag::Move && (m.x != drag_last_.x || m.y != drag_last_.y)) {
       applyDragPose(m + drag_offset_);
       drag_last_ = m;
-      engine_.setScene(scene_, task_);
     } else if (drag_ == Drag::Rotate) {
       double a = std::atan2(m.y - drag_last_.y, m.x - drag_last_.x);
       // the handle sits above the reference point: its angle is measured from +y
       if (a != drag_angle_) {
         applyDragRotation(a - drag_angle_);
         drag_angle_ = a;
-        engine_.setScene(scene_, task_);
       }
     }
   }
@@ -327,12 +350,12 @@ void Studio::tableInput(const SceneDrawing& d, bool hovered) {
     if (drag_ == Drag::Wall) {
       Vec2 to = settings_.snap ? Vec2{snapTo(m.x, kSnap), snapTo(m.y, kSnap)} : m;
       if (norm(to - wall_from_) > 0.005) {
-        std::string id;
-        edit([&](Scene& s) { id = addWall(s, wall_from_, to, kDefaultWallThickness); });
-        selected_ = id;
-        status_ = "added " + id;
+        const Obstacle w = wallObstacle(scene(), wall_from_, to, kDefaultWallThickness);
+        if (addObstacle(w)) status_ = "added " + w.id;
       }
       tool_ = Tool::Select;
+    } else {
+      commitDrag();
     }
     drag_ = Drag::None;
     drag_obstacle_ = drag_task_ = -1;
@@ -355,18 +378,18 @@ void Studio::tableView() {
   ImGui::InvisibleButton("table-canvas", v.size,
                          ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight | ImGuiButtonFlags_MouseButtonMiddle);
   const bool hovered = ImGui::IsItemHovered();
-  fitIfResized(v, scene_.workspace);
+  fitIfResized(v, scene().workspace);
 
   SceneViewOptions opt;
   opt.task = task_;
   opt.selected = selected_;
   opt.grid_spacing = settings_.show_grid ? 0.0254 : 0;
   opt.current = currentPose();
-  SceneDrawing d = drawScene(scene_, opt);
+  SceneDrawing d = drawScene(scene(), opt);
   tableInput(d, hovered);
   if (drag_ != Drag::None) {  // the drag changed the scene: draw what it is now
     opt.selected = selected_;
-    d = drawScene(scene_, opt);
+    d = drawScene(scene(), opt);
   }
 
   dl->PushClipRect(v.origin, {v.origin.x + v.size.x, v.origin.y + v.size.y}, true);
@@ -517,13 +540,13 @@ void Studio::tableView() {
   drawLegend(dl, {v.origin.x, v.origin.y + v.size.y}, v.size.x, legend, "table");
   dl->PushClipRect(v.origin, {v.origin.x + v.size.x, v.origin.y + v.size.y}, true);
   char info[160];
-  std::snprintf(info, sizeof info, "%s  %.0f × %.0f mm%s", scene_.name.c_str(),
-                (scene_.workspace.xmax - scene_.workspace.xmin) * 1000, (scene_.workspace.ymax - scene_.workspace.ymin) * 1000,
+  std::snprintf(info, sizeof info, "%s  %.0f × %.0f mm%s", scene().name.c_str(),
+                (scene().workspace.xmax - scene().workspace.xmin) * 1000, (scene().workspace.ymax - scene().workspace.ymin) * 1000,
                 tool_ == Tool::Place ? "   [place: click the table]" : tool_ == Tool::Wall ? "   [wall: drag on the table]"
                 : tool_ == Tool::Polygon ? "   [polygon: click vertices, Enter closes, Esc cancels]" : "");
   overlayText(dl, {v.origin.x + v.size.x - ImGui::CalcTextSize(info).x - 12, v.origin.y + 8}, info);
-  if (hovered && m.x >= scene_.workspace.xmin && m.x <= scene_.workspace.xmax && m.y >= scene_.workspace.ymin &&
-      m.y <= scene_.workspace.ymax) {
+  if (hovered && m.x >= scene().workspace.xmin && m.x <= scene().workspace.xmax && m.y >= scene().workspace.ymin &&
+      m.y <= scene().workspace.ymax) {
     char pos[64];
     std::snprintf(pos, sizeof pos, "%.1f, %.1f mm", m.x * 1000, m.y * 1000);
     overlayText(dl, {v.origin.x + v.size.x - ImGui::CalcTextSize(pos).x - 12, v.origin.y + v.size.y - 24}, pos);
@@ -551,7 +574,7 @@ void Studio::sliceView() {
   ImGui::InvisibleButton("slice-canvas", v.size, ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
                                                      ImGuiButtonFlags_MouseButtonMiddle);
   const bool hovered = ImGui::IsItemHovered();
-  fitIfResized(v, scene_.workspace);
+  fitIfResized(v, scene().workspace);
   panZoom(v, hovered, true);
   // left drag scrubs θ: up/down moves through the slices
   if (hovered && ImGui::IsMouseDragging(ImGuiMouseButton_Left, 2)) setTheta(settings_.theta_deg - ImGui::GetIO().MouseDelta.y);
@@ -572,7 +595,7 @@ void Studio::sliceView() {
     dl->AddImage((ImTextureID)(intptr_t)slice_tex_.id, v.toScreen({w.xmin, w.ymax}), v.toScreen({w.xmax, w.ymin}),
                  {0, 1}, {1, 0});
     // the obstacles themselves, thin, so the grown C-obstacles can be read against them
-    for (const Obstacle& o : scene_.obstacles) outlinePolygon(dl, v, o.polygon, IM_COL32(30, 30, 30, 150), 1.0f);
+    for (const Obstacle& o : scene().obstacles) outlinePolygon(dl, v, o.polygon, IM_COL32(30, 30, 30, 150), 1.0f);
     if (settings_.show_boundary) {
       // beyond the table edge everything is occupied anyway: clip the boundary to the workspace
       dl->PushClipRect(v.toScreen({w.xmin, w.ymax}), v.toScreen({w.xmax, w.ymin}), true);
@@ -651,7 +674,7 @@ void Studio::facetView() {
   facet_origin_ = origin;
   facet_size_ = size;
   auto cs = engine_.cspace();
-  const Box2 ws = scene_.workspace;
+  const Box2 ws = scene().workspace;
   if (facet_version_ != engine_.cspaceVersion()) {
     facets_.setMesh(cs && cs->mesh ? drawFacets(*cs->mesh, ws) : FacetDrawing{});
     facet_version_ = engine_.cspaceVersion();
@@ -659,13 +682,13 @@ void Studio::facetView() {
   settings_.camera.yaw += spin_;
   FacetScene fs;
   fs.camera = settings_.camera;
-  const int nt = std::max(1, scene_.grid.nt);
+  const int nt = std::max(1, scene().grid.nt);
   fs.slice_w = float(shownSlice()) / float(nt);
   fs.show_plane = settings_.show_plane;
   fs.cutaway = settings_.cutaway;
-  if (!scene_.tasks.empty()) {
+  if (!scene().tasks.empty()) {
     fs.has_marker = true;
-    fs.marker = cubePoint(currentPose().value_or(scene_.tasks[size_t(task_)].start), ws);
+    fs.marker = cubePoint(currentPose().value_or(scene().tasks[size_t(task_)].start), ws);
   }
   if (auto p = shownPath(); p && cs) {
     const GridSpec& g = cs->grid->spec;
@@ -800,8 +823,8 @@ void Studio::drawRunOverlay(ImDrawList* dl, const View2D& v) {
   // the sensed pose with its error ball
   if (!snap->trail.empty() || !snap->sensed_trail.empty()) {
     const Pose2& sp = snap->sensed;
-    dl->AddCircleFilled(v.toScreen({sp.x, sp.y}), float(scene_.errors.position * v.scale), col(Role::SensingBall), 48);
-    dl->AddCircle(v.toScreen({sp.x, sp.y}), float(scene_.errors.position * v.scale), col(Role::SensedPose), 48, 1.0f);
+    dl->AddCircleFilled(v.toScreen({sp.x, sp.y}), float(scene().errors.position * v.scale), col(Role::SensingBall), 48);
+    dl->AddCircle(v.toScreen({sp.x, sp.y}), float(scene().errors.position * v.scale), col(Role::SensedPose), 48, 1.0f);
     if (!snapshot->object.outer.empty()) outlinePolygon(dl, v, transformed(snapshot->object, sp), col(Role::SensedPose), 1.5f);
   }
   // the chosen push: a dot where the pusher starts, an arrow along its motion

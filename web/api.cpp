@@ -242,6 +242,8 @@ const std::vector<Route>& Api::routes() {
       {"POST", "/api/sessions/{id}/cancel", "cancel", Answer::Json, ""},
       {"POST", "/api/sessions/{id}/reset", "reset", Answer::Json, ""},
       {"POST", "/api/sessions/{id}/car_run", "car_run", Answer::Queued, ""},
+      {"POST", "/api/sessions/{id}/undo", "undo", Answer::Json, ""},
+      {"POST", "/api/sessions/{id}/redo", "redo", Answer::Json, ""},
       {"GET", "/api/sessions/{id}/state", "", Answer::Server,
        "the latest snapshot with the backend status (the snapshot command; ?scene=1 adds the scene documents)",
        &Api::state},

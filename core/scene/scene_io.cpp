@@ -352,6 +352,15 @@ Scene loadScene(const std::string& path) { return parseSceneText(jsonread::readB
 
 void validateScene(const Scene& s) { checkSemantics(s, s.source_file); }
 
+json obstacleToJson(const Obstacle& o) {
+  json e{{"id", o.id}};
+  if (o.wall)
+    e["wall"] = {{"from", pointJson(o.wall->from)}, {"to", pointJson(o.wall->to)}, {"thickness", o.wall->thickness}};
+  else
+    e["polygon"] = polygonToJson(o.polygon);
+  return e;
+}
+
 json sceneToJson(const Scene& s) {
   json j;
   j["format"] = "lcnp-scene/1";
@@ -360,14 +369,7 @@ json sceneToJson(const Scene& s) {
   j["workspace"] = {s.workspace.xmin, s.workspace.ymin, s.workspace.xmax, s.workspace.ymax};
   j["grid"] = {s.grid.nx, s.grid.ny, s.grid.nt};
   json obstacles = json::array();
-  for (const Obstacle& o : s.obstacles) {
-    json e{{"id", o.id}};
-    if (o.wall)
-      e["wall"] = {{"from", pointJson(o.wall->from)}, {"to", pointJson(o.wall->to)}, {"thickness", o.wall->thickness}};
-    else
-      e["polygon"] = polygonToJson(o.polygon);
-    obstacles.push_back(e);
-  }
+  for (const Obstacle& o : s.obstacles) obstacles.push_back(obstacleToJson(o));
   j["obstacles"] = obstacles;
   json objects = json::array();
   for (const Object& o : s.objects) {

@@ -44,6 +44,9 @@ std::string unknownSceneReason(const std::string& arg);
 
 /// Polygon loops as {"outer": [[x, y], ...], "holes": [[[x, y], ...], ...]}.
 nlohmann::json polygonToJson(const Polygon& p);
+/// An obstacle as a scene file writes it and the add_obstacle / set_obstacle commands take it:
+/// {id, wall: {from, to, thickness}} for a wall, else {id, polygon}.
+nlohmann::json obstacleToJson(const Obstacle& o);
 /// Parses a polygon document; `file`/`path` label errors. Orientation is normalized.
 Polygon polygonFromJson(const nlohmann::json& j, const std::string& file, const std::string& path);
 

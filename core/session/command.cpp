@@ -38,6 +38,8 @@ const char* argTypeName(ArgType t) {
   return "?";
 }
 
+bool supersedable(const CommandSpec& c) { return c.superseded || (c.lane == CommandLane::Long && !c.edits_scene); }
+
 const std::vector<CommandSpec>& commandSpecs() {
   static const std::vector<CommandSpec> table = [] {
     std::vector<CommandSpec> v;

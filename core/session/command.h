@@ -45,8 +45,9 @@ struct CommandSpec {
   /// Runs the command (on the worker unless the lane is Immediate) with its checked arguments.
   std::function<nlohmann::json(Session&, const nlohmann::json& args)> run;
   bool resumes = false;      // clears a pause when asked for (queued), not when it starts: "run"
-  bool edits_scene = false;  // changes the scene (the studio's editor applies edits itself)
+  bool edits_scene = false;  // changes the scene: supersedes long work instead of being refused (Session::supersede)
   bool needs_free_poses = false;  // plan, step, run: refused while a start or goal is blocked (pose_check.h)
+  bool superseded = false;   // a Queued command that a scene edit cancels like a Long one (facets)
 };
 
 /// The command is for the other domain (a pushing command in a car session or the reverse).
@@ -67,6 +68,10 @@ struct NotReadyError : InputError {
 struct BlockedPoseError : NotReadyError {
   using NotReadyError::NotReadyError;
 };
+
+/// Whether a scene edit cancels the command's job (running or queued): the Long commands that are
+/// not edits themselves, and those marked `superseded`.
+bool supersedable(const CommandSpec& c);
 
 /// Every command, in name order.
 const std::vector<CommandSpec>& commandSpecs();

@@ -215,7 +215,7 @@ void addQueryCommands(std::vector<CommandSpec>& out) {
                  [](Session& s, const nlohmann::json&) -> nlohmann::json {
                    return {{"jsonl", toJsonLines(s.runLogSoFar())}};
                  }});
-  out.push_back({"facets", CommandDomain::Push, CommandLane::Queued,
+  CommandSpec facets{"facets", CommandDomain::Push, CommandLane::Queued,
                  {{"mesh", ArgType::Bool, false, "include the vertices and triangles (default true; the snapshot carries the mesh too)"}},
                  "the facet mesh of the C-space (θ in degrees), computed on first ask and cached with the grid",
                  [](Session& s, const nlohmann::json& c) -> nlohmann::json {
@@ -232,7 +232,9 @@ void addQueryCommands(std::vector<CommandSpec>& out) {
                    j["vertices"] = v;
                    j["triangles"] = t;
                    return j;
-                 }});
+                 }};
+  facets.superseded = true;  // a scene edit drops it (the rebuild after the edit makes it again)
+  out.push_back(facets);
   out.push_back({"arm_preview", CommandDomain::Push, CommandLane::Immediate,
                  {{"start_x", ArgType::Number, false, "the push's start, metres (default: the run's last push)"},
                   {"start_y", ArgType::Number, false, "metres"},

@@ -1,5 +1,6 @@
-// The scene commands: load a pushing or a car scene, pick the task, edit start, goal and obstacles,
-// set parameters and the World backend.
+// The scene commands: load a pushing or a car scene, pick the task, edit start, goal, obstacles and
+// objects (each edit undoable: undo, redo), set parameters and the World backend. An edit
+// supersedes long work on the old scene instead of being refused (Session::supersede).
 #include "core/session/command.h"
 #include "core/session/session_state.h"
 
@@ -45,7 +46,8 @@ const ArgSpec kPath{"path", ArgType::String, false, "a scene file or a library n
 const ArgSpec kScene{"scene", ArgType::Object, false, "an inline scene document (lcnp-scene/1 or lcnp-car-scene/1)"};
 const std::vector<ArgSpec> kPose = {{"x", ArgType::Number, true, "metres"},
                                     {"y", ArgType::Number, true, "metres"},
-                                    {"theta_deg", ArgType::Number, false, "degrees (default 0)"}};
+                                    {"theta_deg", ArgType::Number, false, "degrees (default 0)"},
+                                    {"task", ArgType::String, false, "the task (default the selected one)"}};
 } // namespace
 
 void addSceneCommands(std::vector<CommandSpec>& out) {
@@ -73,14 +75,14 @@ void addSceneCommands(std::vector<CommandSpec>& out) {
                    s.doSelectTask(c.value("id", std::string()));
                    return {{"ok", true}, {"task", s.st_->task_id}};
                  }}));
-  out.push_back(editing({"set_start", CommandDomain::Push, CommandLane::Queued, kPose, "moves the task's start pose",
+  out.push_back(editing({"set_start", CommandDomain::Push, CommandLane::Queued, kPose, "moves a task's start pose",
                  [](Session& s, const nlohmann::json& c) -> nlohmann::json {
-                   s.setStart(poseArg(c));
+                   s.setStart(poseArg(c), c.value("task", std::string()));
                    return {{"ok", true}};
                  }}));
-  out.push_back(editing({"set_goal", CommandDomain::Push, CommandLane::Queued, kPose, "moves the task's goal pose",
+  out.push_back(editing({"set_goal", CommandDomain::Push, CommandLane::Queued, kPose, "moves a task's goal pose",
                  [](Session& s, const nlohmann::json& c) -> nlohmann::json {
-                   s.setGoal(poseArg(c));
+                   s.setGoal(poseArg(c), c.value("task", std::string()));
                    return {{"ok", true}};
                  }}));
   out.push_back(editing({"add_obstacle", CommandDomain::Push, CommandLane::Queued,
@@ -100,6 +102,44 @@ void addSceneCommands(std::vector<CommandSpec>& out) {
                  "removes an obstacle", [](Session& s, const nlohmann::json& c) -> nlohmann::json {
                    s.removeObstacle(c["id"].get<std::string>());
                    return {{"ok", true}};
+                 }}));
+  out.push_back(editing({"rotate_obstacle", CommandDomain::Push, CommandLane::Queued,
+                 {{"id", ArgType::String, true, "the obstacle"}, {"deg", ArgType::Number, true, "degrees, counter-clockwise"}},
+                 "turns an obstacle about its area centroid (a wall's segment turns with it)",
+                 [](Session& s, const nlohmann::json& c) -> nlohmann::json {
+                   s.rotateObstacle(c["id"].get<std::string>(), degToRad(c["deg"].get<double>()));
+                   return {{"ok", true}};
+                 }}));
+  out.push_back(editing({"set_obstacle", CommandDomain::Push, CommandLane::Queued,
+                 {{"obstacle", ArgType::Object, true, "{id, polygon} or {id, wall: {from, to, thickness}}: the new shape of obstacle id"}},
+                 "replaces an obstacle's shape, polygon or pose (the studio commits a drag with it)",
+                 [](Session& s, const nlohmann::json& c) -> nlohmann::json {
+                   s.replaceObstacle(obstacleArg(c["obstacle"]));
+                   return {{"ok", true}};
+                 }}));
+  out.push_back(editing({"remove_object", CommandDomain::Push, CommandLane::Queued, {{"id", ArgType::String, true, "the object"}},
+                 "removes an object and the tasks that push it (refused when no task would be left)",
+                 [](Session& s, const nlohmann::json& c) -> nlohmann::json {
+                   s.removeObject(c["id"].get<std::string>());
+                   return {{"ok", true}, {"task", s.st_->task_id}};
+                 }}));
+  out.push_back(editing({"set_object_shape", CommandDomain::Push, CommandLane::Queued,
+                 {{"id", ArgType::String, true, "the object"}, {"shape", ArgType::String, true, "a library shape (assets/shapes/)"}},
+                 "gives an object a library shape", [](Session& s, const nlohmann::json& c) -> nlohmann::json {
+                   s.setObjectShape(c["id"].get<std::string>(), c["shape"].get<std::string>());
+                   return {{"ok", true}};
+                 }}));
+  out.push_back(editing({"undo", CommandDomain::Push, CommandLane::Queued, {},
+                 "undoes the last scene edit (the session keeps the last " + std::to_string(Session::kUndoDepth) +
+                     "; loading a scene clears them)",
+                 [](Session& s, const nlohmann::json&) -> nlohmann::json {
+                   s.undo();
+                   return {{"ok", true}, {"undo", s.st_->undo.size()}, {"redo", s.st_->redo.size()}};
+                 }}));
+  out.push_back(editing({"redo", CommandDomain::Push, CommandLane::Queued, {}, "redoes the scene edit undo undid last",
+                 [](Session& s, const nlohmann::json&) -> nlohmann::json {
+                   s.redo();
+                   return {{"ok", true}, {"undo", s.st_->undo.size()}, {"redo", s.st_->redo.size()}};
                  }}));
   out.push_back({"set_param", CommandDomain::Any, CommandLane::Queued,
                  {{"name", ArgType::String, true, "a parameter (the params command lists them)"},

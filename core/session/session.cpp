@@ -103,20 +103,33 @@ Session::~Session() {
 
 void Session::worker() {
   for (;;) {
-    std::function<void()> job;
+    Job job;
     {
       std::unique_lock<std::mutex> l(q_mu_);
-      q_cv_.wait(l, [&] { return stop_ || !queue_.empty(); });
+      // queued work first; the put-off C-space rebuild once its time has come and nothing is queued
+      for (;;) {
+        if (stop_ || !queue_.empty()) break;
+        if (!rebuild_at_) {
+          q_cv_.wait(l);
+        } else if (std::chrono::steady_clock::now() < *rebuild_at_) {
+          q_cv_.wait_until(l, *rebuild_at_);
+        } else {
+          rebuild_at_.reset();
+          queue_.push_back({[this] { doRebuild(); }, true});
+        }
+      }
       if (stop_) break;
       job = std::move(queue_.front());
       queue_.pop_front();
       running_job_ = true;
+      running_supersedable_ = job.supersedable;
       cancel_.reset();
     }
-    job();
+    job.run();
     {
       std::lock_guard<std::mutex> l(q_mu_);
       running_job_ = false;
+      running_supersedable_ = false;
     }
     idle_cv_.notify_all();
   }
@@ -125,15 +138,15 @@ void Session::worker() {
   idle_cv_.notify_all();
 }
 
-void Session::enqueue(std::function<void()> job) {
+void Session::enqueue(std::function<void()> job, bool supersedable) {
   {
     std::lock_guard<std::mutex> l(q_mu_);
-    queue_.push_back(std::move(job));
+    queue_.push_back({std::move(job), supersedable});
   }
   q_cv_.notify_one();
 }
 
-template <class F> auto Session::callSync(F f) -> decltype(f()) {
+template <class F> auto Session::callSync(F f, bool supersedable) -> decltype(f()) {
   using R = decltype(f());
   if (std::this_thread::get_id() == thread_.get_id()) return f();
   auto task = std::make_shared<std::packaged_task<R()>>([this, f = std::move(f)]() mutable -> R {
@@ -145,7 +158,7 @@ template <class F> auto Session::callSync(F f) -> decltype(f()) {
     }
   });
   std::future<R> fut = task->get_future();
-  enqueue([task] { (*task)(); });
+  enqueue([task] { (*task)(); }, supersedable);
   try {
     return fut.get();
   } catch (const std::future_error&) {
@@ -153,14 +166,16 @@ template <class F> auto Session::callSync(F f) -> decltype(f()) {
   }
 }
 
+void Session::runSync(const std::function<void()>& f) { callSync([&] { f(); }); }
+
 bool Session::busy() const {
   std::lock_guard<std::mutex> l(q_mu_);
-  return running_job_ || !queue_.empty();
+  return running_job_ || !queue_.empty() || rebuild_at_;
 }
 
 void Session::waitIdle() {
   std::unique_lock<std::mutex> l(q_mu_);
-  idle_cv_.wait(l, [&] { return !running_job_ && queue_.empty(); });
+  idle_cv_.wait(l, [&] { return !running_job_ && queue_.empty() && !rebuild_at_; });
 }
 
 void Session::pause() { pause_ = true; }
@@ -169,6 +184,7 @@ void Session::cancel() {
   {
     std::lock_guard<std::mutex> l(q_mu_);
     queue_.clear();  // queued sync calls see "cancelled before it ran"
+    rebuild_at_.reset();
   }
   cancel_.cancel();
   pause_ = true;
@@ -200,6 +216,8 @@ void Session::publish(SessionStatus status, const std::string& message) {
   snap->message = message;
   snap->progress = progress_.load();
   snap->scene = s.scene_view;
+  snap->undo_depth = s.undo.size();
+  snap->redo_depth = s.redo.size();
   snap->task_id = s.task_id;
   snap->task = s.task;
   snap->accepted[0] = s.accepted[0];
@@ -285,6 +303,12 @@ void Session::invalidate(bool cspace, bool controllers) {
     s.grid.reset();
     s.facets.reset();
     s.grid_key.clear();
+    bool waiting;
+    {
+      std::lock_guard<std::mutex> l(q_mu_);
+      waiting = rebuild_at_.has_value();
+    }
+    if (waiting || keep_cspace_) scheduleRebuild();  // put off again while edits go on
   }
   if (controllers) {
     s.library.reset();
@@ -320,6 +344,8 @@ void Session::doSetScene(Scene sc) {
   s.profile_base = profileParams(s.profile, &sc).toJson();
   s.scene = std::make_shared<Scene>(std::move(sc));
   s.scene_view = std::make_shared<const Scene>(*s.scene);
+  s.undo.clear();  // a new scene starts a new history
+  s.redo.clear();
   s.params = p;
   s.domain = SessionDomain::Push;
   s.car_scene.reset();
@@ -494,79 +520,6 @@ void Session::setScene(const Scene& scene) {
 
 void Session::selectTask(const std::string& id) {
   callSync([&] { doSelectTask(id); });
-}
-
-void Session::setStart(const Pose2& start) {
-  callSync([&] {
-    State& s = *st_;
-    if (!s.scene) throw InputError("", "", "no scene loaded");
-    if (auto why = outsideWorkspace(s.object.polygon, start, s.scene->workspace)) throw InputError("", "/start", *why);
-    s.task.start = start;
-    invalidate(false, false);
-    publish(SessionStatus::Idle);
-  });
-}
-
-void Session::setGoal(const Pose2& goal) {
-  callSync([&] {
-    State& s = *st_;
-    if (!s.scene) throw InputError("", "", "no scene loaded");
-    if (auto why = outsideWorkspace(s.object.polygon, goal, s.scene->workspace)) throw InputError("", "/goal", *why);
-    s.task.goal = goal;
-    invalidate(false, false);
-    publish(SessionStatus::Idle);
-  });
-}
-
-void Session::addObstacle(const Obstacle& o) {
-  callSync([&] {
-    State& s = *st_;
-    if (!s.scene) throw InputError("", "", "no scene loaded");
-    Scene copy = *s.scene;
-    copy.obstacles.push_back(o);
-    validateScene(copy);
-    *s.scene = std::move(copy);
-    s.scene_view = std::make_shared<const Scene>(*s.scene);
-    ++s.scene_rev;
-    invalidate(true, true);
-    publish(SessionStatus::Idle);
-  });
-}
-
-void Session::moveObstacle(const std::string& id, Vec2 d) {
-  callSync([&] {
-    State& s = *st_;
-    if (!s.scene) throw InputError("", "", "no scene loaded");
-    Scene copy = *s.scene;
-    auto it = std::find_if(copy.obstacles.begin(), copy.obstacles.end(), [&](const Obstacle& o) { return o.id == id; });
-    if (it == copy.obstacles.end()) throw InputError("", "/obstacles", "no obstacle '" + id + "'");
-    it->polygon = translated(it->polygon, d);
-    if (it->wall) {
-      it->wall->from += d;
-      it->wall->to += d;
-    }
-    validateScene(copy);
-    *s.scene = std::move(copy);
-    s.scene_view = std::make_shared<const Scene>(*s.scene);
-    ++s.scene_rev;
-    invalidate(true, true);
-    publish(SessionStatus::Idle);
-  });
-}
-
-void Session::removeObstacle(const std::string& id) {
-  callSync([&] {
-    State& s = *st_;
-    if (!s.scene) throw InputError("", "", "no scene loaded");
-    auto& obs = s.scene->obstacles;
-    auto it = std::find_if(obs.begin(), obs.end(), [&](const Obstacle& o) { return o.id == id; });
-    if (it == obs.end()) throw InputError("", "/obstacles", "no obstacle '" + id + "'");
-    obs.erase(it);
-    s.scene_view = std::make_shared<const Scene>(*s.scene);
-    ++s.scene_rev;
-    invalidate(true, true);
-    publish(SessionStatus::Idle);
-  });
 }
 
 void Session::setParam(const std::string& name, const nlohmann::json& value) {
@@ -759,13 +712,15 @@ void Session::checkCommand(const CommandSpec& spec, const nlohmann::json& cmd, S
 void Session::post(const nlohmann::json& cmd) {
   const CommandSpec* spec = cmd.is_object() && cmd.contains("cmd") && cmd["cmd"].is_string() ? findCommand(cmd["cmd"]) : nullptr;
   if (spec && spec->resumes) pause_ = false;
+  if (spec && spec->edits_scene) supersede();
   enqueue(guarded(
       [this, cmd] {
         const CommandSpec& c = commandOf(cmd);
         checkCommand(c, cmd, st_->domain);
         c.run(*this, cmd);
       },
-      [this](const std::string& why) { publish(why == "cancelled" ? SessionStatus::Idle : SessionStatus::Error, why); }));
+      [this](const std::string& why) { publish(why == "cancelled" ? SessionStatus::Idle : SessionStatus::Error, why); }),
+      spec && supersedable(*spec));
 }
 
 namespace {
@@ -783,9 +738,10 @@ nlohmann::json Session::execute(const nlohmann::json& cmd) {
   auto snap = snapshot();
   checkCommand(spec, cmd, snap->domain);
   if (spec.lane == CommandLane::Immediate) return spec.run(*this, cmd);
-  if (isWorking(snap->status)) throw busyError(snap->status);
+  if (spec.edits_scene) supersede();  // an edit is not refused while long work goes: it ends it
+  else if (isWorking(snap->status)) throw busyError(snap->status);
   if (spec.resumes) pause_ = false;
-  return callSync([&] { return spec.run(*this, cmd); });
+  return callSync([&] { return spec.run(*this, cmd); }, supersedable(spec));
 }
 
 nlohmann::json Session::submit(const nlohmann::json& cmd) {
@@ -793,7 +749,7 @@ nlohmann::json Session::submit(const nlohmann::json& cmd) {
   auto snap = snapshot();
   checkCommand(spec, cmd, snap->domain);
   if (spec.lane == CommandLane::Immediate) return spec.run(*this, cmd);
-  if (spec.lane == CommandLane::Long && isWorking(snap->status)) throw busyError(snap->status);
+  if (spec.lane == CommandLane::Long && !spec.edits_scene && isWorking(snap->status)) throw busyError(snap->status);
   // a queued run is refused now, not later on the worker, when a pose is blocked (the worker checks again)
   if (spec.needs_free_poses && snap->scene && !snap->has_run)
     refuseBlocked(checkPoses(*snap->scene, snap->object, snap->task, snap->occupancy.get(), snap->accepted), spec.name);

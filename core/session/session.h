@@ -16,12 +16,14 @@
 #include <nlohmann/json.hpp>
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <deque>
 #include <functional>
 #include <future>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -67,12 +69,27 @@ class Session {
   void setScene(const Scene& scene);
   /// Selects a task by id ("" = the scene's first).
   void selectTask(const std::string& id);
-  void setStart(const Pose2& start);
-  void setGoal(const Pose2& goal);
+  /// Moves a task's start or goal (task "" = the selected one); an undoable scene edit.
+  void setStart(const Pose2& start, const std::string& task = "");
+  void setGoal(const Pose2& goal, const std::string& task = "");
   void addObstacle(const Obstacle& o);
   /// Translates an obstacle (its polygon and wall) by d.
   void moveObstacle(const std::string& id, Vec2 d);
   void removeObstacle(const std::string& id);
+  /// Turns an obstacle by dtheta (radians) about its area centroid.
+  void rotateObstacle(const std::string& id, double dtheta);
+  /// Replaces the obstacle of o.id (its shape, polygon and pose).
+  void replaceObstacle(const Obstacle& o);
+  /// Removes an object and the tasks that push it (refused when no task would be left).
+  void removeObject(const std::string& id);
+  /// Gives an object a library shape (assets/shapes/).
+  void setObjectShape(const std::string& id, const std::string& shape);
+  /// Scene edits (the commands with CommandSpec::edits_scene other than load and select_task)
+  /// are kept in a bounded history of scene states: undo restores the state before the last edit,
+  /// redo the one undone. NotReadyError when there is nothing to undo or redo. A load clears it.
+  void undo();
+  void redo();
+  static constexpr size_t kUndoDepth = 100;
   void setParam(const std::string& name, const nlohmann::json& value);
   /// Sets several parameters ({name: value}), all or none.
   void setParams(const nlohmann::json& values);
@@ -157,9 +174,19 @@ class Session {
   void pause();
   /// Stops whatever is running (C-space build, planning, run) and drops queued work.
   void cancel();
+  /// True while work is queued or running, or a C-space rebuild is waiting for edits to settle.
   bool busy() const;
-  /// Waits until no work is queued or running.
+  /// Waits until no work is queued or running (or waiting, as busy()).
   void waitIdle();
+  /// A scene edit supersedes long work on the old scene (a C-space build, planning, a run: it is
+  /// cancelled, or dropped from the queue) instead of waiting behind it, and the C-space rebuild it
+  /// forces is put off until edits settle: kRebuildDelay after the last one. The rebuild happens
+  /// when the edit superseded work, or always with keepCSpace(true) (the studio: its views show
+  /// the C-space of the scene as it is edited; the facet mesh is rebuilt too then).
+  void keepCSpace(bool on);
+  /// A C-space rebuild is waiting for edits to settle.
+  bool rebuildPending() const;
+  static constexpr std::chrono::milliseconds kRebuildDelay{250};
 
   /// The latest snapshot (never null).
   std::shared_ptr<const Snapshot> snapshot() const;
@@ -168,9 +195,31 @@ class Session {
 
  private:
   struct State;
+  struct Job {
+    std::function<void()> run;
+    bool supersedable = false;  // long work on the scene that a scene edit cancels (supersede())
+  };
   void worker();
-  void enqueue(std::function<void()> job);
-  template <class F> auto callSync(F f) -> decltype(f());
+  void enqueue(std::function<void()> job, bool supersedable = false);
+  template <class F> auto callSync(F f, bool supersedable = false) -> decltype(f());
+  /// callSync for the Session's files other than session.cpp (where the template lives).
+  void runSync(const std::function<void()>& f);
+  /// Before a scene edit (on the caller's thread): cancels the running supersedable job and drops
+  /// the queued ones; when there were any, the C-space rebuild is scheduled (session_edit.cpp).
+  void supersede();
+  /// Puts the C-space rebuild kRebuildDelay from now (again, when one waits already).
+  void scheduleRebuild();
+  /// The rebuild job: the C-space of the scene as it is now, and its facets with keepCSpace.
+  void doRebuild();
+  /// Applies an edit to a copy of the scene and commits it (session_edit.cpp).
+  void editScene(const std::function<void(Scene&)>& change, bool geometry);
+  /// Commits an edited scene (validated): the state before goes on the undo history, the redo
+  /// list is dropped. `geometry`: obstacles or objects changed (the C-space and controllers go).
+  void commitEdit(Scene edited, bool geometry);
+  /// Makes `sc` the scene (keeping the task `task_id` when it is still there) and publishes.
+  void adoptEdited(Scene sc, const std::string& task_id, bool geometry);
+  void stepHistory(bool redo);
+  void setTaskPose(const Pose2& p, const std::string& task, bool goal);
   // Job bodies (run on the worker).
   void doSetScene(Scene s);
   void doSelectTask(const std::string& id);
@@ -216,8 +265,11 @@ class Session {
 
   mutable std::mutex q_mu_;
   std::condition_variable q_cv_, idle_cv_;
-  std::deque<std::function<void()>> queue_;
+  std::deque<Job> queue_;
   bool running_job_ = false, stop_ = false;
+  bool running_supersedable_ = false;
+  std::optional<std::chrono::steady_clock::time_point> rebuild_at_;  // the put-off C-space rebuild
+  std::atomic<bool> keep_cspace_{false};
   const CancelToken cancel_ = CancelToken::flag();  // re-armed before each job
   std::atomic<bool> pause_{false};
   std::atomic<double> progress_{0};

@@ -17,6 +17,8 @@ void Session::doSetCarScene(CarScene sc) {
   invalidate(true, true);
   s.scene.reset();
   s.scene_view.reset();
+  s.undo.clear();  // the pushing scene's edit history goes with it
+  s.redo.clear();
   s.task_id.clear();
   s.task = Task{};
   s.object = Object{};

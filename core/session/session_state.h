@@ -4,12 +4,21 @@
 #include "core/cspace/cspace.h"
 #include "core/session/session.h"
 
+#include <deque>
+
 namespace lcnp {
+
+/// A scene as the undo history keeps it: the scene and the task selected on it.
+struct SceneState {
+  Scene scene;
+  std::string task_id;
+};
 
 struct Session::State {
   std::shared_ptr<Scene> scene;             // the editable scene
   std::shared_ptr<const Scene> scene_view;  // immutable copy for snapshots
   uint64_t scene_rev = 0;
+  std::deque<SceneState> undo, redo;  // the scene edits' history (session_edit.cpp), kUndoDepth deep
   std::string task_id;
   Task task;
   std::optional<Pose2> accepted[2];  // the start and goal poses accept_snap settled on (pose_check.h)

@@ -49,6 +49,7 @@ nlohmann::json toJson(const Snapshot& s, bool with_scene) {
   j["progress"] = s.progress;
   if (with_scene) j["scene"] = s.scene ? sceneToJson(*s.scene) : nlohmann::json();
   j["task_id"] = s.task_id;
+  j["undo"] = {{"undo", s.undo_depth}, {"redo", s.redo_depth}};
   j["task"] = {{"object", s.task.object}, {"start", pose(s.task.start)}, {"goal", pose(s.task.goal)},
                {"tolerance", {{"position", s.task.tolerance.position}, {"theta_deg", radToDeg(s.task.tolerance.theta)}}}};
   j["object"] = polygonToJson(s.object);

@@ -37,6 +37,7 @@ struct Snapshot {
   double progress = 0;           // 0..1 of the current long job
 
   std::shared_ptr<const Scene> scene;
+  size_t undo_depth = 0, redo_depth = 0;  // scene edits that undo / redo would step through
   std::string task_id;
   Task task;                     // with the edited start/goal
   std::optional<Pose2> accepted[2];  // the start and goal poses accept_snap settled on (pose_check.h)

@@ -557,6 +557,30 @@ async function pushSection(browser, url) {
   const answered = await until(() => page.evaluate(() => Number(document.getElementById('estop').dataset.sent || 0) >= 1),
                                'the E-STOP answer', 5000).catch(() => false);
   check(answered, 'the E-STOP request was answered');
+
+  // ---- the arm preview (arm_preview) of the run's last push, with the simulation's backend -------
+  await api('POST', `/api/sessions/${id}/step`);  // a push to preview, whatever the E-STOP left
+  await page.evaluate(() => { document.getElementById('arm-panel').open = true; });
+  const pv = await api('GET', `/api/sessions/${id}/arm_preview`);
+  check(pv.kind === 'preview' && typeof pv.ok === 'boolean', 'arm_preview answers a preview', JSON.stringify(pv).slice(0, 200));
+  await until(async () => (await page.textContent('#arm-info')).includes('preview (arm_preview)'), 'the arm preview in the panel', 10000);
+  const shownPv = await page.evaluate(() => window.lcnp.armPreview);
+  check(shownPv && JSON.stringify(shownPv.arm) === JSON.stringify(pv.arm) && shownPv.ok === pv.ok,
+        'the panel shows the server\'s arm_preview of the last push');
+  const pvInfo = await page.textContent('#arm-info');
+  let pa = null;
+  for (let attempt = 0; attempt < 20; ++attempt) {  // the opened panel reflows the page: shoot once it settled
+    await sleep(100);
+    pa = await analyse(page, await shot(page.locator('#arm'), '7-arm-preview'), { link: hexRgb('#37474f'), tool: hexRgb('#e53935'), waypoint: hexRgb('#1e88e5') });
+    if (!pv.ok || (pa.colours.link.n > 100 && pa.colours.waypoint.n > 40)) break;
+  }
+  if (pv.ok) {
+    check(pa.colours.link.n > 100 && pa.colours.tool.n > 10 && pa.colours.waypoint.n > 40,
+          'the previewed arm, its tool and the push\'s waypoints are drawn', JSON.stringify(pa.colours));
+    check(pvInfo.includes('s of motion'), 'the preview says how long the motion takes', pvInfo);
+  } else {
+    check(pvInfo.includes(pv.reason) && pa.colours.link.n < 10, 'a refused push says why and draws no arm', pvInfo);
+  }
   await shot(page, '7-page');
   check(errors.length === 0, 'no errors in the page console', errors.join(' | '));
 

@@ -471,3 +471,85 @@ TEST(StudioEditor, MouseDragMovesAndWheelTurnsTheSelection) {
   EXPECT_NEAR(radToDeg(wrapPi(angle(moved->polygon) - angle(block->polygon))), 10.0, 1e-6);
   EXPECT_EQ(after.obstacles.size(), before.obstacles.size());
 }
+
+// The scene is the Session's (docs/studio.md "Editing"): a drag is a local preview until the mouse
+// is released, then one Session command; a scripted command edits the Session's scene too; undo is
+// the Session's and restores its scene.
+TEST(StudioEditor, EditsGoThroughTheSessionAndUndoRestoresItsScene) {
+  if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed";
+  fs::path d = outDir();
+  fs::path probe = d / "session-probe.png";
+  RunResult r = run(kScene + " --frames 3 --screenshot " + probe.string() + " --script " +
+                    writeScript("session-probe.json", nlohmann::json::array({{{"action", "select_view"}, {"view", "table"}}})));
+  ASSERT_EQ(r.code, 0) << r.out;
+  ViewMap m(loadJson(probe.string() + ".json")["table"]);
+  const Scene before = scene();
+  const Obstacle* block = nullptr;
+  for (const Obstacle& o : before.obstacles)
+    if (o.id == "block-middle") block = &o;
+  ASSERT_TRUE(block);
+  const Vec2 c0 = areaCentroid(block->polygon);
+  const double gx = m.px(c0.x) + 6, gy = m.py(c0.y) + 15;
+  fs::path mid = d / "session-mid-drag.png", dropped = d / "session-dropped.png", turned = d / "session-turned.png",
+           undone = d / "session-undone.png";
+  fs::path saved = d / "session-undone.json";
+  fs::remove(saved);
+  nlohmann::json script = nlohmann::json::array({
+      {{"action", "select_view"}, {"view", "table"}},
+      {{"action", "frames"}, {"n", 2}},
+      {{"action", "mouse"}, {"x", gx}, {"y", gy}, {"down", false}},
+      {{"action", "mouse"}, {"down", true}},
+      {{"action", "mouse"}, {"x", gx + 30}, {"y", gy - 20}},
+      {{"action", "mouse"}, {"x", gx + 60}, {"y", gy - 40}},
+      {{"action", "screenshot"}, {"file", mid.string()}},  // the mouse still down
+      {{"action", "mouse"}, {"down", false}},
+      {{"action", "screenshot"}, {"file", dropped.string()}},
+      {{"action", "rotate_obstacle"}, {"id", "block-middle"}, {"deg", 30}},  // a Session command from the script
+      {{"action", "screenshot"}, {"file", turned.string()}},
+      {{"action", "undo"}},
+      {{"action", "undo"}},
+      {{"action", "screenshot"}, {"file", undone.string()}},
+      {{"action", "save"}, {"file", saved.string()}},
+  });
+  r = run(kScene + " --frames 1 --script " + writeScript("session-edits.json", script));
+  ASSERT_EQ(r.code, 0) << r.out;
+  auto centroid = [](const nlohmann::json& g) {
+    const auto& c = g["session"]["obstacle_centroids"]["block-middle"];
+    return Vec2{c[0].get<double>(), c[1].get<double>()};
+  };
+  const Vec2 moved{c0.x + 60 / m.scale, c0.y + 40 / m.scale};
+  // mid-drag: the view draws the preview where the mouse is, the Session's scene has not changed
+  const nlohmann::json gm = loadJson(mid.string() + ".json");
+  EXPECT_NEAR(norm(centroid(gm) - c0), 0, 1e-9) << "the Session saw the drag before the release";
+  EXPECT_EQ(gm["session"]["undo"], 0);
+  EXPECT_GT(interiorMatch(loadPng(mid.string()), ViewMap(gm["table"]), translated(block->polygon, moved - c0),
+                          roleColour(Role::SelectedObject), 6, nullptr), 0.6)
+      << "the preview is not drawn where the drag is";
+  // released: one Session edit
+  const nlohmann::json gd = loadJson(dropped.string() + ".json");
+  EXPECT_NEAR(centroid(gd).x, moved.x, 1.5 / m.scale);
+  EXPECT_NEAR(centroid(gd).y, moved.y, 1.5 / m.scale);
+  EXPECT_EQ(gd["session"]["undo"], 1);
+  EXPECT_TRUE(gd["scene"]["dirty"].get<bool>());
+  // the scripted rotate_obstacle went to the Session (its history grew)
+  const nlohmann::json gt = loadJson(turned.string() + ".json");
+  EXPECT_EQ(gt["session"]["undo"], 2);
+  EXPECT_NEAR(norm(centroid(gt) - centroid(gd)), 0, 1e-9);  // turned about its centroid
+  // two undos: the Session's scene is the file's again, vertex by vertex
+  const nlohmann::json gu = loadJson(undone.string() + ".json");
+  EXPECT_EQ(gu["session"]["undo"], 0);
+  EXPECT_EQ(gu["session"]["redo"], 2);
+  EXPECT_NEAR(norm(centroid(gu) - c0), 0, 1e-9);
+  const Scene after = loadScene(saved.string());
+  const Obstacle* back = nullptr;
+  for (const Obstacle& o : after.obstacles)
+    if (o.id == "block-middle") back = &o;
+  ASSERT_TRUE(back);
+  ASSERT_EQ(back->polygon.outer.size(), block->polygon.outer.size());
+  for (size_t i = 0; i < back->polygon.outer.size(); ++i)
+    EXPECT_NEAR(norm(back->polygon.outer[i] - block->polygon.outer[i]), 0, 1e-9) << "vertex " << i;
+  EXPECT_GT(interiorMatch(loadPng(undone.string()), ViewMap(gu["table"]), block->polygon, roleColour(Role::SelectedObject), 6,
+                          nullptr),
+            0.6)
+      << "the view does not draw the restored block";
+}

@@ -94,3 +94,33 @@ TEST(Routes, ArmPreviewIsAQueryRoute) {
   EXPECT_TRUE(p["ok"].get<bool>()) << r.body;
   EXPECT_EQ(p["arm"]["waypoints"].size(), 4u);
 }
+
+TEST(Routes, UndoAndRedoStepThroughTheSessionsSceneEdits) {
+  RouteServer rs;
+  webtest::HttpClient& http = rs.http;
+  const std::string id = rs.session("gap");
+  ASSERT_FALSE(id.empty());
+  const std::string base = "/api/sessions/" + id;
+  EXPECT_EQ(http.request("POST", base + "/undo").status, 409);  // nothing to undo yet
+  auto obstacleX = [&](const std::string& ob) {
+    const json st = json::parse(http.request("GET", base + "/state?scene=1").body);
+    for (const json& o : st["scene"]["obstacles"])
+      if (o["id"] == ob) return o.dump();
+    return std::string();
+  };
+  const json st = json::parse(http.request("GET", base + "/state?scene=1").body);
+  ASSERT_FALSE(st["scene"]["obstacles"].empty()) << st.dump();
+  const std::string ob = st["scene"]["obstacles"].back()["id"];
+  const std::string before = obstacleX(ob);
+  webtest::HttpResult m = http.request("POST", base + "/command", json{{"cmd", "move_obstacle"}, {"id", ob}, {"dx", 0.01}}.dump());
+  ASSERT_EQ(m.status, 200) << m.body;
+  const std::string moved = obstacleX(ob);
+  EXPECT_NE(moved, before);
+  webtest::HttpResult u = http.request("POST", base + "/undo");
+  ASSERT_EQ(u.status, 200) << u.body;
+  EXPECT_EQ(json::parse(u.body)["redo"], 1);
+  EXPECT_EQ(obstacleX(ob), before);
+  ASSERT_EQ(http.request("POST", base + "/redo").status, 200);
+  EXPECT_EQ(obstacleX(ob), moved);
+  EXPECT_EQ(http.request("POST", base + "/redo").status, 409);  // nothing left to redo
+}

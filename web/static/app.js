@@ -8,7 +8,7 @@
 // A car scene (state.domain "car", docs/car.md) shows instead the car panels of car.js: Plan & track,
 // the figures, the car parameters and a scrubber along the tracked run; the pushing panels hide.
 import { call, fetchBlob, fetchOk, openStream } from './api.js';
-import { drawArm, describeStatus, hasArm } from './arm.js';
+import { drawArm, describeStatus, describePreview, hasArm } from './arm.js';
 import { cameraPanel } from './camera.js';
 import { CAR_COLOURS, carCanvasHeight, carFigures, loadCarPalette, carSummary, carView, drawCarScene } from './car.js';
 import { drawBlocked, drawTable, makeView, pickEditable } from './draw.js';
@@ -32,6 +32,7 @@ let blocked = null, blockedKey = '';  // a start or goal inside an obstacle (the
 let lastRunLog = null;  // the log of the run an edit ended (kept for replay)
 let pacer = null;  // the paced run: one step every 1/pace s, so a person can watch it  // the table's label boxes (canvas px)
 let selectorBackend = null;  // the session backend the selector last showed
+let armPreview = null, armPreviewKey = '';  // the arm_preview of the run's last push, when no arm is live
 let shownBackend = null, plotLayout = null, paramSpecs = null, profiles = null;  // the backend the arm panel was last folded for
 let carAt = null, carRunKey = '', carPlayTimer = null, carSpecs = null;  // the car domain's view
 const PUSH_CANVAS_HEIGHT = canvas.height;
@@ -157,12 +158,34 @@ function showBackend(s) {
     shownBackend = s.backend;
     $('arm-panel').open = s.backend !== 'sim' || hasArm(bs);
   }
-  drawArm($('arm'), bs);
-  $('arm-info').textContent = describeStatus(bs);
+  // no live arm (the simulation): the run's last push as the Puma would execute it (arm_preview)
+  const push = !hasArm(bs) && s.run && s.run.push ? s.run.push : null;
+  if (push) showArmPreview(push);
+  else armPreviewKey = '';
+  if (push && armPreview && armPreviewKey === push.join(',')) {
+    drawArm($('arm'), armPreview);
+    $('arm-info').textContent = describePreview(armPreview) + '\n' + describeStatus(bs);
+  } else {
+    drawArm($('arm'), bs);
+    $('arm-info').textContent = describeStatus(bs);
+  }
   const link = $('arm-link');
   link.textContent = hasArm(bs) ? `link: ${bs.link}  ♥ ${bs.heartbeat_age_ms >= 1e8 ? 'none yet' : ms(bs.heartbeat_age_ms)}` : 'link: —';
   link.className = 'badge' + (bs.link ? ' ' + bs.link : '');
   $('arm-progress').value = hasArm(bs) ? Number(bs.arm.trajectory_progress || 0) : 0;
+}
+
+// Asks the server once per push how the Puma would execute it; showBackend draws the answer.
+async function showArmPreview(push) {
+  const key = push.join(',');
+  if (key === armPreviewKey || !sessionId) return;
+  armPreviewKey = key;
+  try {
+    const r = await call('GET', `/api/sessions/${sessionId}/arm_preview`);
+    if (armPreviewKey !== key) return;  // a newer push asked meanwhile
+    armPreview = r;
+    if (state) showBackend(state);
+  } catch (e) { if (e.status !== 409) showError(e); }  // 409: no push (yet)
 }
 
 /** The problem with a rig address (as core/robot parseHostPort), or '' when it is HOST:PORT. */
@@ -889,6 +912,7 @@ window.lcnp = {
   get carAt() { return carAt; },
   get replay() { return replay && { index: replay.index, count: replay.records.length, source: replay.source, record: replay.records[replay.index] }; },
   get camera() { return camera && camera.view; },
+  get armPreview() { return armPreviewKey && armPreview; },
   get labels() { return labels; },
   get blocked() { return blocked; },
   get pacing() { return !!pacer; },

@@ -6,7 +6,9 @@
 // "heartbeat_age_ms", "estop", "faults": [...], "last_error", "arm": {"joints": [6], "frames":
 // [[x, y, z] × 7], "tool": [x, y, z], "waypoints": [[x, y, z] × 4], "trajectory_progress": 0..1,
 // "queue", "moving"}, "camera": {"frames", "last_stamp_s", "age_ms", "stale"}, "pushes"}.
-// With the simulation it is {"backend": "sim", "live": …}: there is no arm.
+// With the simulation it is {"backend": "sim", "live": …}: there is no arm; the panel draws instead
+// the arm_preview command's answer for the run's last push, in the same format with "kind":
+// "preview", "ok", "reason" and "duration_s" (the arm at the end of the descent, the four waypoints).
 import { ms } from './format.js';
 export { ms };  // "never" for the rig client's "no heartbeat yet" sentinel (1e9 ms)
 
@@ -110,7 +112,8 @@ export function drawArm(canvas, status) {
     ctx.fillStyle = '#455a64';
     ctx.font = '16px system-ui, sans-serif';
     const sim = !status || status.backend === 'sim' || status.kind === 'sim' || !status.kind;
-    ctx.fillText(sim ? 'simulation: no arm' : 'no arm status yet', 16, canvas.height / 2);
+    const refused = status && status.kind === 'preview';  // a preview without an arm: planPush refused the push
+    ctx.fillText(refused ? 'the arm would refuse this push' : sim ? 'simulation: no arm' : 'no arm status yet', 16, canvas.height / 2);
     return;
   }
   const half = canvas.width / 2;
@@ -118,6 +121,14 @@ export function drawArm(canvas, status) {
   drawView(ctx, [half + 2, 0, half - 2, canvas.height], status, 0, 1, 'top (x–y)');
 }
 
+
+/** One line about an arm_preview answer: the verdict, the motion's duration, or why the arm refuses. */
+export function describePreview(p) {
+  if (!p || p.kind !== 'preview') return '';
+  return p.ok ? `preview (arm_preview): the run's last push on the Puma, ${Number(p.duration_s).toFixed(1)} s of motion; ` +
+                'drawn at the end of the descent, waypoints 1–4'
+              : `preview (arm_preview): the arm would refuse the run's last push: ${p.reason}`;
+}
 
 /** Text lines about the link, heartbeat, faults, camera and trajectory. */
 export function describeStatus(status) {
