@@ -1,6 +1,7 @@
 // The Session's command table (core/session/command.h): each command declared once, looked up by
 // execute / submit, with the argument, domain and busy guards run from the declaration.
 #include "core/session/session.h"
+#include "tests/session/session_test_util.h"
 #include "core/geom/polygon.h"
 #include "core/plan/planner.h"
 #include "core/util/error.h"
@@ -15,15 +16,8 @@ using namespace lcnp;
 using nlohmann::json;
 
 namespace {
-const json kQuick = {{"grid_nx", 64}, {"grid_ny", 64}, {"grid_nt", 36}, {"push_levels", 1}, {"k", 2}, {"l", 3}};
-
-bool waitFor(const std::function<bool()>& f, int ms) {
-  for (int i = 0; i < ms / 5; ++i) {
-    if (f()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return f();
-}
+using sessiontest::kQuick;
+using sessiontest::waitFor;
 } // namespace
 
 TEST(Commands, DescribeListsEveryCommandOnceWithItsDeclaration) {

@@ -2,6 +2,7 @@
 // Session's scene (the one the studio and the browser draw), goes on a bounded undo history, and
 // supersedes a C-space build instead of being refused; the rebuild waits for edits to settle.
 #include "core/session/session.h"
+#include "tests/session/session_test_util.h"
 #include "core/cspace/cspace.h"
 #include "core/geom/polygon.h"
 #include "core/scene/scene_edit.h"
@@ -18,15 +19,8 @@ using namespace lcnp;
 using nlohmann::json;
 
 namespace {
-const json kQuick = {{"grid_nx", 64}, {"grid_ny", 64}, {"grid_nt", 36}, {"push_levels", 1}, {"k", 2}, {"l", 3}};
-
-bool waitFor(const std::function<bool()>& f, int ms) {
-  for (int i = 0; i < ms / 5; ++i) {
-    if (f()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return f();
-}
+using sessiontest::kQuick;
+using sessiontest::waitFor;
 
 const Obstacle& obstacle(const Session& s, const std::string& id) {
   for (const Obstacle& o : s.snapshot()->scene->obstacles)

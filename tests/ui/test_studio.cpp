@@ -426,42 +426,61 @@ TEST(StudioRun, MidRunContextHighlightInSliceAndTable) {
   EXPECT_TRUE(near(im.at(t.px(mx), t.py(my)), roleColour(Role::Push), 60));
 }
 
-TEST(StudioEditor, MouseDragMovesAndWheelTurnsTheSelection) {
-  if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed";
-  fs::path d = outDir();
-  // where the table view puts things at this window size
-  fs::path probe = d / "mouse-probe.png";
-  RunResult r = run(kScene + " --frames 3 --screenshot " + probe.string() + " --script " +
-                    writeScript("mouse-probe.json", nlohmann::json::array({{{"action", "select_view"}, {"view", "table"}}})));
-  ASSERT_EQ(r.code, 0) << r.out;
-  ViewMap m(loadJson(probe.string() + ".json")["table"]);
-  Scene before = scene();
-  const Obstacle* block = nullptr;
-  for (const Obstacle& o : before.obstacles)
-    if (o.id == "block-middle") block = &o;
-  ASSERT_TRUE(block);
-  const Vec2 c0 = areaCentroid(block->polygon);
-  // grab a point of the block off its centre (the label sits there), drag 60 px right and 40 px up
-  const double gx = m.px(c0.x) + 6, gy = m.py(c0.y) + 15;
-  fs::path saved = d / "mouse-edited.json";
-  fs::remove(saved);
-  nlohmann::json script = nlohmann::json::array({
+// The table view's geometry (its sidecar's "table") when the studio opens the default scene; null
+// when the studio failed.
+static nlohmann::json tableGeometry(const std::string& name) {
+  const fs::path probe = outDir() / (name + ".png");
+  const RunResult r = run(kScene + " --frames 3 --screenshot " + probe.string() + " --script " +
+                          writeScript(name + ".json", nlohmann::json::array({{{"action", "select_view"}, {"view", "table"}}})));
+  EXPECT_EQ(r.code, 0) << r.out;
+  return r.code == 0 ? loadJson(probe.string() + ".json")["table"] : nlohmann::json();
+}
+
+static const Obstacle* obstacleIn(const Scene& s, const std::string& id) {
+  for (const Obstacle& o : s.obstacles)
+    if (o.id == id) return &o;
+  return nullptr;
+}
+
+// The table view, then the mouse pressed at (gx, gy) and moved 60 px right and 40 px up in two
+// steps, still down.
+static nlohmann::json grabAndDrag(double gx, double gy) {
+  return nlohmann::json::array({
       {{"action", "select_view"}, {"view", "table"}},
       {{"action", "frames"}, {"n", 2}},
       {{"action", "mouse"}, {"x", gx}, {"y", gy}, {"down", false}},
       {{"action", "mouse"}, {"down", true}},
       {{"action", "mouse"}, {"x", gx + 30}, {"y", gy - 20}},
       {{"action", "mouse"}, {"x", gx + 60}, {"y", gy - 40}},
-      {{"action", "mouse"}, {"down", false}},
-      {{"action", "mouse"}, {"wheel", 2}},  // over the selected block: turn it 2 × 5°
-      {{"action", "save"}, {"file", saved.string()}},
   });
-  r = run(kScene + " --frames 1 --script " + writeScript("mouse.json", script));
+}
+
+TEST(StudioEditor, MouseDragMovesAndWheelTurnsTheSelection) {
+  if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed";
+  fs::path d = outDir();
+  // where the table view puts things at this window size
+  const nlohmann::json table = tableGeometry("mouse-probe");
+  ASSERT_FALSE(table.is_null());
+  ViewMap m(table);
+  Scene before = scene();
+  const Obstacle* block = obstacleIn(before, "block-middle");
+  ASSERT_TRUE(block);
+  const Vec2 c0 = areaCentroid(block->polygon);
+  // grab a point of the block off its centre (the label sits there), drag 60 px right and 40 px up
+  const double gx = m.px(c0.x) + 6, gy = m.py(c0.y) + 15;
+  fs::path saved = d / "mouse-edited.json";
+  fs::remove(saved);
+  nlohmann::json script = grabAndDrag(gx, gy);
+  for (const nlohmann::json& a : nlohmann::json::array({
+           {{"action", "mouse"}, {"down", false}},
+           {{"action", "mouse"}, {"wheel", 2}},  // over the selected block: turn it 2 × 5°
+           {{"action", "save"}, {"file", saved.string()}},
+       }))
+    script.push_back(a);
+  RunResult r = run(kScene + " --frames 1 --script " + writeScript("mouse.json", script));
   ASSERT_EQ(r.code, 0) << r.out;
   Scene after = loadScene(saved.string());
-  const Obstacle* moved = nullptr;
-  for (const Obstacle& o : after.obstacles)
-    if (o.id == "block-middle") moved = &o;
+  const Obstacle* moved = obstacleIn(after, "block-middle");
   ASSERT_TRUE(moved);
   const Vec2 c1 = areaCentroid(moved->polygon);
   EXPECT_NEAR(c1.x - c0.x, 60 / m.scale, 1.5 / m.scale);
@@ -478,15 +497,12 @@ TEST(StudioEditor, MouseDragMovesAndWheelTurnsTheSelection) {
 TEST(StudioEditor, EditsGoThroughTheSessionAndUndoRestoresItsScene) {
   if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed";
   fs::path d = outDir();
-  fs::path probe = d / "session-probe.png";
-  RunResult r = run(kScene + " --frames 3 --screenshot " + probe.string() + " --script " +
-                    writeScript("session-probe.json", nlohmann::json::array({{{"action", "select_view"}, {"view", "table"}}})));
-  ASSERT_EQ(r.code, 0) << r.out;
-  ViewMap m(loadJson(probe.string() + ".json")["table"]);
+  // where the table view puts things at this window size
+  const nlohmann::json table = tableGeometry("session-probe");
+  ASSERT_FALSE(table.is_null());
+  ViewMap m(table);
   const Scene before = scene();
-  const Obstacle* block = nullptr;
-  for (const Obstacle& o : before.obstacles)
-    if (o.id == "block-middle") block = &o;
+  const Obstacle* block = obstacleIn(before, "block-middle");
   ASSERT_TRUE(block);
   const Vec2 c0 = areaCentroid(block->polygon);
   const double gx = m.px(c0.x) + 6, gy = m.py(c0.y) + 15;
@@ -494,13 +510,8 @@ TEST(StudioEditor, EditsGoThroughTheSessionAndUndoRestoresItsScene) {
            undone = d / "session-undone.png";
   fs::path saved = d / "session-undone.json";
   fs::remove(saved);
-  nlohmann::json script = nlohmann::json::array({
-      {{"action", "select_view"}, {"view", "table"}},
-      {{"action", "frames"}, {"n", 2}},
-      {{"action", "mouse"}, {"x", gx}, {"y", gy}, {"down", false}},
-      {{"action", "mouse"}, {"down", true}},
-      {{"action", "mouse"}, {"x", gx + 30}, {"y", gy - 20}},
-      {{"action", "mouse"}, {"x", gx + 60}, {"y", gy - 40}},
+  nlohmann::json script = grabAndDrag(gx, gy);
+  for (const nlohmann::json& a : nlohmann::json::array({
       {{"action", "screenshot"}, {"file", mid.string()}},  // the mouse still down
       {{"action", "mouse"}, {"down", false}},
       {{"action", "screenshot"}, {"file", dropped.string()}},
@@ -510,8 +521,9 @@ TEST(StudioEditor, EditsGoThroughTheSessionAndUndoRestoresItsScene) {
       {{"action", "undo"}},
       {{"action", "screenshot"}, {"file", undone.string()}},
       {{"action", "save"}, {"file", saved.string()}},
-  });
-  r = run(kScene + " --frames 1 --script " + writeScript("session-edits.json", script));
+  }))
+    script.push_back(a);
+  RunResult r = run(kScene + " --frames 1 --script " + writeScript("session-edits.json", script));
   ASSERT_EQ(r.code, 0) << r.out;
   auto centroid = [](const nlohmann::json& g) {
     const auto& c = g["session"]["obstacle_centroids"]["block-middle"];
@@ -541,9 +553,7 @@ TEST(StudioEditor, EditsGoThroughTheSessionAndUndoRestoresItsScene) {
   EXPECT_EQ(gu["session"]["redo"], 2);
   EXPECT_NEAR(norm(centroid(gu) - c0), 0, 1e-9);
   const Scene after = loadScene(saved.string());
-  const Obstacle* back = nullptr;
-  for (const Obstacle& o : after.obstacles)
-    if (o.id == "block-middle") back = &o;
+  const Obstacle* back = obstacleIn(after, "block-middle");
   ASSERT_TRUE(back);
   ASSERT_EQ(back->polygon.outer.size(), block->polygon.outer.size());
   for (size_t i = 0; i < back->polygon.outer.size(); ++i)
