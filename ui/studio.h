@@ -2,12 +2,12 @@
 // The studio's state and its one frame of UI. [SECTION] index of the sources:
 //   studio.cpp          lifecycle, files (open/save/unsaved guard), menus, shortcuts, side panel, modals
 //   views.cpp           table view (with the editor's mouse handling), slice view, facet view, run overlay
-//   engine_adapter.cpp  the only door to the engine: lcnp::Session (plus the facet mesh for drawing)
+//   engine_adapter.cpp  the only door to the engine: lcnp::Session, whose scene the studio draws and edits
 //   panels.cpp          run log replay and metrics, parameters, backend switch, arm and camera panels
 //   run_frame.cpp       what the run overlay shows, from the live snapshot or a replayed record
 //   camera_feed.cpp     Session::camera() on a background std::async, the last result kept
 //   car_view.cpp        the car domain (§4.3): car scene view, Car panel, its scrubber and run
-//   editor.cpp          scene edits and the undo/redo stack (scene snapshots)
+//   editor.cpp          the obstacles the editor's tools make, outline checks (edits and undo are the Session's)
 //   facet_renderer.cpp  OpenGL 3.3 core rendering of the 3-D view into a texture
 //   script.cpp          scripted UI actions for tests (--script)
 //   settings.cpp        settings.json beside imgui.ini

@@ -559,7 +559,15 @@ async function pushSection(browser, url) {
   check(answered, 'the E-STOP request was answered');
 
   // ---- the arm preview (arm_preview) of the run's last push, with the simulation's backend -------
-  await api('POST', `/api/sessions/${id}/step`);  // a push to preview, whatever the E-STOP left
+  // a push to preview, whatever the E-STOP left: the run again, stepped until its first push
+  await api('POST', `/api/sessions/${id}/reset`);
+  let pushed = null;
+  for (let i = 0; i < 10 && !pushed; ++i) {
+    await api('POST', `/api/sessions/${id}/step`);
+    const st = await api('GET', `/api/sessions/${id}/state`);
+    pushed = st.run && st.run.push;
+  }
+  check(!!pushed, 'a step of the run pushes (something to preview)');
   await page.evaluate(() => { document.getElementById('arm-panel').open = true; });
   const pv = await api('GET', `/api/sessions/${id}/arm_preview`);
   check(pv.kind === 'preview' && typeof pv.ok === 'boolean', 'arm_preview answers a preview', JSON.stringify(pv).slice(0, 200));

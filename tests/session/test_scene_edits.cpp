@@ -195,15 +195,23 @@ TEST(SceneEdits, TheHistoryIsBoundedClearedByALoadAndSaysWhenEmpty) {
 }
 
 TEST(SceneEdits, AnEditDuringABuildSupersedesItAndTheRebuildMatchesTheFinalScene) {
+  std::atomic<bool> building{false}, editing{false};  // before the session: its listener reads them
   Session s;
   s.execute({{"cmd", "load"}, {"path", "clutter"}});
   s.setParams({{"grid_nx", 200}, {"grid_ny", 200}, {"grid_nt", 90}});  // a build that takes a while
+  // the worker holds the build at its start (bounded) until the edit is on its way, so that the edit
+  // comes during the build however loaded the machine is
+  s.onSnapshot([&](std::shared_ptr<const Snapshot> sn) {
+    if (sn->status != SessionStatus::Building || building.exchange(true)) return;
+    for (int i = 0; i < 2000 && !editing; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  });
   s.submit({{"cmd", "build_cspace"}});
-  ASSERT_TRUE(waitFor([&] { return s.snapshot()->status == SessionStatus::Building; }, 10000)) << statusName(s.snapshot()->status);
+  ASSERT_TRUE(waitFor([&] { return building.load(); }, 10000)) << statusName(s.snapshot()->status);
   const std::string id = s.snapshot()->scene->obstacles.back().id;
   const Vec2 c0 = areaCentroid(obstacle(s, id).polygon);
   // not refused (it was a BusyError): the build is cancelled and the edit goes through at once
   const auto t0 = std::chrono::steady_clock::now();
+  editing = true;
   EXPECT_EQ(s.execute({{"cmd", "move_obstacle"}, {"id", id}, {"dx", 0.02}})["ok"], true);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_NEAR(areaCentroid(obstacle(s, id).polygon).x - c0.x, 0.02, 1e-12);
@@ -212,6 +220,7 @@ TEST(SceneEdits, AnEditDuringABuildSupersedesItAndTheRebuildMatchesTheFinalScene
   // a second edit while the rebuild waits (or runs) goes through too
   s.submit({{"cmd", "rotate_obstacle"}, {"id", id}, {"deg", 15}});
   s.waitIdle();
+  s.onSnapshot(nullptr);
   auto snap = s.snapshot();
   ASSERT_TRUE(snap->has_cspace) << statusName(snap->status) << ": " << snap->message;
   EXPECT_EQ(snap->status, SessionStatus::Idle);
