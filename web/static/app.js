@@ -180,6 +180,7 @@ async function showArmPreview(push) {
   const key = push.join(',');
   if (key === armPreviewKey || !sessionId) return;
   armPreviewKey = key;
+  armPreview = null;  // the last push's preview is not this one's
   try {
     const r = await call('GET', `/api/sessions/${sessionId}/arm_preview`);
     if (armPreviewKey !== key) return;  // a newer push asked meanwhile
