@@ -75,7 +75,6 @@ nlohmann::json poseJson(const Pose2& p) { return {p.x, p.y, radToDeg(p.theta)}; 
 
 void Studio::leaveEditor() {
   if (replay_) stopReplay();
-  history_.clear();
   selected_.clear();
   polygon_pts_.clear();
   tool_ = Tool::Select;
