@@ -205,7 +205,6 @@ void EngineAdapter::openPoint(const std::string& ref) {
   running_ = false;
   session_.cancel();
   session_.loadPointScene(ref);  // throws before changing anything on bad input
-  pending_ = false;
   error_.clear();
   takeSnapshot();
 }
