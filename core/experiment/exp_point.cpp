@@ -177,7 +177,8 @@ ExperimentResult pointRobot(const ExperimentOptions& o) {
                     withNote("the plain map also gets in given time, dithered by the sensing noise (see point_budget)",
                              kPointProfileNote)});
   std::snprintf(ours, sizeof ours, "LCNP %.0f, plain map %.0f", lcnp.median_steps_success, plain.median_steps_success);
-  r.rows.push_back({"§1.2, Fig. 1-17", "median actions to the hole (successful runs)", "not given", ours, seeds, ""});
+  r.rows.push_back({"§1.2, Fig. 1-17", "median actions to the hole (successful runs)", "not given", ours, seeds,
+                    kPointProfileNote});
   char note[300];
   std::snprintf(note, sizeof note,
                 "Blocked exact as in §1.2.3, 10 %% control error; Fig. 1-4b read as a step two points high (the drawing "

@@ -42,22 +42,13 @@ CameraView Session::camera(bool detect) const {
   if (frame) {
     v.source = snap->backend;
   } else {
-    // The synthetic camera under the table: the pushed object where it is now, the others at
-    // the start of their first task.
+    // The synthetic camera under the table: the pushed object where it is now, alone, as in the
+    // simulated world (a library scene's other tasks' objects at their starts would pile up on the table).
     v.source = "synthetic";
     SyntheticCamera cam = defaultSyntheticCamera(scene.workspace);
     cam.calib = calib;
-    std::vector<PlacedObject> placed;
-    Pose2 now = snap->has_run ? snap->true_pose.value_or(snap->sensed) : snap->task.start;
-    placed.push_back({snap->task.object, now});
-    for (const Object& o : scene.objects) {
-      if (o.id == snap->task.object) continue;
-      for (const Task& t : scene.tasks)
-        if (t.object == o.id) {
-          placed.push_back({o.id, t.start});
-          break;
-        }
-    }
+    const Pose2 now = snap->has_run ? snap->true_pose.value_or(snap->sensed) : snap->task.start;
+    const std::vector<PlacedObject> placed = {{snap->task.object, now}};
     cv::Mat img = renderFrame(cam, scene, placed, snap->version + 1);
     auto g = std::make_shared<GrayImage>();
     g->width = img.cols;

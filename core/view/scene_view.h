@@ -31,7 +31,9 @@ struct SceneViewOptions {
   std::string selected;               // id of the picked obstacle or object ("" = none)
   std::optional<Pose2> current;       // object pose during a run (start becomes a ghost)
   double grid_spacing = 0.0254;       // one inch
-  bool other_tasks = true;            // draw the other tasks' objects at their starts
+  // Also draw the other tasks' objects at their starts. Off by default: a library scene holds many
+  // tasks (30 shapes x 20 over 7 environments), whose objects at their starts would cover the table.
+  bool other_tasks = false;
 };
 
 struct SceneDrawing {

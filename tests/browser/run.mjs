@@ -527,9 +527,12 @@ async function pushSection(browser, url) {
   check((await page.textContent('#arm-info')).includes('simulation: no arm'), 'with sim the arm panel says "simulation: no arm"');
 
   // ---- E-STOP during a run --------------------------------------------------------------------
-  // the library scene again (without the edits above), a slow simulation so the run lasts
+  // the library scene again (without the edits above), and a run that lasts: a goal test of single
+  // readings within a tenth of the tolerance is almost never met, so the run goes on to max_steps
+  // (seconds, not the fraction of a second the task takes, which a loaded machine's click can miss)
   await api('POST', `/api/sessions/${id}/command`, { cmd: 'load', path: 'peg-in-hole' });
-  await api('POST', `/api/sessions/${id}/command`, { cmd: 'set_params', values: { ...QUICK, sim_step: 0.00005 } });
+  await api('POST', `/api/sessions/${id}/command`, { cmd: 'set_params', values: {
+    ...QUICK, sim_step: 0.00005, goal_margin: 0.1, goal_samples: 1, max_tries: 10000, max_replans: 1000 } });
   await page.click('#plan');
   await until(() => page.evaluate(() => window.lcnp.state.path && window.lcnp.state.path.found), 'the replanned path', 20000);
   await page.selectOption('#pace', '0');  // the server's own run (full speed), stopped mid-run below

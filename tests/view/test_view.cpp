@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 
 using namespace lcnp;
@@ -120,6 +122,35 @@ TEST(SceneView, PickPrefersObjectOnTop) {
   ASSERT_GE(k, 0);
   EXPECT_EQ(d.shapes[size_t(k)].role, Role::Obstacle);
   EXPECT_EQ(pickShape(d, {0.01, 0.44}), -1);
+}
+
+// A library scene holds many tasks; by default only the shown task's object is drawn, the others'
+// objects at their starts only when asked for.
+TEST(SceneView, OtherTasksObjectsAreDrawnOnlyWhenAskedFor) {
+  Scene s = oneBlockScene();
+  Object bar;
+  bar.id = "bar";
+  bar.polygon = centredOnCentroid(rect(0, 0, 0.01, 0.08));
+  s.objects.push_back(bar);
+  Task t2 = s.tasks[0];
+  t2.id = "go-bar";
+  t2.object = "bar";
+  t2.start = {0.1, 0.35, 0};
+  s.tasks.push_back(t2);
+  auto ids = [](const SceneDrawing& d) {
+    std::vector<std::string> out;
+    for (const DrawShape& sh : d.shapes)
+      if (sh.role == Role::Object) out.push_back(sh.id);
+    return out;
+  };
+  EXPECT_EQ(ids(drawScene(s, {})), std::vector<std::string>{"peg"});
+  SceneViewOptions o;
+  o.task = 1;
+  EXPECT_EQ(ids(drawScene(s, o)), std::vector<std::string>{"bar"});
+  o.other_tasks = true;
+  const std::vector<std::string> both = ids(drawScene(s, o));
+  EXPECT_EQ(both.size(), 2u);
+  EXPECT_NE(std::find(both.begin(), both.end(), "peg"), both.end());
 }
 
 TEST(SceneView, PathSegments) {

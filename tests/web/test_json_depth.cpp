@@ -56,6 +56,12 @@ lcnp::web::Server* JsonDepth::server_ = nullptr;
 
 TEST_F(JsonDepth, ASceneCameraOf300NestedArraysIsA400AndTheServerStaysUp) {
   json scene = json::parse(lcnp::readFile(std::string(LCNP_TEST_ASSETS) + "/environments/open-table.json"));
+  // one task and its object: the library scene's hundreds of tasks would make the body a size refusal
+  scene["tasks"] = json::array({scene["tasks"][0]});
+  json object;
+  for (const json& o : scene["objects"])
+    if (o["id"] == scene["tasks"][0]["object"]) object = o;
+  scene["objects"] = json::array({object});
   std::string body = json{{"scene", scene}}.dump();
   // Splice the raw nesting in: building it as a json value would recurse here too.
   const std::string key = "\"scene\":{";
