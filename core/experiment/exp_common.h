@@ -55,5 +55,6 @@ ExperimentResult forwardChaining(const ExperimentOptions& o);      // §3.3.1 wi
 ExperimentResult sensorResolution(const ExperimentOptions& o);     // §3.4, Fig. 3-13
 ExperimentResult hardwareRuns(const ExperimentOptions& o);         // §5.4 on the virtual rig, vision in the loop
 ExperimentResult localPathImprovement(const ExperimentOptions& o); // §4.2.7 ways 3 and 4
+ExperimentResult carParking(const ExperimentOptions& o);           // §4.3, Figs. 4-38, 4-40 to 4-42
 
 } // namespace lcnp::exp

@@ -62,6 +62,11 @@ const std::vector<Experiment>& experiments() {
        "the trouble spots can also be fed back by deforming the path locally about them or by planning on a "
        "finer grid around them (proposed, not implemented in the thesis)",
        exp::localPathImprovement},
+      {"car-parking", "Car parking over the car scenes: holonomic path, plain controller, tracked k-delta path",
+       "§4.3, Figs. 4-38, 4-40 to 4-42",
+       "the simple-minded local controller thrashes on the holonomic path; running the local controllers inside the "
+       "planner gives feasible parking paths, turns included",
+       exp::carParking},
   };
   return list;
 }

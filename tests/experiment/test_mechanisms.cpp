@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <filesystem>
 #include <fstream>
 
@@ -149,4 +151,19 @@ TEST(MechanismExperiment, DeformationAndMultigridReportTroubleBeforeAndAfter) {
     if (t["way"] == "multigrid" && t["rounds"].size() > 1) multigrid_grid = t["rounds"][1].contains("grid");
   EXPECT_TRUE(multigrid_grid) << "the refined round lies on the composite grid";
   EXPECT_EQ(r.rows.size(), 3u);
+}
+
+// Figs. 4-38 and 4-41: on the holonomic path the plain one-action controller thrashes (many more
+// reversals than the backchained path's tracked run, and it does not park); the tracked k-delta
+// path parks. The car domain has no pushing parameters, so every row says the profile cannot change it.
+TEST(MechanismExperiment, CarParkingThePlainControllerThrashesWhereTheTrackedPathParks) {
+  ExperimentResult r = runQuickMechanism("car-parking");
+  const json& f = r.figures;
+  EXPECT_EQ(f["holonomic_found"], 1) << "parallel-park has a holonomic path";
+  EXPECT_EQ(f["parked"], f["runs"]) << "the tracked k-delta path parks";
+  EXPECT_LT(f["plain_parked"].get<int>(), f["plain_runs"].get<int>());
+  EXPECT_GT(f["plain_reversals_median"].get<double>(), 5 * std::max(1.0, f["track_reversals_median"].get<double>()));
+  ASSERT_EQ(r.rows.size(), 4u);
+  for (const ThesisRow& row : r.rows)
+    EXPECT_NE(row.note.find("the same under every profile"), std::string::npos) << row.quantity;
 }
