@@ -233,19 +233,12 @@ ImproveReport improvePath(const ImproveInputs& in, const ImproveOptions& opt, co
     prev_cells = path.cells;
   }
   if (!rep.rounds.empty()) {
-    const size_t b = bestRound(rep.rounds, opt.significance);
-    rep.final_round = rep.rounds[b].round;
-    rep.final_path = rep.rounds[b].path;
-    if (opt.holdout_seeds > 0 && !opt.cancel.cancelled()) {
-      VerifyOptions ho = vo;
-      ho.first_seed = opt.first_seed + uint64_t(opt.seeds);
-      ho.seeds = opt.holdout_seeds;
-      rep.holdout.seeds = opt.holdout_seeds;
-      // The first path with no marks, the final one with the marks it was planned with (its replans use them).
-      rep.holdout.first = verify(rep.rounds[0].path, nullptr, ho);
-      std::vector<uint8_t> fm = rep.rounds[b].marks;
-      rep.holdout.final = verify(rep.final_path, anyMark(fm) ? &fm : nullptr, ho);
-    }
+    // The first path with no marks, the final one with the marks it was planned with (its replans use them).
+    chooseFinalRound(rep, opt, vo, [&](const ImproveRound& r, const VerifyOptions& ho, bool first) {
+      if (first) return verify(r.path, nullptr, ho);
+      std::vector<uint8_t> m = r.marks;
+      return verify(r.path, anyMark(m) ? &m : nullptr, ho);
+    });
   }
   rep.marks = std::move(marks);
   return rep;

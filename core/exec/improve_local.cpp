@@ -134,18 +134,10 @@ ImproveReport improveLocally(const ImproveInputs& in, const ImproveOptions& opt,
     if (progress) progress(rep.rounds.back());
   }
   if (!rep.rounds.empty()) {
-    const size_t b = bestRound(rep.rounds, opt.significance);
-    rep.final_round = rep.rounds[b].round;
-    rep.final_path = rep.rounds[b].path;
+    const size_t b = chooseFinalRound(rep, opt, vo, [&](const ImproveRound& r, const VerifyOptions& ho, bool) {
+      return verify(r.grid, r.path, ho);
+    });
     rep.final_grid = rep.rounds[b].grid;
-    if (opt.holdout_seeds > 0 && !opt.cancel.cancelled()) {
-      VerifyOptions ho = vo;
-      ho.first_seed = opt.first_seed + uint64_t(opt.seeds);
-      ho.seeds = opt.holdout_seeds;
-      rep.holdout.seeds = opt.holdout_seeds;
-      rep.holdout.first = verify(rep.rounds[0].grid, rep.rounds[0].path, ho);
-      rep.holdout.final = verify(rep.final_grid, rep.final_path, ho);
-    }
   }
   return rep;
 }
